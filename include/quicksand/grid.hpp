@@ -7,6 +7,7 @@
 // the faces between them and the interior (face 0 and face n), and every face that can carry an
 // unknown velocity, the open boundaries included, is a point of the global vector. A periodic axis
 // holds the n cells alone and wraps. In 2D the third axis has one point.
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -47,7 +48,11 @@ class StaggeredGrid {
   // The first and last interior cell along an axis (1 and n, or 0 and n-1 when periodic).
   PetscInt first_cell(int axis) const { return periodic_[axis] || axis >= dimension_ ? 0 : 1; }
   PetscInt last_cell(int axis) const { return first_cell(axis) + cells_[axis] - 1; }
-  bool is_cell(const GridIndex& c) const;  // an interior cell, not a boundary cell
+  bool is_cell(const GridIndex& c) const {  // an interior cell, not a boundary cell
+    for (int a = 0; a < dimension_; ++a)
+      if (c[a] < first_cell(a) || c[a] > last_cell(a)) return false;
+    return true;
+  }
 
   // Geometry by grid index; boundary cells mirror their interior neighbour; a periodic axis wraps.
   double width(int axis, PetscInt g) const { return width_[axis][wrap(axis, g) + 2]; }
@@ -55,7 +60,12 @@ class StaggeredGrid {
   // Distance between the centres of g and g+1: the length of face g's momentum control volume.
   double centre_distance(int axis, PetscInt g) const { return centre_gap_[axis][wrap(axis, g) + 2]; }
   // Area of the face normal to `axis` of cell c, and the cell's volume.
-  double face_area(int axis, const GridIndex& c) const;
+  double face_area(int axis, const GridIndex& c) const {
+    double area = 1.0;
+    for (int a = 0; a < dimension_; ++a)
+      if (a != axis) area *= width(a, c[a]);
+    return area;
+  }
   double volume(const GridIndex& c) const;
 
   // The boundary at the face on the high side of cell `g` along `axis` (face g): `interior` for
@@ -72,7 +82,8 @@ class StaggeredGrid {
   const scene::Scene& scene() const { return scene_; }
 
  private:
-  PetscInt wrap(int axis, PetscInt g) const;
+  // Geometry lookups beyond the stored points (two either side) clamp to the outermost one.
+  PetscInt wrap(int axis, PetscInt g) const { return std::clamp(g, PetscInt{-2}, points_[axis] + 1); }
   const scene::Scene& scene_;
   MPI_Comm comm_;
   int dimension_, phases_;

@@ -36,6 +36,19 @@ constexpr double least_fraction = 1e-6;
 // packed bed on a graded grid in exact balance with the start-up state.
 double to_face(double value0, double value1, double w0, double w1) { return (w0 * value0 + w1 * value1) / (w0 + w1); }
 
+// The inverse of a face's phase-coupling block: closed form for one fluid and one solid (the
+// common case, and the cost of a general LU is most of the assembly of a small block), LU otherwise.
+Block small_inverse(const Block& block) {
+  if (block.rows() == 1) return Block::Constant(1, 1, 1.0 / block(0, 0));
+  if (block.rows() == 2) {
+    const double determinant = block(0, 0) * block(1, 1) - block(0, 1) * block(1, 0);
+    Block inverse(2, 2);
+    inverse << block(1, 1) / determinant, -block(0, 1) / determinant, -block(1, 0) / determinant, block(0, 0) / determinant;
+    return inverse;
+  }
+  return block.partialPivLu().inverse();
+}
+
 // Harmonic mean of transport coefficients: a face is as conductive as its weaker side.
 double harmonic(double a, double b) { return a > 0.0 && b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
 
@@ -90,6 +103,7 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_velocity_[a].out()));
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_old_velocity_[a].out()));
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_d_[a].out()));
+    QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_deferred_[a].out()));
   }
   for (OwnedVec* v : {&local_fractions_, &local_old_fractions_, &local_viscosity_, &local_drag_, &local_solids_pressure_})
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), v->out()));
@@ -106,7 +120,12 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(momentum_ksp_, &pc));
   QS_CHECK(PCSetType(pc, PCBJACOBI));
-  QS_CHECK(KSPSetTolerances(momentum_ksp_, 1e-8, 1e-30, PETSC_DEFAULT, 1000));
+  QS_CHECK(KSPSetTolerances(momentum_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, 1000));
+  // Start from the current iterate and ask for a reduction of its residual (MFiX's LEQ_TOL),
+  // not of |b|: near convergence the outer iterate already satisfies |M u - b| < tol |b|, and a
+  // test against |b| would stop the inner solve before it starts.
+  QS_CHECK(KSPSetInitialGuessNonzero(momentum_ksp_, PETSC_TRUE));
+  QS_CHECK(KSPConvergedDefaultSetUIRNorm(momentum_ksp_));
   QS_CHECK(KSPSetFromOptions(momentum_ksp_));
 
   QS_CHECK(KSPCreate(grid.comm(), pressure_ksp_.out()));
@@ -115,7 +134,7 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
   QS_CHECK(KSPGetPC(pressure_ksp_, &pc));
   QS_CHECK(PCSetType(pc, PCHYPRE));
   QS_CHECK(PCHYPRESetType(pc, "boomeramg"));
-  QS_CHECK(KSPSetTolerances(pressure_ksp_, 1e-10, 1e-30, PETSC_DEFAULT, 1000));
+  QS_CHECK(KSPSetTolerances(pressure_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, 1000));
   QS_CHECK(KSPSetFromOptions(pressure_ksp_));
 
   if (closed_box_) {
@@ -250,6 +269,50 @@ void FlowSolver::assemble_momentum(int a, double dt) {
                                  grid_.centre(b, south + 2), face_position(b, south)};
   };
 
+  // The deferred corrections, one per control-volume face: D_b(g) for the face on the +b side of
+  // the control volume of face g (along a: the centre of cell g+1; across: the b-face of cells g
+  // and g+1). The control volume of g takes -D_b(g) on its +b side and +D_b(g - e_b) on its -b side.
+  std::array<std::unique_ptr<FieldView>, 3> deferred;
+  if (tvd) {
+    for (int b = 0; b < dim; ++b) {
+      QS_CHECK(VecSet(local_deferred_[b], 0.0));
+      deferred[b] = std::make_unique<FieldView>(dm, local_deferred_[b], true, true);
+    }
+    for (PetscInt k = grid_.begin(2) - (dim == 3 ? 1 : 0); k < grid_.end(2); ++k)
+      for (PetscInt j = grid_.begin(1) - 1; j < grid_.end(1); ++j)
+        for (PetscInt i = grid_.begin(0) - 1; i < grid_.end(0); ++i) {
+          const GridIndex g{i, j, k};
+          if (!ua.contains(g)) continue;
+          const GridIndex c0 = g, c1 = shifted(g, a, 1);
+          if (!eps.contains(c1)) continue;
+          const double w0 = grid_.width(a, g[a]), w1 = grid_.width(a, g[a] + 1);
+          const double area = grid_.face_area(a, g);
+          for (int m = 0; m < phases; ++m) {
+            const double rho = settings_.density[static_cast<std::size_t>(m)];
+            // Along a: the face at the centre of cell g+1, flux rho eps u A with u the mean of faces g and g+1.
+            if (const auto stencil = stencil_along(a, g, +1, m, ua)) {
+              const double flux = rho * eps(c1, m) * 0.5 * (ua(g, m) + ua(c1, m)) * area;
+              (*deferred[a])(g, m) = numerics::deferred_correction(scheme, *stencil, flux);
+            }
+            for (int b = 0; b < dim; ++b) {
+              if (b == a) continue;
+              const GridIndex across0 = shifted(c0, b, 1), across1 = shifted(c1, b, 1);
+              if (!eps.contains(across1)) continue;
+              const auto stencil = stencil_across(a, b, g, +1, m, ua);
+              if (!stencil) continue;
+              const FieldView& ub = *u[b];
+              const int third = 3 - a - b;
+              const double third_width = dim == 3 ? grid_.width(third, g[third]) : 1.0;
+              const double wb = grid_.width(b, g[b]), wb_across = grid_.width(b, g[b] + 1);
+              const double eps_b0 = to_face(eps(c0, m), eps(across0, m), wb, wb_across);
+              const double eps_b1 = to_face(eps(c1, m), eps(across1, m), wb, wb_across);
+              const double flux = rho * (eps_b0 * ub(c0, m) * 0.5 * w0 + eps_b1 * ub(c1, m) * 0.5 * w1) * third_width;
+              (*deferred[b])(g, m) = numerics::deferred_correction(scheme, *stencil, flux);
+            }
+          }
+        }
+  }
+
   QS_CHECK(MatZeroEntries(momentum_matrix_));
   const double gravity_magnitude = std::sqrt(settings_.gravity[0] * settings_.gravity[0] + settings_.gravity[1] * settings_.gravity[1] +
                                              settings_.gravity[2] * settings_.gravity[2]);
@@ -299,10 +362,14 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     // -b); neighbours beyond the box are not unknowns and enter through the boundary terms instead.
     struct Neighbour {
       GridIndex at;
-      bool used = false;
-      std::array<double, max_phases> coefficient{};
+      bool used;
+      std::array<double, max_phases> coefficient;  // the first `phases` entries are used
     };
-    std::array<Neighbour, 6> neighbours{};
+    std::array<Neighbour, 6> neighbours;
+    for (auto& n : neighbours) {
+      n.used = false;
+      std::fill_n(n.coefficient.begin(), phases, 0.0);
+    }
     auto add_neighbour = [&](int slot, const GridIndex& at, int m, double coefficient) {
       neighbours[static_cast<std::size_t>(slot)].at = at;
       neighbours[static_cast<std::size_t>(slot)].used = true;
@@ -345,10 +412,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         // TVD by deferred correction: what the limited face value adds to the upwind flux, from
         // the previous iterate, on the right-hand side (the east CV face takes it out of this
         // control volume, the west one brings it in).
-        if (tvd) {
-          if (const auto s_east = stencil_along(a, g, +1, m, ua)) correction -= numerics::deferred_correction(scheme, *s_east, flux_east);
-          if (const auto s_west = stencil_along(a, g, -1, m, ua)) correction += numerics::deferred_correction(scheme, *s_west, flux_west);
-        }
+        if (tvd) correction += (*deferred[a])(shifted(g, a, -1), m) - (*deferred[a])(g, m);
       }
       // Across: for each other axis b, the control volume's faces lie on the b-faces of cells g
       // and g+1, half of each.
@@ -368,10 +432,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           const double flux = rho * (eps_b0 * ub(face0, m) * 0.5 * w0 + eps_b1 * ub(face1, m) * 0.5 * w1) * third_width;
           const double outward_flux = side * flux;
           const GridIndex neighbour = shifted(g, b, side);
-          if (tvd) {
-            if (const auto stencil = stencil_across(a, b, g, side, m, ua))
-              correction -= side * numerics::deferred_correction(scheme, *stencil, flux);
-          }
+          if (tvd) correction -= side > 0 ? (*deferred[b])(g, m) : -(*deferred[b])(shifted(g, b, -1), m);
           const bool beyond = !grid_.periodic(b) && (neighbour[b] < grid_.first_cell(b) || neighbour[b] > grid_.last_cell(b));
           if (beyond) {
             // The box's side along b: a wall holds a no-slip phase at rest half a cell away; a
@@ -469,19 +530,12 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     for (int m = 0; m < phases; ++m) rhs(g, m) = b_vector(m);
     // d = M^-1 (A eps_face): how each phase's velocity answers a unit pressure difference; and
     // how each solid answers a unit difference of its own solids pressure, [M^-1 A e_m]_m.
-    const auto lu = diagonal.partialPivLu();
-    const Column response = lu.solve(d_rhs);
+    // The block is small (phases x phases) and regular: its inverse serves both.
+    const Block inverse = small_inverse(diagonal);
+    const Column response = inverse * d_rhs;
     for (int m = 0; m < phases; ++m) d(g, m) = response(m);
     e(g, 0) = 0.0;
-    for (int m = 1; m < phases; ++m) {
-      if (fixed_row[static_cast<std::size_t>(m)]) {
-        e(g, m) = 0.0;
-        continue;
-      }
-      Column unit = Column::Zero(phases);
-      unit(m) = area;
-      e(g, m) = lu.solve(unit)(m);
-    }
+    for (int m = 1; m < phases; ++m) e(g, m) = fixed_row[static_cast<std::size_t>(m)] ? 0.0 : inverse(m, m) * area;
   });
   QS_CHECK(MatAssemblyBegin(momentum_matrix_, MAT_FINAL_ASSEMBLY));
   QS_CHECK(MatAssemblyEnd(momentum_matrix_, MAT_FINAL_ASSEMBLY));

@@ -89,24 +89,6 @@ StaggeredGrid::StaggeredGrid(MPI_Comm comm, const scene::Scene& scene, int phase
     QS_CHECK(DMDASetFieldName(phase_dm_, m, scene.solids.at(static_cast<std::size_t>(m - 1)).name.c_str()));
 }
 
-PetscInt StaggeredGrid::wrap(int axis, PetscInt g) const {
-  const PetscInt lowest = -2, highest = points_[axis] + 1;
-  return std::clamp(g, lowest, highest);
-}
-
-bool StaggeredGrid::is_cell(const GridIndex& c) const {
-  for (int a = 0; a < dimension_; ++a)
-    if (c[a] < first_cell(a) || c[a] > last_cell(a)) return false;
-  return true;
-}
-
-double StaggeredGrid::face_area(int axis, const GridIndex& c) const {
-  double area = 1.0;
-  for (int a = 0; a < dimension_; ++a)
-    if (a != axis) area *= width(a, c[a]);
-  return area;
-}
-
 double StaggeredGrid::volume(const GridIndex& c) const {
   double v = 1.0;
   for (int a = 0; a < dimension_; ++a) v *= width(a, c[a]);

@@ -436,6 +436,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.convection = convection == "upwind" ? Convection::upwind : convection == "superbee" ? Convection::superbee
                             : convection == "minmod" ? Convection::minmod : Convection::van_leer;
   scene.numerics.tolerance = nu.number_or("tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
+  scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-4, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));
   scene.numerics.under_relaxation = {0.8, 0.5, 0.5};
   if (auto ur = nu.table_if("under_relaxation")) {

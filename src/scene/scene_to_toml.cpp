@@ -222,6 +222,7 @@ std::string to_toml(const Scene& s) {
   w.section("numerics");
   w.text("convection", to_string(s.numerics.convection));
   w.key("tolerance", s.numerics.tolerance);
+  w.key("linear_tolerance", s.numerics.linear_tolerance);
   w.key("max_outer_iterations", s.numerics.max_outer_iterations);
   w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
                                 number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +

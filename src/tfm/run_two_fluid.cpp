@@ -178,6 +178,10 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
                                              seconds_since(loop_started), output.field_outputs());
         throw RunGaveUp(clock.give_up_message(), summary);
       }
+      if (talk)
+        std::cout << "  step at t = " << number("%.5g", clock.time()) << " s with dt = " << number("%.2g", dt)
+                  << " s failed after " << report.outer_iterations << " outer iterations (" << report.failure
+                  << "); retrying with dt = " << number("%.2g", clock.next_dt()) << " s" << std::endl;
       continue;
     }
     clock.accept(report.outer_iterations);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "quicksand/fluid/field_view.hpp"
+#include "quicksand/numerics/outer_convergence.hpp"
 #include "quicksand/tfm/initial_state.hpp"
 
 namespace quicksand::tfm {
@@ -20,6 +21,7 @@ FlowSettings flow_settings(const scene::Scene& scene) {
   }
   settings.momentum_relaxation = scene.numerics.under_relaxation.momentum;
   settings.pressure_relaxation = scene.numerics.under_relaxation.pressure;
+  settings.linear_tolerance = scene.numerics.linear_tolerance;
   settings.convection = scene.numerics.convection;
   return settings;
 }
@@ -66,7 +68,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(solids_ksp_, &pc));
   QS_CHECK(PCSetType(pc, PCBJACOBI));
-  QS_CHECK(KSPSetTolerances(solids_ksp_, 1e-10, 1e-30, PETSC_DEFAULT, 1000));
+  QS_CHECK(KSPSetTolerances(solids_ksp_, scene.numerics.linear_tolerance, 1e-30, PETSC_DEFAULT, 1000));
   QS_CHECK(KSPSetFromOptions(solids_ksp_));
   PetscBool monitor = PETSC_FALSE;
   QS_CHECK(PetscOptionsGetBool(nullptr, nullptr, "-tfm_monitor", &monitor, nullptr));
@@ -272,14 +274,12 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
         values[0] = diagonal;
         QS_CHECK(MatSetValuesStencil(solids_matrix_, 1, &row, count, columns, values, ADD_VALUES));
         rhs(c) = -imbalance;
+        residual += std::abs(imbalance);  // this rank's cells; summed over the ranks below
         throughput += 1e-3 * rho * eps(c, m) * volume / dt;  // as the fluid's continuity scale
       });
       QS_CHECK(MatAssemblyBegin(solids_matrix_, MAT_FINAL_ASSEMBLY));
       QS_CHECK(MatAssemblyEnd(solids_matrix_, MAT_FINAL_ASSEMBLY));
     }
-    PetscReal imbalance = 0;
-    QS_CHECK(VecNorm(solids_rhs_, NORM_1, &imbalance));
-    residual += imbalance;
     QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
     QS_CHECK(VecSet(solids_correction_, 0.0));
     QS_CHECK(KSPSolve(solids_ksp_, solids_rhs_, solids_correction_));
@@ -349,6 +349,7 @@ StepReport TwoFluidModel::advance(double dt) {
   flow_.begin_step();
   const bool solids_move = !physics_.fluid_only;
   const double tolerance = scene_.numerics.tolerance;
+  numerics::OuterConvergenceWatch watch(scene_.numerics.max_outer_iterations);
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
       report.outer_iterations = outer;
@@ -375,6 +376,12 @@ StepReport TwoFluidModel::advance(double dt) {
       if (report.momentum_residual < tolerance && report.continuity_residual < tolerance && report.solids_residual < tolerance) {
         report.converged = true;
         return report;
+      }
+      watch.record(std::max({report.momentum_residual, report.continuity_residual, report.solids_residual}) / tolerance);
+      if (watch.hopeless()) {
+        report.failure = watch.explanation();
+        report.failure_kind = numerics::StepFailure::outer_not_converged;
+        break;
       }
     }
     if (report.failure.empty()) report.failure = "the outer iteration did not converge in " +

@@ -79,6 +79,7 @@ end = 0.02
 dt = 0.005
 [numerics]
 tolerance = 1.0e-6
+linear_tolerance = 1.0e-8   # inner solves well below the outer tolerance: serial and 2-rank runs take the same steps
 )";
 
 fs::path write_scene(const fs::path& directory, const std::string& name, const std::string& text) {

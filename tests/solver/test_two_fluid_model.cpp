@@ -387,20 +387,28 @@ end = 0.1
 dt = 1.0e-3
 [numerics]
 tolerance = 1.0e-8
+linear_tolerance = 1.0e-10
 max_outer_iterations = 200
 )", "ranks.toml");
   tfm::TwoFluidModel parallel(PETSC_COMM_WORLD, s), serial(PETSC_COMM_SELF, s);
   for (int step = 0; step < 10; ++step) {
-    REQUIRE(parallel.advance(1e-3).converged);
-    REQUIRE(serial.advance(1e-3).converged);
+    const tfm::StepReport on_all = parallel.advance(1e-3), alone = serial.advance(1e-3);
+    REQUIRE(on_all.converged);
+    REQUIRE(alone.converged);
+    // The residuals are global sums: the same on any number of ranks (a rank's share counted
+    // once per rank would double them on two), so both runs stop at the same iteration.
+    CHECK(on_all.outer_iterations == alone.outer_iterations);
+    CHECK(on_all.solids_residual == Approx(alone.solids_residual).epsilon(0.01));
+    CHECK(on_all.continuity_residual == Approx(alone.continuity_residual).epsilon(0.01));
+    CHECK(on_all.momentum_residual == Approx(alone.momentum_residual).epsilon(0.01));
   }
   auto norm = [](Vec v) {
     PetscReal value = 0;
     VecNorm(v, NORM_2, &value);
     return value;
   };
-  // The outer iterations stop at residuals of 1e-8 (the momentum solves' own relative tolerance
-  // sets a floor just below); the fields agree to that.
+  // The outer iterations stop at residuals of 1e-8, the inner solves two orders below; the
+  // fields agree to that.
   CHECK(norm(parallel.state().pressure) == Approx(norm(serial.state().pressure)).epsilon(1e-8));
   CHECK(norm(parallel.state().fractions) == Approx(norm(serial.state().fractions)).epsilon(1e-8));
   for (int a = 0; a < 2; ++a) CHECK(norm(parallel.state().velocity[a]) == Approx(norm(serial.state().velocity[a])).epsilon(1e-6));

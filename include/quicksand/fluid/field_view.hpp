@@ -28,6 +28,9 @@ class FieldView {
       QS_CHECK(VecGetArray(vector_, &data_));
     else
       QS_CHECK(VecGetArrayRead(vector_, const_cast<const PetscScalar**>(&data_)));
+    stride_j_ = xm * dof_;
+    stride_k_ = ym * stride_j_;
+    offset_ = -(xs * dof_ + ys * stride_j_ + zs * stride_k_);
   }
   ~FieldView() {
     if (writable_)
@@ -39,7 +42,7 @@ class FieldView {
   FieldView& operator=(const FieldView&) = delete;
 
   PetscScalar& operator()(PetscInt i, PetscInt j, PetscInt k, PetscInt c = 0) const {
-    return data_[(((k - start_[2]) * size_[1] + (j - start_[1])) * size_[0] + (i - start_[0])) * dof_ + c];
+    return data_[offset_ + k * stride_k_ + j * stride_j_ + i * dof_ + c];
   }
   PetscScalar& operator()(const GridIndex& g, PetscInt c = 0) const { return (*this)(g.i, g.j, g.k, c); }
   bool contains(const GridIndex& g) const {
@@ -54,6 +57,7 @@ class FieldView {
   PetscScalar* data_ = nullptr;
   PetscInt dof_ = 1;
   std::array<PetscInt, 3> start_{}, size_{};
+  PetscInt stride_j_ = 0, stride_k_ = 0, offset_ = 0;  // the array index is offset + k sk + j sj + i dof + c
 };
 
 // A grid point shifted by `offset` along `axis`.

@@ -42,6 +42,7 @@ struct FlowSettings {
   std::vector<double> patch_pressure;
   double momentum_relaxation = 0.5;   // Patankar under-relaxation of the momentum diagonal
   double pressure_relaxation = 0.8;
+  double linear_tolerance = 1e-4;     // relative tolerance of the momentum and pressure solves
   bool solids_fixed = false;          // solids held still (a fixed bed)
   scene::Convection convection = scene::Convection::upwind;  // TVD limiter of the deferred correction
   // A body force on the fluid per unit volume at a point [N/m3] (manufactured solutions); none when empty.
@@ -103,6 +104,9 @@ class FlowSolver {
   std::array<OwnedVec, 3> solids_response_;
   OwnedVec local_fractions_, local_old_fractions_, local_pressure_, local_viscosity_, local_drag_, local_solids_pressure_;
   std::array<OwnedVec, 3> local_velocity_, local_old_velocity_, local_d_;
+  // The TVD deferred correction of the momentum control-volume face on the +b side of each face
+  // (per axis b, per phase), computed once per assembly: neighbouring control volumes share it.
+  std::array<OwnedVec, 3> local_deferred_;
   OwnedVec local_pressure_correction_;
   std::vector<OwnedVec> local_solids_drag_;
   OwnedKsp momentum_ksp_, pressure_ksp_;

@@ -153,6 +153,9 @@ struct UnderRelaxation {
 struct Numerics {
   Convection convection;
   double tolerance;
+  // Relative residual reduction asked of each linear solve inside an outer iteration (MFiX's
+  // LEQ_TOL): the outer loop converges the nonlinear system, so the inner solves need not be exact.
+  double linear_tolerance;
   int max_outer_iterations;
   UnderRelaxation under_relaxation;
 };

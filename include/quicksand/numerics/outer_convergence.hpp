@@ -1,0 +1,37 @@
+#pragma once
+// Is the outer iteration of a time step still going to converge? A step whose residuals have
+// stalled, or fall too slowly to reach the tolerance within max_outer iterations, is better cut
+// now than after all max_outer iterations: the retry at half the step starts sooner (MFiX's
+// DETECT_STALL checks every 5 iterations whether the residual sum fell; this also projects the
+// observed rate forward).
+//
+// The measure is the worst residual relative to the tolerance, R = max_i r_i / tol (converged at
+// R < 1). Every `window` iterations from `first_check` on, with R_k now and R_k-w a window ago:
+//   ratio = R_k / R_k-w;   stalled when ratio >= 1;
+//   otherwise the iterations still needed at that rate are  w ln(R_k) / ln(1 / ratio),
+//   and the step is hopeless when k + that exceeds max_outer.
+#include <string>
+#include <vector>
+
+namespace quicksand::numerics {
+
+class OuterConvergenceWatch {
+ public:
+  OuterConvergenceWatch(int max_outer_iterations, int window = 5, int first_check = 10);
+
+  // Record iteration k = 1, 2, ... (in order) with its worst residual over the tolerance.
+  void record(double worst_over_tolerance);
+  // After the latest record: true when the step should be given up now.
+  bool hopeless() const { return hopeless_; }
+  // Why, for the failure message: "the residual fell from 3.1 to 2.9 x tolerance over the last
+  // 5 outer iterations: at that rate it would need about 180 more (at most 50 in all)".
+  std::string explanation() const;
+
+ private:
+  int max_outer_, window_, first_check_;
+  std::vector<double> history_;
+  bool hopeless_ = false;
+  double projected_more_ = 0;  // iterations still needed at the latest window's rate
+};
+
+}  // namespace quicksand::numerics
