@@ -29,6 +29,8 @@ FlowSettings flow_settings(const scene::Scene& scene) {
 // Below this solids fraction a cell holds no solids stress: the kinetic-theory and frictional
 // closures are not evaluated for a phase that is not there.
 constexpr double dilute_fraction = 1e-6;
+// Solids fractions this far below zero are round-off, set to zero; further is a failed iterate.
+constexpr double negative_fraction_clip = 1e-8;
 
 }  // namespace
 
@@ -330,12 +332,22 @@ bool TwoFluidModel::fractions_in_bounds() {
     FieldView eps(grid_.phase_dm(), state_.fractions, false, true);
     for_each_owned(grid_, [&](const GridIndex& c) {
       if (!grid_.is_cell(c)) return;
-      for (int m = 0; m < phases; ++m) {
+      bool clipped = false;
+      double solids = 0;
+      for (int m = 1; m < phases; ++m) {
         const double value = eps(c, m);
-        if (!std::isfinite(value) || value < -1e-8 || value > 1.0 + 1e-8) ++bad;
-        // Round-off below zero is clipped; a real excursion fails the step.
-        if (value < 0.0 && value >= -1e-8) eps(c, m) = 0.0;
+        if (!std::isfinite(value) || value < -negative_fraction_clip) ++bad;
+        // Round-off below zero is clipped, and the fluid fraction follows; a real excursion
+        // fails the step.
+        if (value < 0.0 && value >= -negative_fraction_clip) {
+          eps(c, m) = 0.0;
+          clipped = true;
+        }
+        solids += eps(c, m);
       }
+      if (clipped) eps(c, 0) = 1.0 - solids;
+      const double fluid = eps(c, 0);
+      if (!std::isfinite(fluid) || fluid < 0.0 || fluid > 1.0 + 1e-12) ++bad;
     });
   }
   int global = 0;
