@@ -438,12 +438,16 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.tolerance = nu.number_or("tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-4, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));
-  scene.numerics.under_relaxation = {0.8, 0.5, 0.5};
+  // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
+  // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
+  // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).
+  const UnderRelaxation defaults{0.8, 0.7, 0.8};
+  scene.numerics.under_relaxation = defaults;
   if (auto ur = nu.table_if("under_relaxation")) {
     const Range factor{0.0, 1.0, true, false, "-"};
-    scene.numerics.under_relaxation.pressure = ur->number_or("pressure", 0.8, factor);
-    scene.numerics.under_relaxation.momentum = ur->number_or("momentum", 0.5, factor);
-    scene.numerics.under_relaxation.solids_fraction = ur->number_or("solids_fraction", 0.5, factor);
+    scene.numerics.under_relaxation.pressure = ur->number_or("pressure", defaults.pressure, factor);
+    scene.numerics.under_relaxation.momentum = ur->number_or("momentum", defaults.momentum, factor);
+    scene.numerics.under_relaxation.solids_fraction = ur->number_or("solids_fraction", defaults.solids_fraction, factor);
     ur->finish();
   }
   nu.finish();

@@ -3,9 +3,8 @@
 pressures, 10, 27, 60 and 190 kPa: the centreline excess pore pressure (the paper's Fig. 3),
 the centreline porosity (Fig. 4) and the steady slot flowrate (Fig. 6).
 
-Each run is examples/leaking_pipe_2d.toml with the slot pressure, the end time and, with
---coarse, a mesh of 96 x 30 cells (columns graded to the slot's width, 10 mm rows) in place of
-the paper's 324 x 60.
+Each run is examples/leaking_pipe_2d.toml (the paper's 324 x 60 cells) or, with --coarse,
+examples/leaking_pipe_2d_coarse.toml (96 x 30), with the slot pressure and the end time set.
 
 Usage:
   python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190]
@@ -24,18 +23,14 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SCENE = os.path.join(ROOT, "examples", "leaking_pipe_2d.toml")
+COARSE_SCENE = os.path.join(ROOT, "examples", "leaking_pipe_2d_coarse.toml")
 QUICKSAND = os.path.join(ROOT, "build", "quicksand")
 
 
 def scene_text(pressure_kpa, directory, coarse):
-    text = open(SCENE).read()
+    text = open(COARSE_SCENE if coarse else SCENE).read()
     text = re.sub(r"pressure = 27\.0e3 ", f"pressure = {pressure_kpa * 1e3:.1f} ", text)
     text = re.sub(r'directory = ".*"', f'directory = "{directory}"', text)
-    if coarse:
-        text = text.replace("cells = 130, grading = 0.031", "cells = 40, grading = 0.031")
-        text = text.replace("cells = 130, grading = 32.258", "cells = 40, grading = 32.258")
-        text = text.replace("{ length = 0.00992, cells = 64 }", "{ length = 0.00992, cells = 16 }")
-        text = text.replace("zones = [{ length = 0.3, cells = 60 }]", "zones = [{ length = 0.3, cells = 30 }]")
     return text
 
 
