@@ -260,3 +260,23 @@ TEST_CASE("manufactured flow: the viscous discretisation is second order on a pe
     CHECK(std::log2(e2 / e3) == Approx(2.0).margin(0.15));
   }
 }
+
+TEST_CASE("manufactured flow: limited convection is second order, upwind first", "[solver][verification][convection]") {
+  // The same field with inertia: rho = 2, mu = 1 on the 2 pi box (cell Peclet number
+  // rho |u| h / mu from 0.8 at 16 cells to 0.2 at 64), so convection is a leading part of the
+  // error. Superbee by deferred correction is second order on a smooth profile (psi(1) = 1: the
+  // face value is the linear interpolation); at the extrema of u the ratio r <= 0 switches a few
+  // faces to upwind, which the maximum norm sees as a small first-order part. First-order upwind
+  // approaches order 1 from below on these grids (0.73 from 16 to 32 cells, 0.86 from 32 to 64).
+  const double rho = 2.0, mu = 1.0;
+  const double s16 = manufactured_flow_error(16, rho, mu, scene::Convection::superbee);
+  const double s32 = manufactured_flow_error(32, rho, mu, scene::Convection::superbee);
+  const double s64 = manufactured_flow_error(64, rho, mu, scene::Convection::superbee);
+  const double u32 = manufactured_flow_error(32, rho, mu, scene::Convection::upwind);
+  const double u64 = manufactured_flow_error(64, rho, mu, scene::Convection::upwind);
+  CAPTURE(s16, s32, s64, u32, u64);
+  CHECK(std::log2(s16 / s32) > 1.4);                          // pre-asymptotic: 1.56
+  CHECK(std::log2(s32 / s64) == Approx(2.0).margin(0.2));    // 2.07
+  CHECK(std::log2(u32 / u64) == Approx(1.0).margin(0.2));    // 0.86
+  CHECK(s64 < u64 / 10.0);                                    // 0.0017 against 0.032
+}
