@@ -80,6 +80,7 @@ std::vector<OutputQuantity> output_quantities(const scene::Scene& scene, const s
       if (field == "eps_s") add({"eps_s_" + solid, "1", Source::fraction, phase});
       if (field == "p_s") add({"p_s_" + solid, "Pa", Source::solids_pressure, phase});
       if (field == "beta") add({"beta_" + solid, "kg/(m3 s)", Source::drag, phase});
+      if (field == "theta") add({"theta_" + solid, "m2/s2", Source::granular_temperature, phase});
       if (field == "u_s")
         for (int a = 0; a < dimension; ++a) add({"u_s_" + solid + "_" + axis_suffix[a], "m/s", Source::velocity, phase, a});
     }
@@ -109,7 +110,6 @@ RunOutput::RunOutput(const TwoFluidModel& model, const scene::Scene& scene)
 
   const auto& out = scene.output;
   field_quantities_ = output_quantities(scene, out.fields);
-  theta_omitted_ = std::find(out.fields.begin(), out.fields.end(), "theta") != out.fields.end();
   const int dimension = grid_.dimension();
   const auto& axes = scene.mesh.axes;
 
@@ -168,7 +168,7 @@ PetscInt RunOutput::face_grid_index(int axis, PetscInt f) const {
 
 void RunOutput::gather(TwoFluidModel& model, const std::vector<OutputQuantity>& quantities) {
   using Source = OutputQuantity::Source;
-  bool pressure = false, fractions = false, solids_pressure = false, drag = false;
+  bool pressure = false, fractions = false, solids_pressure = false, drag = false, theta = false;
   std::array<bool, 3> velocity{};
   for (const OutputQuantity& q : quantities) {
     switch (q.source) {
@@ -177,17 +177,19 @@ void RunOutput::gather(TwoFluidModel& model, const std::vector<OutputQuantity>& 
       case Source::fraction: fractions = true; break;
       case Source::solids_pressure: solids_pressure = true; break;
       case Source::drag: drag = true; break;
+      case Source::granular_temperature: theta = true; break;
       case Source::velocity: velocity[q.axis] = true; break;
     }
   }
   // The coefficients at the state being written (after a step they are those of its last
   // iterate but one, after a failed try those of the refused iterate).
-  if (solids_pressure || drag) model.update_coefficients();
+  if (solids_pressure || drag || theta) model.update_coefficients();
   const FlowState& state = model.state();
   if (pressure) cell_gather_.gather(state.pressure, pressure_);
   if (fractions) phase_gather_.gather(state.fractions, fractions_);
   if (solids_pressure) phase_gather_.gather(model.coefficients().solids_pressure, solids_pressure_);
   if (drag) phase_gather_.gather(model.coefficients().drag, drag_);
+  if (theta) phase_gather_.gather(model.granular_temperature(), granular_temperature_);
   for (int a = 0; a < grid_.dimension(); ++a)
     if (velocity[a]) phase_gather_.gather(state.velocity[a], velocity_[a]);
 }
@@ -208,6 +210,7 @@ void RunOutput::cell_values(const OutputQuantity& q, std::vector<double>& out) c
           case Source::excess_pressure: value = pressure_[point] - hydrostatic_[point]; break;
           case Source::solids_pressure: value = solids_pressure_[point * dof + phase]; break;
           case Source::drag: value = drag_[point * dof + phase]; break;
+          case Source::granular_temperature: value = granular_temperature_[point * dof + phase]; break;
           case Source::velocity: {
             // The mean of the cell's two faces, as the field writer averages them.
             GridIndex high{i, j, k};

@@ -32,7 +32,7 @@ class RankZeroGather {
 
 // One written quantity: a cell field, or one velocity component on its faces.
 struct OutputQuantity {
-  enum class Source { fraction, pressure, excess_pressure, solids_pressure, drag, velocity };
+  enum class Source { fraction, pressure, excess_pressure, solids_pressure, drag, granular_temperature, velocity };
   std::string name;   // as in the files: eps_f, eps_s_sand, u_f_x, ...
   std::string units;  // SI, "1" for a fraction
   Source source;
@@ -58,7 +58,6 @@ class RunOutput {
   double last_field_time() const { return last_field_time_; }
   // The quantities of the field outputs, and whether `theta` was asked for and left out.
   const std::vector<OutputQuantity>& field_quantities() const { return field_quantities_; }
-  bool theta_omitted() const { return theta_omitted_; }
 
  private:
   // Gathers onto rank 0 what `quantities` need (collective: every rank passes the same list).
@@ -80,12 +79,11 @@ class RunOutput {
   int phases_ = 1;
 
   RankZeroGather cell_gather_, phase_gather_;
-  std::vector<double> pressure_, fractions_, solids_pressure_, drag_, hydrostatic_;
+  std::vector<double> pressure_, fractions_, solids_pressure_, drag_, granular_temperature_, hydrostatic_;
   std::array<std::vector<double>, 3> velocity_;
   std::vector<double> values_, sampled_;
 
   std::vector<OutputQuantity> field_quantities_;
-  bool theta_omitted_ = false;
   std::optional<io::FieldWriter> field_writer_;
   long field_outputs_ = 0;
   double last_field_time_ = -1;

@@ -109,7 +109,6 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
   std::cout << "; " << scene.output.probes.size() << " probe" << (scene.output.probes.size() == 1 ? "" : "s") << ", "
             << scene.output.monitors.size() << " monitor" << (scene.output.monitors.size() == 1 ? "" : "s") << "\n";
-  if (output.theta_omitted()) std::cout << "  theta is not written: the algebraic granular temperature is not stored\n";
   std::cout << std::flush;
 }
 

@@ -54,6 +54,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   }
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), solids_stiffness_.out()));
+  QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), granular_temperature_.out()));
   for (OwnedVec* v : {&local_stiffness_, &local_fractions_, &local_old_fractions_})
     QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), v->out()));
   for (int a = 0; a < 3; ++a) {
@@ -109,6 +110,7 @@ void TwoFluidModel::update_coefficients() {
   FieldView beta(grid_.phase_dm(), coefficients_.drag, false, true);
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
+  FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
   const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, eps_star = scene.closures.eps_star;
 
   // The velocity of phase m at the centre of cell g: the mean of its two faces along each axis.
@@ -125,6 +127,7 @@ void TwoFluidModel::update_coefficients() {
   for_each_owned(grid_, [&](const GridIndex& g) {
     const double eps_f = eps(g, 0);
     viscosity(g, 0) = eps_f * mu_f;
+    for (int m = 0; m < phases; ++m) theta(g, m) = 0.0;
     double eps_s_total = 0;
     for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps(g, m), 0.0);
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
@@ -203,6 +206,7 @@ void TwoFluidModel::update_coefficients() {
                                                      static_cast<std::size_t>(m - 1));
           closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, std::min(g0, 1e6)};
           kt.theta = kinetic_theory_->algebraic_temperature(kt, tr_D, D_D);
+          theta(g, m) = kt.theta;
           const closures::KineticTheoryCoefficients c = kinetic_theory_->coefficients(kt);
           p_s(g, m) += c.p_s;
           viscosity(g, m) += c.mu_s;

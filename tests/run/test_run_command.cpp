@@ -60,7 +60,7 @@ pressure_reference = "gauge"
 [output]
 directory = ")" + output.generic_string() + R"("
 fields_every = 0.01
-fields = ["eps_f", "eps_s", "p_excess", "u_f"]
+fields = ["eps_f", "eps_s", "p_excess", "u_f", "theta"]
 [[output.probes]]
 name = "centre"
 from = [0.01, 0.0]
@@ -156,6 +156,10 @@ TEST_CASE("quicksand run writes the fields, probes and monitors of a packed bed 
       CHECK(io::read_field(h5[n], "u_f_y_yface").shape == std::vector<std::size_t>{9, 4});
       CHECK(io::read_field(h5[n], "u_f_y").shape == std::vector<std::size_t>{8, 4});
       CHECK(io::read_field(h5[n], "p_excess").units == "Pa");
+      // The algebraic granular temperature of a bed at rest: no strain, no fluctuation.
+      const io::StoredField theta = io::read_field(h5[n], "theta_sand");
+      CHECK(theta.units == "m2/s2");
+      for (double value : theta.values) CHECK((value >= 0.0 && value < 1e-12));
     }
   }
 

@@ -44,6 +44,9 @@ class TwoFluidModel {
   FlowState& state() { return state_; }
   Vec hydrostatic_pressure() const { return hydrostatic_; }
   const FlowCoefficients& coefficients() const { return coefficients_; }
+  // The granular temperature of each solid phase at the coefficients' iterate [m2/s2]: the
+  // algebraic (local-equilibrium) Theta, zero where the phase is absent or at rest.
+  Vec granular_temperature() const { return granular_temperature_; }
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
 
@@ -61,6 +64,7 @@ class TwoFluidModel {
   FlowState state_, old_;
   FlowCoefficients coefficients_;
   OwnedVec hydrostatic_;
+  OwnedVec granular_temperature_;  // phase_dm: the algebraic Theta of each solid [m2/s2] (0 for the fluid dof)
   OwnedVec solids_stiffness_;  // phase_dm: d p_s / d eps_s of each solid [Pa]
   OwnedVec local_stiffness_, local_fractions_, local_old_fractions_;
   std::array<OwnedVec, 3> local_velocity_, local_response_;
