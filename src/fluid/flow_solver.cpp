@@ -390,14 +390,22 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         continue;
       }
       double sum_nb = 0, correction = 0;
+      // The cross terms of the transposed viscous stress, d/dx_b (mu du_b/dx_a) for b != a, from
+      // the current iterate on the right-hand side (MFiX's explicit part of tau); the matrix
+      // holds div(mu grad u_a) and the transposed normal term. They vanish for a uniform
+      // viscosity and a solenoidal field, not where a packed bed's frictional viscosity or a
+      // phase's fraction varies.
+      double transposed_stress = 0;
       // Along the axis: the control-volume faces are the centres of cells g and g+1.
       {
         const double u_east = 0.5 * (ua(g, m) + (open_high ? ua(g, m) : ua(shifted(g, a, 1), m)));
         const double u_west = 0.5 * ((open_low ? ua(g, m) : ua(shifted(g, a, -1), m)) + ua(g, m));
         const double flux_east = rho * eps(c1, m) * u_east * area;
         const double flux_west = rho * eps(c0, m) * u_west * area;
-        const double diffusion_east = mu(c1, m) * area / w1;
-        const double diffusion_west = mu(c0, m) * area / w0;
+        // The normal viscous stress is 2 mu du_a/dx_a (grad u and its transpose agree on the
+        // diagonal), implicit like the rest of the diffusion along a.
+        const double diffusion_east = 2.0 * mu(c1, m) * area / w1;
+        const double diffusion_west = 2.0 * mu(c0, m) * area / w0;
         // An open boundary face has no neighbour beyond it: zero gradient, no coupling.
         if (!open_high) {
           const double coefficient = diffusion_east + std::max(-flux_east, 0.0);
@@ -442,13 +450,16 @@ void FlowSolver::assemble_momentum(int a, double dt) {
             const bool wall = grid_.boundary(b, boundary_face) == BoundaryKind::wall;
             const scene::Walls slip = patch != nullptr ? patch->slip : scene.walls;
             const scene::Slip phase_slip = m == 0 ? slip.fluid : slip.solids;
-            if (wall && phase_slip == scene::Slip::no_slip) {
-              const double mu_wall = 0.5 * (mu(c0, m) + mu(c1, m));
-              a_p(m) += mu_wall * delta * third_width / (0.5 * wb);
-            }
+            const double mu_wall = 0.5 * (mu(c0, m) + mu(c1, m));
+            if (wall && phase_slip == scene::Slip::no_slip) a_p(m) += mu_wall * delta * third_width / (0.5 * wb);
+            // The transposed stress on the box's side: zero at a wall (u_b = 0 on both faces), the
+            // boundary faces' own velocities on an inflow or an open side.
+            transposed_stress += side * mu_wall * (ub(face1, m) - ub(face0, m)) * third_width;
             continue;
           }
           const double mu_edge = harmonic(harmonic(mu(c0, m), mu(c1, m)), harmonic(mu(across0, m), mu(across1, m)));
+          // mu du_b/dx_a on the edge, over the control volume's b-face (delta x third width).
+          transposed_stress += side * mu_edge * (ub(face1, m) - ub(face0, m)) * third_width;
           const double diffusion = mu_edge * delta * third_width / grid_.centre_distance(b, side > 0 ? g[b] : g[b] - 1);
           const double coefficient = diffusion + std::max(-outward_flux, 0.0);
           sum_nb += coefficient;
@@ -467,7 +478,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         for (int b = 0; b < dim; ++b) x[b] = b == a ? grid_.centre(a, g[a]) + 0.5 * w0 : grid_.centre(b, g[b]);
         source += settings_.fluid_body_force(x)[a] * volume;
       }
-      b_vector(m) = source + correction;
+      b_vector(m) = source + correction + transposed_stress;
       d_rhs(m) = eps_face * area;
       // The weight on the face: the scale of the momentum residual of a phase at rest.
       momentum_weight_ += eps_face * rho * gravity_magnitude * volume;

@@ -200,7 +200,10 @@ namespace {
 // Returns the largest error of the face velocities on an n x n grid. (Its convective part is
 // there for the limited-convection order study, which needs an outer iteration that converges
 // tighter with superbee than this one does yet.)
-double manufactured_flow_error(int n, double rho, double mu, scene::Convection scheme) {
+// With viscosity_variation = c the viscosity varies across the box, mu(x) = mu0 (1 + c sin x), and
+// the full stress div(mu (grad u + grad u^T)) = mu lap u + (grad u + grad u^T) . grad mu adds
+// 2 mu0 c cos^2 x cos y along x (along y its extra part, (du/dy + dv/dx) dmu/dx, is zero).
+double manufactured_flow_error(int n, double rho, double mu, scene::Convection scheme, double viscosity_variation = 0.0) {
   const double pi = 3.14159265358979323846, side = 2.0 * pi;
   const std::string text = R"(
 [domain]
@@ -224,16 +227,22 @@ dt = 1.0
   settings.momentum_relaxation = 0.7;
   settings.pressure_relaxation = 0.3;
   settings.convection = scheme;
-  settings.fluid_body_force = [rho, mu](const std::array<double, 3>& x) {
+  const double c = viscosity_variation;
+  auto viscosity = [mu, c](double x) { return mu * (1.0 + c * std::sin(x)); };
+  settings.fluid_body_force = [rho, mu, c, viscosity](const std::array<double, 3>& x) {
     const double u = std::sin(x[0]) * std::cos(x[1]), v = -std::cos(x[0]) * std::sin(x[1]);
-    return std::array<double, 3>{rho * std::sin(x[0]) * std::cos(x[0]) + 2.0 * mu * u,
-                                 rho * std::sin(x[1]) * std::cos(x[1]) + 2.0 * mu * v, 0.0};
+    const double mu_x = viscosity(x[0]), cos_x = std::cos(x[0]);
+    return std::array<double, 3>{rho * std::sin(x[0]) * cos_x + 2.0 * mu_x * u - 2.0 * mu * c * cos_x * cos_x * std::cos(x[1]),
+                                 rho * std::sin(x[1]) * std::cos(x[1]) + 2.0 * mu_x * v, 0.0};
   };
   FlowSolver solver(grid, settings);
   FlowState state(grid), old(grid);
   FlowCoefficients k(grid);
   fill(grid, state.fractions, grid.phase_dm(), {1.0});
-  fill(grid, k.viscosity, grid.phase_dm(), {mu});
+  {
+    FieldView cell_viscosity(grid.phase_dm(), k.viscosity, false, true);
+    for_each_owned(grid, [&](const GridIndex& g) { cell_viscosity(g) = viscosity(grid.centre(0, g[0])); });
+  }
   run_to_steady_state(solver, state, old, k, 1e3, 1e-6, 400);
   double error = 0;
   for (int a = 0; a < 2; ++a) {
@@ -259,6 +268,17 @@ TEST_CASE("manufactured flow: the viscous discretisation is second order on a pe
     CAPTURE(e1, e2, e3);
     CHECK(std::log2(e2 / e3) == Approx(2.0).margin(0.15));
   }
+}
+
+TEST_CASE("manufactured flow with a varying viscosity: the full viscous stress is second order", "[solver][verification]") {
+  // mu = 1 + 0.5 sin x: the transposed part of the stress is half the viscous force's size here;
+  // without it the error stays at that size on every grid.
+  const double e1 = manufactured_flow_error(8, 0.01, 1.0, scene::Convection::upwind, 0.5);
+  const double e2 = manufactured_flow_error(16, 0.01, 1.0, scene::Convection::upwind, 0.5);
+  const double e3 = manufactured_flow_error(32, 0.01, 1.0, scene::Convection::upwind, 0.5);
+  CAPTURE(e1, e2, e3);
+  CHECK(std::log2(e2 / e3) == Approx(2.0).margin(0.2));
+  CHECK(e3 < 0.01);
 }
 
 TEST_CASE("manufactured flow: limited convection is second order, upwind first", "[solver][verification][convection]") {
