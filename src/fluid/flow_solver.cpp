@@ -313,6 +313,14 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         }
   }
 
+  // Solid m's share of the solids volume in cell c, eps_m / sum of eps_l (zero in a cell with
+  // almost no solids, where the mixture holds no frictional pressure either).
+  auto solids_share = [&](const GridIndex& c, int m) {
+    double total = 0;
+    for (int l = 1; l < phases; ++l) total += std::max(eps(c, l), 0.0);
+    return total > least_fraction ? std::max(eps(c, m), 0.0) / total : 0.0;
+  };
+
   QS_CHECK(MatZeroEntries(momentum_matrix_));
   const double gravity_magnitude = std::sqrt(settings_.gravity[0] * settings_.gravity[0] + settings_.gravity[1] * settings_.gravity[1] +
                                              settings_.gravity[2] * settings_.gravity[2]);
@@ -472,7 +480,20 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       // b = rho eps^n V u^n/dt + eps rho g V - eps A (p_E - p_W) - A (p_s,E - p_s,W)
       double source = transient * u_old(g, m) + eps_face * rho * settings_.gravity[a] * volume -
                       eps_face * area * (p(c1) - p(c0));
-      if (m > 0) source -= area * (p_s(c1, m) - p_s(c0, m));
+      if (m > 0) {
+        // -grad p_kinetic,m - (eps_m / eps_s) grad P: the frictional pressure P of the mixture
+        // pushes each solid by its share of the solids volume (so a layered bed of two mixtures
+        // rests: a share that jumps at the layers' interface exerts no force), the kinetic
+        // pressure of each solid by its own gradient.
+        // The face's share is the ratio of the face fractions, so that a bed whose P carries the
+        // mixture's weight, dP = eps_s,face (rho_s - rho_f) g dy, carries each solid's too.
+        double solids_face = 0;
+        for (int l = 1; l < phases; ++l) solids_face += std::max(to_face(eps(c0, l), eps(c1, l), w0, w1), 0.0);
+        const double share_face = solids_face > least_fraction ? std::max(to_face(eps(c0, m), eps(c1, m), w0, w1), 0.0) / solids_face : 0.0;
+        const double kinetic0 = p_s(c0, m) - solids_share(c0, m) * p_s(c0, 0);
+        const double kinetic1 = p_s(c1, m) - solids_share(c1, m) * p_s(c1, 0);
+        source -= area * ((kinetic1 - kinetic0) + share_face * (p_s(c1, 0) - p_s(c0, 0)));
+      }
       if (m == 0 && settings_.fluid_body_force) {
         std::array<double, 3> x{};
         for (int b = 0; b < dim; ++b) x[b] = b == a ? grid_.centre(a, g[a]) + 0.5 * w0 : grid_.centre(b, g[b]);

@@ -49,6 +49,10 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     if (physics_.kinetic_theory)
       kinetic_theory_ = closures::make_kinetic_theory(k.kinetic_theory.model, k.kinetic_theory.parameters);
     if (physics_.solids_drag) solids_drag_ = closures::make_solids_drag(k.solids_drag.model, k.solids_drag.parameters);
+    if (physics_.packing_per_cell) {
+      packing_ = closures::make_packing(k.packing.model, k.packing.parameters);
+      for (const auto& solid : scene.solids) mono_packing_.push_back(solid.max_packing);
+    }
     if (physics_.kinetic_theory || physics_.solids_drag)
       radial_distribution_ = closures::make_radial_distribution(k.radial_distribution.model, k.radial_distribution.parameters);
   }
@@ -111,7 +115,7 @@ void TwoFluidModel::update_coefficients() {
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
   FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
-  const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, eps_star = scene.closures.eps_star;
+  const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, bed_eps_star = scene.closures.eps_star;
 
   // The velocity of phase m at the centre of cell g: the mean of its two faces along each axis.
   auto centre_velocity = [&](const GridIndex& g, int a, int m) {
@@ -130,6 +134,10 @@ void TwoFluidModel::update_coefficients() {
     for (int m = 0; m < phases; ++m) theta(g, m) = 0.0;
     double eps_s_total = 0;
     for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps(g, m), 0.0);
+    // The packing limit of this cell's mixture (a fine fraction fills the voids of a coarse one).
+    const double eps_star = packing_ && eps_s_total > dilute_fraction
+                                ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
+                                : bed_eps_star;
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
     closures::FrictionalStress plastic{0, 0, 0};
     if (friction_ && eps_s_total > dilute_fraction && eps_f < eps_star) {
@@ -156,6 +164,7 @@ void TwoFluidModel::update_coefficients() {
       }
       plastic = friction_->stress({eps_f, eps_star, scene.solids.front().friction_angle, i2d});
     }
+    p_s(g, 0) = plastic.p_s;
     for (int m = 1; m < phases; ++m) {
       const auto& solid = scene.solids[static_cast<std::size_t>(m - 1)];
       const double eps_m = solids_fractions[static_cast<std::size_t>(m - 1)];

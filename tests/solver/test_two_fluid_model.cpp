@@ -90,6 +90,71 @@ TEST_CASE("a packed bed at rest stays at rest, its solids pressure carrying its 
   CHECK(bed_pairs > 0);
 }
 
+TEST_CASE("a layered bed of two mixtures rests on the packing limit of each cell's own mixture", "[tfm][verification][polydisperse]") {
+  // Below, fine and coarse sand mixed (Yu-Standish: eps_s,max = 0.710 for 0.26 : 0.46 of 0.3 and
+  // 0.9 mm, each 0.63 alone, from `quicksand closure packing yu-standish d=3e-4,9e-4
+  // eps_s=0.26,0.46 eps_s_max=0.63,0.63`); above, the coarse sand alone (0.63). The start-up
+  // state packs each layer against its own limit. With one eps_star for the whole bed (the lower
+  // mixture's 0.290) the coarse layer at 0.64 would lie below its plastic limit and carry no
+  // solids pressure: it would fall into the mixture.
+  const scene::Scene s = scene::parse_scene(R"(
+[domain]
+dimension = 2
+length = [0.03, 0.15]
+[mesh]
+cells = [3, 30]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+name = "fine"
+diameter = 0.3e-3
+density = 2680.0
+restitution = 0.6
+friction_angle = 30.0
+[[solids]]
+name = "coarse"
+diameter = 0.9e-3
+density = 2680.0
+restitution = 0.6
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+packing = "yu-standish"
+[initial]
+bed_state = "equilibrium"
+[[initial.regions]]
+name = "mixture"
+min = [0.0, 0.0]
+max = [0.03, 0.05]
+eps_s = [0.26, 0.46]
+[[initial.regions]]
+name = "coarse"
+min = [0.0, 0.05]
+max = [0.03, 0.1]
+eps_s = [0.0, 0.64]
+[[boundaries]]
+name = "top"
+type = "pressure-outflow"
+side = "y+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 0.05
+dt = 1.0e-3
+[numerics]
+tolerance = 1.0e-6
+linear_tolerance = 1.0e-8
+)", "layered.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  for (int step = 0; step < 50; ++step) {
+    const tfm::StepReport r = model.advance(1e-3);
+    INFO("step " << step << ": " << r.failure);
+    REQUIRE(r.converged);
+  }
+  for (int a = 0; a < 2; ++a) CHECK(max_abs(model.state().velocity[a]) < 1e-9);
+}
+
 TEST_CASE("a closed box conserves the mass of every phase while a loose bed settles", "[tfm][verification]") {
   // A bed filled loose (eps_s = 0.5, below the packing 0.64) settles: sand falls, water rises,
   // nothing crosses the walls, and the discrete continuity equations are conservative.

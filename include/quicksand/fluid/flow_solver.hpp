@@ -27,7 +27,10 @@ struct FlowCoefficients {
   explicit FlowCoefficients(const StaggeredGrid& grid);
   OwnedVec viscosity;        // phase_dm: effective shear viscosity of each phase (fluid: eps_f mu_f) [Pa s]
   OwnedVec drag;             // phase_dm: slot m >= 1: beta between the fluid and solid m; slot 0 unused [kg/(m3 s)]
-  OwnedVec solids_pressure;  // phase_dm: slot m >= 1: pressure of solid m; slot 0 unused [Pa]
+  // phase_dm [Pa]: slot m >= 1: the solids pressure of solid m (kinetic, plus its share of the
+  // frictional); slot 0: the frictional (plastic) pressure P of the solids mixture, whose
+  // gradient each solid feels in proportion to its share of the solids volume.
+  OwnedVec solids_pressure;
   // Several solid phases: F_ml between solids m < l, one cell_dm vector per pair in the order
   // (1,2), (1,3), ..., (2,3), ... [kg/(m3 s)]; empty with one solid phase.
   std::vector<OwnedVec> solids_drag;

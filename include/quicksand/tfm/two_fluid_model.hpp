@@ -77,6 +77,10 @@ class TwoFluidModel {
   std::unique_ptr<const closures::FrictionLaw> friction_;
   std::unique_ptr<const closures::KineticTheory> kinetic_theory_;
   std::unique_ptr<const closures::RadialDistribution> radial_distribution_;
+  // A packing model of the size distribution: eps_star of each cell from its own mixture
+  // (none: the scene's constant eps_star everywhere).
+  std::unique_ptr<const closures::PackingModel> packing_;
+  std::vector<double> mono_packing_;  // each solid's max_packing alone [-]
   std::unique_ptr<const closures::SolidSolidDragLaw> solids_drag_;
 };
 
