@@ -7,7 +7,9 @@ Each run is examples/leaking_pipe_2d.toml (the paper's 324 x 60 cells) or, with 
 examples/leaking_pipe_2d_coarse.toml (96 x 30), with the slot pressure and the end time set.
 
 Usage:
-  python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190]
+  python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190] [--no-run]
+--no-run summarises and plots the runs already in out/ (several pressures may be run apart,
+in parallel, and brought together afterwards).
 Writes validation/leaking_pipe/out/<pressure>kPa/ (the runs), out/summary.csv (flowrate per
 pressure) and, with matplotlib, out/centreline.png and out/flowrate.png, with the paper's
 reported features marked: fluidization (the first pressure drop) at 27 kPa about 11.3 mm above
@@ -47,6 +49,7 @@ def main():
     parser.add_argument("--end", type=float, default=3.0)
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--pressures", default="10,27,60,190")
+    parser.add_argument("--no-run", action="store_true")
     args = parser.parse_args()
     out = os.path.join(HERE, "out")
     os.makedirs(out, exist_ok=True)
@@ -55,15 +58,16 @@ def main():
         directory = os.path.join(out, f"{kpa:g}kPa")
         scene = os.path.join(out, f"leaking_pipe_{kpa:g}kPa.toml")
         open(scene, "w").write(scene_text(kpa, directory, args.coarse))
-        command = [QUICKSAND, "run", scene, "--end", str(args.end), "--overwrite", "--quiet"]
-        if args.ranks > 1:
-            command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(args.ranks)] + command
-        print(" ".join(command), flush=True)
-        result = subprocess.run(command, capture_output=True, text=True)
-        print(result.stdout.strip().splitlines()[-1] if result.stdout.strip() else result.stderr, flush=True)
-        if result.returncode != 0:
-            print(result.stderr, file=sys.stderr)
-            continue
+        if not args.no_run:
+            command = [QUICKSAND, "run", scene, "--end", str(args.end), "--overwrite", "--quiet"]
+            if args.ranks > 1:
+                command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(args.ranks)] + command
+            print(" ".join(command), flush=True)
+            result = subprocess.run(command, capture_output=True, text=True)
+            print(result.stdout.strip().splitlines()[-1] if result.stdout.strip() else result.stderr, flush=True)
+            if result.returncode != 0:
+                print(result.stderr, file=sys.stderr)
+                continue
         flow = list(csv.reader(open(os.path.join(directory, "monitor_slot_flow.csv"))))
         # fluid volume flow into the domain per metre of slot [m2/s] -> litres per hour per metre
         volume_flow = float(flow[-1][2])
