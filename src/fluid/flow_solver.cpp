@@ -330,9 +330,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   MatStencil columns[7]{};
   MatStencil row{};
   for_each_owned(grid_, [&](const GridIndex& g) {
-    row.i = g.i;
-    row.j = g.j;
-    row.k = g.k;
+    row = stencil_of(g);
     diagonal.setIdentity();
     Column b_vector = Column::Zero(phases);
     Column d_rhs = Column::Zero(phases);
@@ -542,12 +540,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     int count = 0;
     columns[count++] = row;
     for (const auto& n : neighbours)
-      if (n.used) {
-        columns[count].i = n.at.i;
-        columns[count].j = n.at.j;
-        columns[count].k = n.at.k;
-        ++count;
-      }
+      if (n.used) columns[count++] = stencil_of(n.at);
     const std::size_t stride = static_cast<std::size_t>(count * phases);
     std::fill(row_values.begin(), row_values.begin() + static_cast<std::ptrdiff_t>(stride * phases), 0.0);
     for (int r = 0; r < phases; ++r)
@@ -589,9 +582,7 @@ void FlowSolver::assemble_pressure_correction(double dt) {
   MatStencil row{}, columns[7]{};
   PetscScalar values[7];
   for_each_owned(grid_, [&](const GridIndex& c) {
-    row.i = c.i;
-    row.j = c.j;
-    row.k = c.k;
+    row = stencil_of(c);
     if (!grid_.is_cell(c)) {
       // Boundary cells: p' = 0 (a pressure patch holds its pressure; elsewhere nothing couples).
       const PetscScalar one = 1.0;
@@ -617,9 +608,7 @@ void FlowSolver::assemble_pressure_correction(double dt) {
       diagonal_value += coefficient;
       // A boundary cell's p' is zero: its column drops out and the matrix stays symmetric.
       if (f.beyond) return;
-      columns[count].i = f.neighbour.i;
-      columns[count].j = f.neighbour.j;
-      columns[count].k = f.neighbour.k;
+      columns[count] = stencil_of(f.neighbour);
       values[count++] = -coefficient;
     });
     columns[0] = row;

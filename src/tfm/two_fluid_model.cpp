@@ -252,9 +252,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
       MatStencil row{}, columns[7]{};
       PetscScalar values[7];
       for_each_owned(grid_, [&](const GridIndex& c) {
-        row.i = c.i;
-        row.j = c.j;
-        row.k = c.k;
+        row = stencil_of(c);
         if (!grid_.is_cell(c)) {
           const PetscScalar one = 1.0;
           QS_CHECK(MatSetValuesStencil(solids_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
@@ -280,9 +278,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
           diagonal += packing + (outflow ? rho * std::abs(velocity) * f.area : 0.0);
           const double off = -packing - (outflow ? 0.0 : rho * std::abs(velocity) * f.area);
           if (f.beyond || off == 0.0) return;
-          columns[count].i = f.neighbour.i;
-          columns[count].j = f.neighbour.j;
-          columns[count].k = f.neighbour.k;
+          columns[count] = stencil_of(f.neighbour);
           values[count++] = off;
         });
         columns[0] = row;

@@ -60,6 +60,15 @@ class FieldView {
   PetscInt stride_j_ = 0, stride_k_ = 0, offset_ = 0;  // the array index is offset + k sk + j sj + i dof + c
 };
 
+// The matrix row or column of a grid point (MatSetValuesStencil and friends).
+inline MatStencil stencil_of(const GridIndex& g) {
+  MatStencil s{};
+  s.i = g.i;
+  s.j = g.j;
+  s.k = g.k;
+  return s;
+}
+
 // A grid point shifted by `offset` along `axis`.
 inline GridIndex shifted(GridIndex g, int axis, PetscInt offset) {
   g[axis] += offset;
