@@ -244,10 +244,9 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   // face of the box)? Only stencils made of such faces are limited; elsewhere upwind stands.
   auto real_face = [&](int b, PetscInt k) { return grid_.periodic(b) || (k >= 0 && k <= grid_.last_cell(b)); };
   auto face_position = [&](int b, PetscInt k) { return grid_.centre(b, k) + 0.5 * grid_.width(b, k); };
-  // The four faces along `a` around the control-volume face at the centre of cell g+1 (side +1)
-  // or of cell g (side -1).
-  auto stencil_along = [&](int axis, const GridIndex& face, int side, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
-    const PetscInt west = side > 0 ? face[axis] : face[axis] - 1;  // the face west of the CV face
+  // The four faces along `axis` around the control-volume face at the centre of cell face+1.
+  auto stencil_along = [&](int axis, const GridIndex& face, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
+    const PetscInt west = face[axis];  // the face west of the CV face
     for (PetscInt k = west - 1; k <= west + 2; ++k)
       if (!real_face(axis, k) || !values.contains(shifted(face, axis, k - face[axis]))) return std::nullopt;
     auto value = [&](PetscInt k) { return values(shifted(face, axis, k - face[axis]), m); };
@@ -255,10 +254,9 @@ void FlowSolver::assemble_momentum(int a, double dt) {
                                  face_position(axis, west - 1), face_position(axis, west), face_position(axis, west + 1),
                                  face_position(axis, west + 2), grid_.centre(axis, west + 1)};
   };
-  // The four cells along b around the CV face on the b-face of cell g (side +1) or below it.
-  auto stencil_across = [&](int axis, int b, const GridIndex& face, int side, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
-    (void)axis;
-    const PetscInt south = side > 0 ? face[b] : face[b] - 1;  // the cell below the CV face
+  // The four cells along b around the CV face on the high b-face of cell `face`.
+  auto stencil_across = [&](int b, const GridIndex& face, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
+    const PetscInt south = face[b];  // the cell below the CV face
     for (PetscInt k = south - 1; k <= south + 2; ++k) {
       const bool inside = grid_.periodic(b) || (k >= grid_.first_cell(b) && k <= grid_.last_cell(b));
       if (!inside || !values.contains(shifted(face, b, k - face[b]))) return std::nullopt;
@@ -290,7 +288,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           for (int m = 0; m < phases; ++m) {
             const double rho = settings_.density[static_cast<std::size_t>(m)];
             // Along a: the face at the centre of cell g+1, flux rho eps u A with u the mean of faces g and g+1.
-            if (const auto stencil = stencil_along(a, g, +1, m, ua)) {
+            if (const auto stencil = stencil_along(a, g, m, ua)) {
               const double flux = rho * eps(c1, m) * 0.5 * (ua(g, m) + ua(c1, m)) * area;
               (*deferred[a])(g, m) = numerics::deferred_correction(scheme, *stencil, flux);
             }
@@ -298,7 +296,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
               if (b == a) continue;
               const GridIndex across0 = shifted(c0, b, 1), across1 = shifted(c1, b, 1);
               if (!eps.contains(across1)) continue;
-              const auto stencil = stencil_across(a, b, g, +1, m, ua);
+              const auto stencil = stencil_across(b, g, m, ua);
               if (!stencil) continue;
               const FieldView& ub = *u[b];
               const int third = 3 - a - b;

@@ -11,7 +11,6 @@
 //   otherwise the iterations still needed at that rate are  w ln(R_k) / ln(1 / ratio),
 //   and the step is hopeless when k + that exceeds max_outer.
 #include <string>
-#include <vector>
 
 namespace quicksand::numerics {
 
@@ -23,13 +22,17 @@ class OuterConvergenceWatch {
   void record(double worst_over_tolerance);
   // After the latest record: true when the step should be given up now.
   bool hopeless() const { return hopeless_; }
-  // Why, for the failure message: "the residual fell from 3.1 to 2.9 x tolerance over the last
-  // 5 outer iterations: at that rate it would need about 180 more (at most 50 in all)".
+  // Why, for the failure message (empty unless hopeless): "... its worst residual fell from 3.1
+  // to 2.9 x tolerance over the last 5 iterations, and at that rate would need about 180 more
+  // (at most 50 in all)".
   std::string explanation() const;
 
  private:
   int max_outer_, window_, first_check_;
-  std::vector<double> history_;
+  int recorded_ = 0;           // iterations recorded so far
+  double window_start_ = 0;    // R at the start of the current window (a window before the next check)
+  double now_ = 0;             // R of the latest record
+  double before_ = 0;          // R a window before the latest check
   bool hopeless_ = false;
   double projected_more_ = 0;  // iterations still needed at the latest window's rate
 };
