@@ -16,10 +16,17 @@
 
 namespace quicksand {
 
+// A grid point (i, j, k). Stored as an array so that indexing by axis, the inner loops' most
+// common operation, is a plain load rather than a chain of branches.
 struct GridIndex {
-  PetscInt i = 0, j = 0, k = 0;
-  PetscInt& operator[](int axis) { return axis == 0 ? i : axis == 1 ? j : k; }
-  PetscInt operator[](int axis) const { return axis == 0 ? i : axis == 1 ? j : k; }
+  std::array<PetscInt, 3> at{};
+  GridIndex() = default;
+  GridIndex(PetscInt i, PetscInt j, PetscInt k) : at{i, j, k} {}
+  PetscInt& operator[](int axis) { return at[static_cast<std::size_t>(axis)]; }
+  PetscInt operator[](int axis) const { return at[static_cast<std::size_t>(axis)]; }
+  PetscInt i() const { return at[0]; }
+  PetscInt j() const { return at[1]; }
+  PetscInt k() const { return at[2]; }
 };
 
 // What sits on one side of the box at one boundary face.

@@ -226,6 +226,9 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   const auto& scene = grid_.scene();
   const double relax = settings_.momentum_relaxation;
   DM dm = grid_.phase_dm();
+  // Every local vector of the phase DM shares one layout, and every local vector of the cell DM
+  // another: a point's position is found once per face and serves all the fields (P0 and P1 for
+  // the cells on either side of the face, cell0 and cell1 in the cell DM).
   FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
   FieldView mu(dm, local_viscosity_, true), beta(dm, local_drag_, true), p_s(dm, local_solids_pressure_, true);
   FieldView p(grid_.cell_dm(), local_pressure_, true);
@@ -238,34 +241,15 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   FieldView& ua = *u[a];
   std::vector<std::unique_ptr<FieldView>> solids_drag;
   for (const auto& v : local_solids_drag_) solids_drag.push_back(std::make_unique<FieldView>(grid_.cell_dm(), v, true));
+  std::array<PetscInt, 3> step{};  // phase-DM positions from a point to its neighbour along each axis
+  for (int b = 0; b < dim; ++b) step[b] = eps.step(b);
+  const PetscInt step_a = step[a];
   const scene::Convection scheme = settings_.convection;
   const bool tvd = scheme != scene::Convection::upwind;
   // Is face index k along axis b one that carries a velocity (a face between two cells, or a
   // face of the box)? Only stencils made of such faces are limited; elsewhere upwind stands.
   auto real_face = [&](int b, PetscInt k) { return grid_.periodic(b) || (k >= 0 && k <= grid_.last_cell(b)); };
   auto face_position = [&](int b, PetscInt k) { return grid_.centre(b, k) + 0.5 * grid_.width(b, k); };
-  // The four faces along `axis` around the control-volume face at the centre of cell face+1.
-  auto stencil_along = [&](int axis, const GridIndex& face, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
-    const PetscInt west = face[axis];  // the face west of the CV face
-    for (PetscInt k = west - 1; k <= west + 2; ++k)
-      if (!real_face(axis, k) || !values.contains(shifted(face, axis, k - face[axis]))) return std::nullopt;
-    auto value = [&](PetscInt k) { return values(shifted(face, axis, k - face[axis]), m); };
-    return numerics::FaceStencil{value(west - 1), value(west), value(west + 1), value(west + 2),
-                                 face_position(axis, west - 1), face_position(axis, west), face_position(axis, west + 1),
-                                 face_position(axis, west + 2), grid_.centre(axis, west + 1)};
-  };
-  // The four cells along b around the CV face on the high b-face of cell `face`.
-  auto stencil_across = [&](int b, const GridIndex& face, int m, const FieldView& values) -> std::optional<numerics::FaceStencil> {
-    const PetscInt south = face[b];  // the cell below the CV face
-    for (PetscInt k = south - 1; k <= south + 2; ++k) {
-      const bool inside = grid_.periodic(b) || (k >= grid_.first_cell(b) && k <= grid_.last_cell(b));
-      if (!inside || !values.contains(shifted(face, b, k - face[b]))) return std::nullopt;
-    }
-    auto value = [&](PetscInt k) { return values(shifted(face, b, k - face[b]), m); };
-    return numerics::FaceStencil{value(south - 1), value(south), value(south + 1), value(south + 2),
-                                 grid_.centre(b, south - 1), grid_.centre(b, south), grid_.centre(b, south + 1),
-                                 grid_.centre(b, south + 2), face_position(b, south)};
-  };
 
   // The deferred corrections, one per control-volume face: D_b(g) for the face on the +b side of
   // the control volume of face g (along a: the centre of cell g+1; across: the b-face of cells g
@@ -280,43 +264,75 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       for (PetscInt j = grid_.begin(1) - 1; j < grid_.end(1); ++j)
         for (PetscInt i = grid_.begin(0) - 1; i < grid_.end(0); ++i) {
           const GridIndex g{i, j, k};
-          if (!ua.contains(g)) continue;
-          const GridIndex c0 = g, c1 = shifted(g, a, 1);
-          if (!eps.contains(c1)) continue;
+          if (!ua.contains(g) || !eps.contains_along(a, g[a] + 1)) continue;
+          const PetscInt P0 = eps.position(g), P1 = P0 + step_a;
           const double w0 = grid_.width(a, g[a]), w1 = grid_.width(a, g[a] + 1);
           const double area = grid_.face_area(a, g);
+          // The geometry of each stencil, shared by the phases; `valid` where all four values exist.
+          struct Stencil {
+            bool valid = false;
+            numerics::FaceStencil around{};
+          };
+          std::array<Stencil, 3> stencils;  // [a]: along, [b]: across b
+          {
+            // The four faces along a around the control-volume face at the centre of cell g+1.
+            const PetscInt west = g[a];
+            bool valid = true;
+            for (PetscInt q = west - 1; q <= west + 2; ++q) valid = valid && real_face(a, q) && ua.contains_along(a, q);
+            if (valid)
+              stencils[a] = {true, {0, 0, 0, 0, face_position(a, west - 1), face_position(a, west), face_position(a, west + 1),
+                                    face_position(a, west + 2), grid_.centre(a, west + 1)}};
+          }
+          for (int b = 0; b < dim; ++b) {
+            if (b == a || !eps.contains_along(b, g[b] + 1)) continue;
+            // The four cells along b around the CV face on the high b-face of cell g.
+            const PetscInt south = g[b];
+            bool valid = true;
+            for (PetscInt q = south - 1; q <= south + 2; ++q) {
+              const bool inside = grid_.periodic(b) || (q >= grid_.first_cell(b) && q <= grid_.last_cell(b));
+              valid = valid && inside && ua.contains_along(b, q);
+            }
+            if (valid)
+              stencils[b] = {true, {0, 0, 0, 0, grid_.centre(b, south - 1), grid_.centre(b, south), grid_.centre(b, south + 1),
+                                    grid_.centre(b, south + 2), face_position(b, south)}};
+          }
           for (int m = 0; m < phases; ++m) {
             const double rho = settings_.density[static_cast<std::size_t>(m)];
+            // The values of the four points of a stencil along axis b starting one before P0.
+            auto filled = [&](numerics::FaceStencil s, int b) {
+              const PetscInt first = P0 - step[b] + m;
+              s.phi_w2 = ua.at(first);
+              s.phi_w = ua.at(first + step[b]);
+              s.phi_e = ua.at(first + 2 * step[b]);
+              s.phi_e2 = ua.at(first + 3 * step[b]);
+              return s;
+            };
             // Along a: the face at the centre of cell g+1, flux rho eps u A with u the mean of faces g and g+1.
-            if (const auto stencil = stencil_along(a, g, m, ua)) {
-              const double flux = rho * eps(c1, m) * 0.5 * (ua(g, m) + ua(c1, m)) * area;
-              (*deferred[a])(g, m) = numerics::deferred_correction(scheme, *stencil, flux);
+            if (stencils[a].valid) {
+              const double flux = rho * eps.at(P1, m) * 0.5 * (ua.at(P0, m) + ua.at(P1, m)) * area;
+              deferred[a]->at(P0, m) = numerics::deferred_correction(scheme, filled(stencils[a].around, a), flux);
             }
             for (int b = 0; b < dim; ++b) {
-              if (b == a) continue;
-              const GridIndex across0 = shifted(c0, b, 1), across1 = shifted(c1, b, 1);
-              if (!eps.contains(across1)) continue;
-              const auto stencil = stencil_across(b, g, m, ua);
-              if (!stencil) continue;
+              if (b == a || !stencils[b].valid) continue;
               const FieldView& ub = *u[b];
               const int third = 3 - a - b;
               const double third_width = dim == 3 ? grid_.width(third, g[third]) : 1.0;
               const double wb = grid_.width(b, g[b]), wb_across = grid_.width(b, g[b] + 1);
-              const double eps_b0 = to_face(eps(c0, m), eps(across0, m), wb, wb_across);
-              const double eps_b1 = to_face(eps(c1, m), eps(across1, m), wb, wb_across);
-              const double flux = rho * (eps_b0 * ub(c0, m) * 0.5 * w0 + eps_b1 * ub(c1, m) * 0.5 * w1) * third_width;
-              (*deferred[b])(g, m) = numerics::deferred_correction(scheme, *stencil, flux);
+              const double eps_b0 = to_face(eps.at(P0, m), eps.at(P0 + step[b], m), wb, wb_across);
+              const double eps_b1 = to_face(eps.at(P1, m), eps.at(P1 + step[b], m), wb, wb_across);
+              const double flux = rho * (eps_b0 * ub.at(P0, m) * 0.5 * w0 + eps_b1 * ub.at(P1, m) * 0.5 * w1) * third_width;
+              deferred[b]->at(P0, m) = numerics::deferred_correction(scheme, filled(stencils[b].around, b), flux);
             }
           }
         }
   }
 
-  // Solid m's share of the solids volume in cell c, eps_m / sum of eps_l (zero in a cell with
-  // almost no solids, where the mixture holds no frictional pressure either).
-  auto solids_share = [&](const GridIndex& c, int m) {
+  // Solid m's share of the solids volume in the cell at position P, eps_m / sum of eps_l (zero in
+  // a cell with almost no solids, where the mixture holds no frictional pressure either).
+  auto solids_share = [&](PetscInt P, int m) {
     double total = 0;
-    for (int l = 1; l < phases; ++l) total += std::max(eps(c, l), 0.0);
-    return total > least_fraction ? std::max(eps(c, m), 0.0) / total : 0.0;
+    for (int l = 1; l < phases; ++l) total += std::max(eps.at(P, l), 0.0);
+    return total > least_fraction ? std::max(eps.at(P, m), 0.0) / total : 0.0;
   };
 
   QS_CHECK(MatZeroEntries(momentum_matrix_));
@@ -325,10 +341,10 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   Block diagonal(phases, phases);
   // One block row: the diagonal block and up to six neighbour blocks, row-major as PETSc reads them.
   std::vector<double> row_values(static_cast<std::size_t>(phases * 7 * phases));
-  MatStencil columns[7]{};
-  MatStencil row{};
+  const MatrixIndex matrix_index(grid_.phase_matrix_dm());
+  PetscInt columns[7]{};
   for_each_owned(grid_, [&](const GridIndex& g) {
-    row = stencil_of(g);
+    const PetscInt row = matrix_index(g);
     diagonal.setIdentity();
     Column b_vector = Column::Zero(phases);
     Column d_rhs = Column::Zero(phases);
@@ -344,53 +360,97 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         open_high = !open_low;
       }
     }
+    const PetscInt P0 = eps.position(g), P1 = P0 + step_a;
+    const PetscInt out = rhs.position(g);  // in the global vectors rhs, d and e
     if (!solved) {
       // A fixed value: walls, inflows, and the grid points that are not faces at all.
-      for (int m = 0; m < phases; ++m) b_vector(m) = ua(g, m);
-      QS_CHECK(MatSetValuesBlockedStencil(momentum_matrix_, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
+      QS_CHECK(MatSetValuesBlockedLocal(momentum_matrix_, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
       for (int m = 0; m < phases; ++m) {
-        rhs(g, m) = b_vector(m);
-        d(g, m) = 0.0;
-        e(g, m) = 0.0;
+        rhs.at(out, m) = ua.at(P0, m);
+        d.at(out, m) = 0.0;
+        e.at(out, m) = 0.0;
       }
       return;
     }
     const scene::Patch* open_patch = (open_low || open_high) ? grid_.patch(a, g) : nullptr;
-    const GridIndex c0 = g, c1 = shifted(g, a, 1);
+    const PetscInt cell0 = p.position(g), cell1 = cell0 + p.step(a);
     const double w0 = grid_.width(a, g[a]), w1 = grid_.width(a, g[a] + 1);
     const double delta = grid_.centre_distance(a, g[a]);
     const double area = grid_.face_area(a, g);
     const double volume = delta * area;
     diagonal.setZero();
-    // Neighbour coefficients a_nb per phase, one slot per direction (2 b + 0 for +b, 2 b + 1 for
-    // -b); neighbours beyond the box are not unknowns and enter through the boundary terms instead.
-    struct Neighbour {
-      GridIndex at;
-      bool used;
-      std::array<double, max_phases> coefficient;  // the first `phases` entries are used
+
+    // The control volume's sides across each other axis b (slot 2 b for +b, 2 b + 1 for -b), the
+    // same for every phase: their geometry, and whether the box ends there (and how).
+    struct Side {
+      bool present = false;  // an axis of this problem other than a (the rest is set where it is)
+      int axis, sign;
+      PetscInt face0, face1, across0, across1;  // positions relative to P0
+      double wb, wb_across, third_width, gap;
+      bool beyond, wall;
+      scene::Slip slip_fluid, slip_solids;
     };
-    std::array<Neighbour, 6> neighbours;
-    for (auto& n : neighbours) {
-      n.used = false;
-      std::fill_n(n.coefficient.begin(), phases, 0.0);
+    std::array<Side, 6> sides;
+    // Neighbour coefficients a_nb per phase, one slot per direction as above (2 a and 2 a + 1 along
+    // a); neighbours beyond the box are not unknowns and enter through the boundary terms instead.
+    std::array<bool, 6> used{};
+    std::array<PetscInt, 6> neighbour_column;
+    std::array<std::array<double, max_phases>, 6> neighbour_coefficient;  // the first `phases` entries of the used slots
+    auto use_slot = [&](int slot, const GridIndex& at) {
+      used[static_cast<std::size_t>(slot)] = true;
+      neighbour_column[static_cast<std::size_t>(slot)] = matrix_index(at);
+      std::fill_n(neighbour_coefficient[static_cast<std::size_t>(slot)].begin(), phases, 0.0);
+    };
+    if (!open_high) use_slot(2 * a, shifted(g, a, 1));
+    if (!open_low) use_slot(2 * a + 1, shifted(g, a, -1));
+    for (int b = 0; b < dim; ++b) {
+      if (b == a) continue;
+      const int third = 3 - a - b;  // the remaining axis in 3D
+      for (int sign : {+1, -1}) {
+        const int slot = 2 * b + (sign > 0 ? 0 : 1);
+        Side& s = sides[static_cast<std::size_t>(slot)];
+        s.present = true;
+        s.axis = b;
+        s.sign = sign;
+        // The b-face between cells (g, g+sign) along b is b-face index g_b (sign +1) or g_b - 1.
+        s.face0 = sign > 0 ? 0 : -step[b];
+        s.face1 = s.face0 + step_a;
+        s.across0 = sign * step[b];
+        s.across1 = s.across0 + step_a;
+        s.wb = grid_.width(b, g[b]);
+        s.wb_across = grid_.width(b, g[b] + sign);
+        s.third_width = dim == 3 ? grid_.width(third, g[third]) : 1.0;
+        s.gap = grid_.centre_distance(b, sign > 0 ? g[b] : g[b] - 1);
+        const PetscInt across = g[b] + sign;
+        s.beyond = !grid_.periodic(b) && (across < grid_.first_cell(b) || across > grid_.last_cell(b));
+        s.wall = false;
+        if (s.beyond) {
+          const GridIndex boundary_face = sign > 0 ? g : shifted(g, b, -1);
+          const scene::Patch* patch = grid_.patch(b, boundary_face);
+          s.wall = grid_.boundary(b, boundary_face) == BoundaryKind::wall;
+          const scene::Walls slip = patch != nullptr ? patch->slip : scene.walls;
+          s.slip_fluid = slip.fluid;
+          s.slip_solids = slip.solids;
+        } else {
+          use_slot(slot, shifted(g, b, sign));
+        }
+      }
     }
-    auto add_neighbour = [&](int slot, const GridIndex& at, int m, double coefficient) {
-      neighbours[static_cast<std::size_t>(slot)].at = at;
-      neighbours[static_cast<std::size_t>(slot)].used = true;
-      neighbours[static_cast<std::size_t>(slot)].coefficient[static_cast<std::size_t>(m)] = coefficient;
+    auto add_neighbour = [&](int slot, int m, double value) {
+      neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)] = value;
     };
     Column a_p = Column::Zero(phases);
     std::array<bool, max_phases> fixed_row{};
 
     for (int m = 0; m < phases; ++m) {
       const double rho = settings_.density[static_cast<std::size_t>(m)];
-      const double eps_face = to_face(eps(c0, m), eps(c1, m), w0, w1);
-      const double eps_face_old = to_face(eps_old(c0, m), eps_old(c1, m), w0, w1);
+      const double eps_face = to_face(eps.at(P0, m), eps.at(P1, m), w0, w1);
+      const double eps_face_old = to_face(eps_old.at(P0, m), eps_old.at(P1, m), w0, w1);
       if (fixed_phase(m) ||
           (m > 0 && open_patch != nullptr && open_patch->type == scene::PatchType::pressure_inflow && !open_patch->solids_pass)) {
         fixed_row[static_cast<std::size_t>(m)] = true;
         diagonal(m, m) = 1.0;
-        b_vector(m) = fixed_phase(m) ? ua(g, m) : 0.0;
+        b_vector(m) = fixed_phase(m) ? ua.at(P0, m) : 0.0;
         continue;
       }
       double sum_nb = 0, correction = 0;
@@ -402,80 +462,69 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       double transposed_stress = 0;
       // Along the axis: the control-volume faces are the centres of cells g and g+1.
       {
-        const double u_east = 0.5 * (ua(g, m) + (open_high ? ua(g, m) : ua(shifted(g, a, 1), m)));
-        const double u_west = 0.5 * ((open_low ? ua(g, m) : ua(shifted(g, a, -1), m)) + ua(g, m));
-        const double flux_east = rho * eps(c1, m) * u_east * area;
-        const double flux_west = rho * eps(c0, m) * u_west * area;
+        const double u_here = ua.at(P0, m);
+        const double u_east = 0.5 * (u_here + (open_high ? u_here : ua.at(P1, m)));
+        const double u_west = 0.5 * ((open_low ? u_here : ua.at(P0 - step_a, m)) + u_here);
+        const double flux_east = rho * eps.at(P1, m) * u_east * area;
+        const double flux_west = rho * eps.at(P0, m) * u_west * area;
         // The normal viscous stress is 2 mu du_a/dx_a (grad u and its transpose agree on the
         // diagonal), implicit like the rest of the diffusion along a.
-        const double diffusion_east = 2.0 * mu(c1, m) * area / w1;
-        const double diffusion_west = 2.0 * mu(c0, m) * area / w0;
+        const double diffusion_east = 2.0 * mu.at(P1, m) * area / w1;
+        const double diffusion_west = 2.0 * mu.at(P0, m) * area / w0;
         // An open boundary face has no neighbour beyond it: zero gradient, no coupling.
         if (!open_high) {
           const double coefficient = diffusion_east + std::max(-flux_east, 0.0);
           sum_nb += coefficient;
-          add_neighbour(2 * a, shifted(g, a, 1), m, coefficient);
+          add_neighbour(2 * a, m, coefficient);
         }
         if (!open_low) {
           const double coefficient = diffusion_west + std::max(flux_west, 0.0);
           sum_nb += coefficient;
-          add_neighbour(2 * a + 1, shifted(g, a, -1), m, coefficient);
+          add_neighbour(2 * a + 1, m, coefficient);
         }
         // TVD by deferred correction: what the limited face value adds to the upwind flux, from
         // the previous iterate, on the right-hand side (the east CV face takes it out of this
         // control volume, the west one brings it in).
-        if (tvd) correction += (*deferred[a])(shifted(g, a, -1), m) - (*deferred[a])(g, m);
+        if (tvd) correction += deferred[a]->at(P0 - step_a, m) - deferred[a]->at(P0, m);
       }
       // Across: for each other axis b, the control volume's faces lie on the b-faces of cells g
       // and g+1, half of each.
-      for (int b = 0; b < dim; ++b) {
-        if (b == a) continue;
-        FieldView& ub = *u[b];
-        const int third = 3 - a - b;  // the remaining axis in 3D
-        const double third_width = dim == 3 ? grid_.width(third, g[third]) : 1.0;
-        for (int side : {+1, -1}) {
-          // The b-face between cells (g, g+side) along b is b-face index g_b (side +1) or g_b - 1.
-          const GridIndex face0 = side > 0 ? c0 : shifted(c0, b, -1);
-          const GridIndex face1 = side > 0 ? c1 : shifted(c1, b, -1);
-          const GridIndex across0 = shifted(c0, b, side), across1 = shifted(c1, b, side);
-          const double wb = grid_.width(b, g[b]), wb_across = grid_.width(b, g[b] + side);
-          const double eps_b0 = to_face(eps(c0, m), eps(across0, m), wb, wb_across);
-          const double eps_b1 = to_face(eps(c1, m), eps(across1, m), wb, wb_across);
-          const double flux = rho * (eps_b0 * ub(face0, m) * 0.5 * w0 + eps_b1 * ub(face1, m) * 0.5 * w1) * third_width;
-          const double outward_flux = side * flux;
-          const GridIndex neighbour = shifted(g, b, side);
-          if (tvd) correction -= side > 0 ? (*deferred[b])(g, m) : -(*deferred[b])(shifted(g, b, -1), m);
-          const bool beyond = !grid_.periodic(b) && (neighbour[b] < grid_.first_cell(b) || neighbour[b] > grid_.last_cell(b));
-          if (beyond) {
-            // The box's side along b: a wall holds a no-slip phase at rest half a cell away; a
-            // free-slip wall and an open side leave the gradient zero.
-            const GridIndex boundary_face = side > 0 ? c0 : shifted(c0, b, -1);
-            const scene::Patch* patch = grid_.patch(b, boundary_face);
-            const bool wall = grid_.boundary(b, boundary_face) == BoundaryKind::wall;
-            const scene::Walls slip = patch != nullptr ? patch->slip : scene.walls;
-            const scene::Slip phase_slip = m == 0 ? slip.fluid : slip.solids;
-            const double mu_wall = 0.5 * (mu(c0, m) + mu(c1, m));
-            if (wall && phase_slip == scene::Slip::no_slip) a_p(m) += mu_wall * delta * third_width / (0.5 * wb);
-            // The transposed stress on the box's side: zero at a wall (u_b = 0 on both faces), the
-            // boundary faces' own velocities on an inflow or an open side.
-            transposed_stress += side * mu_wall * (ub(face1, m) - ub(face0, m)) * third_width;
-            continue;
-          }
-          const double mu_edge = harmonic(harmonic(mu(c0, m), mu(c1, m)), harmonic(mu(across0, m), mu(across1, m)));
-          // mu du_b/dx_a on the edge, over the control volume's b-face (delta x third width).
-          transposed_stress += side * mu_edge * (ub(face1, m) - ub(face0, m)) * third_width;
-          const double diffusion = mu_edge * delta * third_width / grid_.centre_distance(b, side > 0 ? g[b] : g[b] - 1);
-          const double coefficient = diffusion + std::max(-outward_flux, 0.0);
-          sum_nb += coefficient;
-          add_neighbour(2 * b + (side > 0 ? 0 : 1), neighbour, m, coefficient);
+      for (int slot = 0; slot < 6; ++slot) {
+        const Side& s = sides[static_cast<std::size_t>(slot)];
+        if (!s.present) continue;
+        const FieldView& ub = *u[s.axis];
+        const double u_face0 = ub.at(P0 + s.face0, m), u_face1 = ub.at(P0 + s.face1, m);
+        const double eps_b0 = to_face(eps.at(P0, m), eps.at(P0 + s.across0, m), s.wb, s.wb_across);
+        const double eps_b1 = to_face(eps.at(P1, m), eps.at(P0 + s.across1, m), s.wb, s.wb_across);
+        const double flux = rho * (eps_b0 * u_face0 * 0.5 * w0 + eps_b1 * u_face1 * 0.5 * w1) * s.third_width;
+        const double outward_flux = s.sign * flux;
+        if (tvd) correction -= s.sign > 0 ? deferred[s.axis]->at(P0, m) : -deferred[s.axis]->at(P0 - step[s.axis], m);
+        const double mu0 = mu.at(P0, m), mu1 = mu.at(P1, m);
+        if (s.beyond) {
+          // The box's side along b: a wall holds a no-slip phase at rest half a cell away; a
+          // free-slip wall and an open side leave the gradient zero.
+          const scene::Slip phase_slip = m == 0 ? s.slip_fluid : s.slip_solids;
+          const double mu_wall = 0.5 * (mu0 + mu1);
+          if (s.wall && phase_slip == scene::Slip::no_slip) a_p(m) += mu_wall * delta * s.third_width / (0.5 * s.wb);
+          // The transposed stress on the box's side: zero at a wall (u_b = 0 on both faces), the
+          // boundary faces' own velocities on an inflow or an open side.
+          transposed_stress += s.sign * mu_wall * (u_face1 - u_face0) * s.third_width;
+          continue;
         }
+        const double mu_edge = harmonic(harmonic(mu0, mu1), harmonic(mu.at(P0 + s.across0, m), mu.at(P0 + s.across1, m)));
+        // mu du_b/dx_a on the edge, over the control volume's b-face (delta x third width).
+        transposed_stress += s.sign * mu_edge * (u_face1 - u_face0) * s.third_width;
+        const double diffusion = mu_edge * delta * s.third_width / s.gap;
+        const double coefficient = diffusion + std::max(-outward_flux, 0.0);
+        sum_nb += coefficient;
+        add_neighbour(slot, m, coefficient);
       }
       // a_P = sum a_nb + rho eps^n V/dt (+ the wall terms above)
       const double transient = rho * std::max(eps_face_old, least_fraction) * volume / dt;
       a_p(m) += sum_nb + transient;
       // b = rho eps^n V u^n/dt + eps rho g V - eps A (p_E - p_W) - A (p_s,E - p_s,W)
-      double source = transient * u_old(g, m) + eps_face * rho * settings_.gravity[a] * volume -
-                      eps_face * area * (p(c1) - p(c0));
+      double source = transient * u_old.at(P0, m) + eps_face * rho * settings_.gravity[a] * volume -
+                      eps_face * area * (p.at(cell1) - p.at(cell0));
       if (m > 0) {
         // -grad p_kinetic,m - (eps_m / eps_s) grad P: the frictional pressure P of the mixture
         // pushes each solid by its share of the solids volume (so a layered bed of two mixtures
@@ -484,11 +533,11 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         // The face's share is the ratio of the face fractions, so that a bed whose P carries the
         // mixture's weight, dP = eps_s,face (rho_s - rho_f) g dy, carries each solid's too.
         double solids_face = 0;
-        for (int l = 1; l < phases; ++l) solids_face += std::max(to_face(eps(c0, l), eps(c1, l), w0, w1), 0.0);
-        const double share_face = solids_face > least_fraction ? std::max(to_face(eps(c0, m), eps(c1, m), w0, w1), 0.0) / solids_face : 0.0;
-        const double kinetic0 = p_s(c0, m) - solids_share(c0, m) * p_s(c0, 0);
-        const double kinetic1 = p_s(c1, m) - solids_share(c1, m) * p_s(c1, 0);
-        source -= area * ((kinetic1 - kinetic0) + share_face * (p_s(c1, 0) - p_s(c0, 0)));
+        for (int l = 1; l < phases; ++l) solids_face += std::max(to_face(eps.at(P0, l), eps.at(P1, l), w0, w1), 0.0);
+        const double share_face = solids_face > least_fraction ? std::max(eps_face, 0.0) / solids_face : 0.0;
+        const double kinetic0 = p_s.at(P0, m) - solids_share(P0, m) * p_s.at(P0, 0);
+        const double kinetic1 = p_s.at(P1, m) - solids_share(P1, m) * p_s.at(P1, 0);
+        source -= area * ((kinetic1 - kinetic0) + share_face * (p_s.at(P1, 0) - p_s.at(P0, 0)));
       }
       if (m == 0 && settings_.fluid_body_force) {
         std::array<double, 3> x{};
@@ -505,18 +554,18 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       if (fixed_row[static_cast<std::size_t>(m)]) continue;
       const double a_relaxed = a_p(m) / relax;
       diagonal(m, m) += a_relaxed;
-      b_vector(m) += (a_relaxed - a_p(m)) * ua(g, m);
+      b_vector(m) += (a_relaxed - a_p(m)) * ua.at(P0, m);
     }
     // Drag between the fluid and each solid, at this face: +beta V on both diagonals, -beta V off.
     for (int m = 1; m < phases; ++m) {
-      const double beta_face = to_face(beta(c0, m), beta(c1, m), w0, w1) * volume;
+      const double beta_face = to_face(beta.at(P0, m), beta.at(P1, m), w0, w1) * volume;
       if (beta_face == 0.0) continue;
       const bool fluid_free = !fixed_row[0];
       const bool solid_free = !fixed_row[static_cast<std::size_t>(m)];
       if (fluid_free) {
         diagonal(0, 0) += beta_face;
         if (solid_free) diagonal(0, m) -= beta_face;
-        else b_vector(0) += beta_face * ua(g, m);  // a fixed solid's velocity is known
+        else b_vector(0) += beta_face * ua.at(P0, m);  // a fixed solid's velocity is known
       }
       if (solid_free) {
         diagonal(m, m) += beta_face;
@@ -528,7 +577,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       for (int l = m + 1; l < phases; ++l) {
         if (fixed_row[static_cast<std::size_t>(m)] || fixed_row[static_cast<std::size_t>(l)]) continue;
         const FieldView& F = *solids_drag[FlowCoefficients::pair_index(m, l, phases)];
-        const double coupling = to_face(F(c0), F(c1), w0, w1) * volume;
+        const double coupling = to_face(F.at(cell0), F.at(cell1), w0, w1) * volume;
         diagonal(m, m) += coupling;
         diagonal(l, l) += coupling;
         diagonal(m, l) -= coupling;
@@ -537,28 +586,29 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     // The whole block row in one call: the diagonal block, then each neighbour's diagonal block.
     int count = 0;
     columns[count++] = row;
-    for (const auto& n : neighbours)
-      if (n.used) columns[count++] = stencil_of(n.at);
+    for (int slot = 0; slot < 6; ++slot)
+      if (used[static_cast<std::size_t>(slot)]) columns[count++] = neighbour_column[static_cast<std::size_t>(slot)];
     const std::size_t stride = static_cast<std::size_t>(count * phases);
     std::fill(row_values.begin(), row_values.begin() + static_cast<std::ptrdiff_t>(stride * phases), 0.0);
     for (int r = 0; r < phases; ++r)
       for (int q = 0; q < phases; ++q) row_values[r * stride + q] = diagonal(r, q);
     int block = 1;
-    for (const auto& n : neighbours) {
-      if (!n.used) continue;
-      for (int m = 0; m < phases; ++m) row_values[m * stride + block * phases + m] = -n.coefficient[static_cast<std::size_t>(m)];
+    for (int slot = 0; slot < 6; ++slot) {
+      if (!used[static_cast<std::size_t>(slot)]) continue;
+      for (int m = 0; m < phases; ++m)
+        row_values[m * stride + block * phases + m] = -neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)];
       ++block;
     }
-    QS_CHECK(MatSetValuesBlockedStencil(momentum_matrix_, 1, &row, count, columns, row_values.data(), ADD_VALUES));
-    for (int m = 0; m < phases; ++m) rhs(g, m) = b_vector(m);
+    QS_CHECK(MatSetValuesBlockedLocal(momentum_matrix_, 1, &row, count, columns, row_values.data(), ADD_VALUES));
+    for (int m = 0; m < phases; ++m) rhs.at(out, m) = b_vector(m);
     // d = M^-1 (A eps_face): how each phase's velocity answers a unit pressure difference; and
     // how each solid answers a unit difference of its own solids pressure, [M^-1 A e_m]_m.
     // The block is small (phases x phases) and regular: its inverse serves both.
     const Block inverse = small_inverse(diagonal);
     const Column response = inverse * d_rhs;
-    for (int m = 0; m < phases; ++m) d(g, m) = response(m);
-    e(g, 0) = 0.0;
-    for (int m = 1; m < phases; ++m) e(g, m) = fixed_row[static_cast<std::size_t>(m)] ? 0.0 : inverse(m, m) * area;
+    for (int m = 0; m < phases; ++m) d.at(out, m) = response(m);
+    e.at(out, 0) = 0.0;
+    for (int m = 1; m < phases; ++m) e.at(out, m) = fixed_row[static_cast<std::size_t>(m)] ? 0.0 : inverse(m, m) * area;
   });
   QS_CHECK(MatAssemblyBegin(momentum_matrix_, MAT_FINAL_ASSEMBLY));
   QS_CHECK(MatAssemblyEnd(momentum_matrix_, MAT_FINAL_ASSEMBLY));
@@ -577,45 +627,49 @@ void FlowSolver::assemble_pressure_correction(double dt) {
   FieldView rhs(grid_.cell_dm(), pressure_rhs_, false, true);
   QS_CHECK(MatZeroEntries(pressure_matrix_));
   double reference = 0;
-  MatStencil row{}, columns[7]{};
+  const MatrixIndex matrix_index(grid_.cell_matrix_dm());
+  PetscInt columns[7]{};
   PetscScalar values[7];
   for_each_owned(grid_, [&](const GridIndex& c) {
-    row = stencil_of(c);
+    const PetscInt row = matrix_index(c);
     if (!grid_.is_cell(c)) {
       // Boundary cells: p' = 0 (a pressure patch holds its pressure; elsewhere nothing couples).
       const PetscScalar one = 1.0;
-      QS_CHECK(MatSetValuesStencil(pressure_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
+      QS_CHECK(MatSetValuesLocal(pressure_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
       rhs(c) = 0.0;
       return;
     }
     // (eps_f - eps_f^n) rho_f V/dt + sum over faces of the outflowing rho_f eps_f,upwind u_f A = 0,
     // with u_f = u_f* + d_f (p'_c - p'_nb) on each face.
-    double imbalance = rho_f * (eps(c, 0) - eps_old(c, 0)) * grid_.volume(c) / dt;
+    const PetscInt P = eps.position(c);  // in the phase DM's local vectors (one layout)
+    double imbalance = rho_f * (eps.at(P) - eps_old.at(P)) * grid_.volume(c) / dt;
     double throughput = 0;
     double diagonal_value = 0;
     int count = 1;
     for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
-      const double velocity = (*u[f.axis])(f.face, 0);
+      const PetscInt step = eps.step(f.axis);
+      const PetscInt face = f.side > 0 ? P : P - step;
+      const double velocity = u[f.axis]->at(face);
       const bool outflow = f.side * velocity > 0;
-      const double eps_upwind = outflow ? eps(c, 0) : eps(f.neighbour, 0);
+      const double eps_upwind = outflow ? eps.at(P) : eps.at(P + f.side * step);
       const double flux = rho_f * eps_upwind * velocity * f.area;
       imbalance += f.side * flux;
       throughput += std::abs(flux);
-      const double coefficient = rho_f * eps_upwind * (*d[f.axis])(f.face, 0) * f.area;
+      const double coefficient = rho_f * eps_upwind * d[f.axis]->at(face) * f.area;
       if (coefficient == 0.0) return;
       diagonal_value += coefficient;
       // A boundary cell's p' is zero: its column drops out and the matrix stays symmetric.
       if (f.beyond) return;
-      columns[count] = stencil_of(f.neighbour);
+      columns[count] = matrix_index(f.neighbour);
       values[count++] = -coefficient;
     });
     columns[0] = row;
     values[0] = diagonal_value > 0 ? diagonal_value : 1.0;
-    QS_CHECK(MatSetValuesStencil(pressure_matrix_, 1, &row, count, columns, values, ADD_VALUES));
+    QS_CHECK(MatSetValuesLocal(pressure_matrix_, 1, &row, count, columns, values, ADD_VALUES));
     rhs(c) = -imbalance;
     // The scale of the imbalance: the mass flowing through the cell, plus a thousandth of the
     // cell's mass per step, so that a fluid at rest (no throughput) converges on round-off too.
-    reference += throughput + 1e-3 * rho_f * eps(c, 0) * grid_.volume(c) / dt;
+    reference += throughput + 1e-3 * rho_f * eps.at(P) * grid_.volume(c) / dt;
   });
   QS_CHECK(MatAssemblyBegin(pressure_matrix_, MAT_FINAL_ASSEMBLY));
   QS_CHECK(MatAssemblyEnd(pressure_matrix_, MAT_FINAL_ASSEMBLY));

@@ -217,7 +217,7 @@ void RunOutput::cell_values(const OutputQuantity& q, std::vector<double>& out) c
             GridIndex low = shifted(high, q.axis, -1);
             if (grid_.periodic(q.axis) && low[q.axis] < 0) low[q.axis] += points_[q.axis];
             const auto& u = velocity_[q.axis];
-            value = 0.5 * (u[natural_index(low.i, low.j, low.k) * dof + phase] + u[natural_index(i, j, k) * dof + phase]);
+            value = 0.5 * (u[natural_index(low.i(), low.j(), low.k()) * dof + phase] + u[natural_index(i, j, k) * dof + phase]);
             break;
           }
         }
@@ -237,7 +237,7 @@ void RunOutput::face_values(const OutputQuantity& q, std::vector<double>& out) c
       for (PetscInt i = 0; i < count[0]; ++i) {
         GridIndex g{first_[0] + i, first_[1] + j, first_[2] + k};
         g[q.axis] = face_grid_index(q.axis, GridIndex{i, j, k}[q.axis]);
-        out[n++] = u[natural_index(g.i, g.j, g.k) * dof + phase];
+        out[n++] = u[natural_index(g.i(), g.j(), g.k()) * dof + phase];
       }
 }
 

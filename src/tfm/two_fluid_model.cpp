@@ -89,8 +89,8 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     FieldView hydrostatic(grid_.cell_dm(), hydrostatic_, false, true);
     for_each_owned(grid_, [&](const GridIndex& g) {
       if (!grid_.is_cell(g)) return;
-      const int i = static_cast<int>(g.i - grid_.first_cell(0)), j = static_cast<int>(g.j - grid_.first_cell(1)),
-                kk = static_cast<int>(g.k - grid_.first_cell(2));
+      const int i = static_cast<int>(g.i() - grid_.first_cell(0)), j = static_cast<int>(g.j() - grid_.first_cell(1)),
+                kk = static_cast<int>(g.k() - grid_.first_cell(2));
       const std::size_t c = start.index(i, j, kk);
       eps(g, 0) = start.eps_f[c];
       for (std::size_t m = 0; m < scene.solids.size(); ++m) eps(g, static_cast<PetscInt>(m + 1)) = start.eps_s[m][c];
@@ -249,13 +249,14 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
       }
       FieldView rhs(cdm, solids_rhs_, false, true);
       QS_CHECK(MatZeroEntries(solids_matrix_));
-      MatStencil row{}, columns[7]{};
+      const MatrixIndex matrix_index(grid_.cell_matrix_dm());
+      PetscInt columns[7]{};
       PetscScalar values[7];
       for_each_owned(grid_, [&](const GridIndex& c) {
-        row = stencil_of(c);
+        const PetscInt row = matrix_index(c);
         if (!grid_.is_cell(c)) {
           const PetscScalar one = 1.0;
-          QS_CHECK(MatSetValuesStencil(solids_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
+          QS_CHECK(MatSetValuesLocal(solids_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
           rhs(c) = 0.0;
           return;
         }
@@ -263,30 +264,34 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
         // eps_s = eps_s* + eps' and u_s = u_s* + e K (eps'_c - eps'_nb): a convection-diffusion
         // equation for eps' whose diffusion rho_s eps_s e K A is large where the bed is packed.
         const double volume = grid_.volume(c);
-        double imbalance = rho * (eps(c, m) - eps_old(c, m)) * volume / dt;
+        // Positions in the phase DM's local vectors (all share one layout).
+        const PetscInt P = eps.position(c);
+        double imbalance = rho * (eps.at(P, m) - eps_old.at(P, m)) * volume / dt;
         double diagonal = rho * volume / dt;
         int count = 1;
         for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
-          const double velocity = (*u[f.axis])(f.face, m);
+          const PetscInt step = eps.step(f.axis);
+          const PetscInt face = f.side > 0 ? P : P - step, across = P + f.side * step;
+          const double velocity = u[f.axis]->at(face, m);
           const bool outflow = f.side * velocity > 0;
-          const double eps_upwind = outflow ? eps(c, m) : eps(f.neighbour, m);
+          const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
           const double flux = rho * eps_upwind * velocity * f.area;
           imbalance += f.side * flux;
           throughput += std::abs(flux);
-          const double stiffness_face = 0.5 * (K(c, m) + K(f.neighbour, m));
-          const double packing = rho * eps_upwind * (*e[f.axis])(f.face, m) * stiffness_face * f.area;
+          const double stiffness_face = 0.5 * (K.at(P, m) + K.at(across, m));
+          const double packing = rho * eps_upwind * e[f.axis]->at(face, m) * stiffness_face * f.area;
           diagonal += packing + (outflow ? rho * std::abs(velocity) * f.area : 0.0);
           const double off = -packing - (outflow ? 0.0 : rho * std::abs(velocity) * f.area);
           if (f.beyond || off == 0.0) return;
-          columns[count] = stencil_of(f.neighbour);
+          columns[count] = matrix_index(f.neighbour);
           values[count++] = off;
         });
         columns[0] = row;
         values[0] = diagonal;
-        QS_CHECK(MatSetValuesStencil(solids_matrix_, 1, &row, count, columns, values, ADD_VALUES));
+        QS_CHECK(MatSetValuesLocal(solids_matrix_, 1, &row, count, columns, values, ADD_VALUES));
         rhs(c) = -imbalance;
         residual += std::abs(imbalance);  // this rank's cells; summed over the ranks below
-        throughput += 1e-3 * rho * eps(c, m) * volume / dt;  // as the fluid's continuity scale
+        throughput += 1e-3 * rho * eps.at(P, m) * volume / dt;  // as the fluid's continuity scale
       });
       QS_CHECK(MatAssemblyBegin(solids_matrix_, MAT_FINAL_ASSEMBLY));
       QS_CHECK(MatAssemblyEnd(solids_matrix_, MAT_FINAL_ASSEMBLY));

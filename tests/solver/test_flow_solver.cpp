@@ -102,8 +102,8 @@ dt = 1.0
     for_each_owned(grid, [&](const GridIndex& c) {
       // Above the first cell: the water entering at U speeds up to U/eps_f across the inlet face,
       // and that momentum flux costs a little pressure there (rho_f u^2 over a cell, 5e-5 of the drag).
-      if (!grid.is_cell(c) || c.j == grid.first_cell(1) || c.j >= grid.last_cell(1) || !p.contains(shifted(c, 1, 1))) return;
-      const double gradient = (p(c) - p(shifted(c, 1, 1))) / grid.centre_distance(1, c.j);
+      if (!grid.is_cell(c) || c.j() == grid.first_cell(1) || c.j() >= grid.last_cell(1) || !p.contains(shifted(c, 1, 1))) return;
+      const double gradient = (p(c) - p(shifted(c, 1, 1))) / grid.centre_distance(1, c.j());
       CHECK(gradient == Approx(expected_gradient).epsilon(1e-8));
       CHECK(v(c, 0) == Approx(U / eps_f).epsilon(1e-8));  // interstitial velocity U/eps_f
       CHECK(v(c, 1) == 0.0);
@@ -248,8 +248,8 @@ dt = 1.0
   for (int a = 0; a < 2; ++a) {
     FieldView u(grid.phase_dm(), state.velocity[a], false);
     for_each_owned(grid, [&](const GridIndex& g) {
-      const double x = a == 0 ? grid.centre(0, g.i) + 0.5 * grid.width(0, g.i) : grid.centre(0, g.i);
-      const double y = a == 1 ? grid.centre(1, g.j) + 0.5 * grid.width(1, g.j) : grid.centre(1, g.j);
+      const double x = a == 0 ? grid.centre(0, g.i()) + 0.5 * grid.width(0, g.i()) : grid.centre(0, g.i());
+      const double y = a == 1 ? grid.centre(1, g.j()) + 0.5 * grid.width(1, g.j()) : grid.centre(1, g.j());
       const double exact = a == 0 ? std::sin(x) * std::cos(y) : -std::cos(x) * std::sin(y);
       error = std::max(error, std::abs(u(g, 0) - exact));
     });

@@ -82,7 +82,7 @@ TEST_CASE("a packed bed at rest stays at rest, its solids pressure carrying its 
     const GridIndex above = shifted(c, 1, 1);
     if (!grid.is_cell(above) || !p.contains(above) || eps(above, 1) < 0.1) return;
     // d p_s/dy = -eps_s (rho_s - rho_f) g between neighbouring centres, within 1%.
-    const double gradient = (p_s(above, 1) - p_s(c, 1)) / grid.centre_distance(1, c.j);
+    const double gradient = (p_s(above, 1) - p_s(c, 1)) / grid.centre_distance(1, c.j());
     const double weight = 0.5 * (eps(c, 1) + eps(above, 1)) * buoyant;
     CHECK(-gradient == Approx(weight).epsilon(0.01));
     ++bed_pairs;
@@ -308,7 +308,7 @@ double solids_centroid(const tfm::TwoFluidModel& model) {
   double moment = 0, mass = 0;
   for_each_owned(grid, [&](const GridIndex& c) {
     if (!grid.is_cell(c)) return;
-    moment += eps(c, 1) * grid.volume(c) * grid.centre(1, c.j);
+    moment += eps(c, 1) * grid.volume(c) * grid.centre(1, c.j());
     mass += eps(c, 1) * grid.volume(c);
   });
   return moment / mass;

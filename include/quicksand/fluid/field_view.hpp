@@ -44,11 +44,24 @@ class FieldView {
   PetscScalar& operator()(PetscInt i, PetscInt j, PetscInt k, PetscInt c = 0) const {
     return data_[offset_ + k * stride_k_ + j * stride_j_ + i * dof_ + c];
   }
-  PetscScalar& operator()(const GridIndex& g, PetscInt c = 0) const { return (*this)(g.i, g.j, g.k, c); }
+  PetscScalar& operator()(const GridIndex& g, PetscInt c = 0) const { return (*this)(g.i(), g.j(), g.k(), c); }
   bool contains(const GridIndex& g) const {
     for (int a = 0; a < 3; ++a)
       if (g[a] < start_[a] || g[a] >= start_[a] + size_[a]) return false;
     return true;
+  }
+  // Is index k along `axis` inside the view (the other two indices of a point already are)?
+  bool contains_along(int axis, PetscInt k) const { return k >= start_[axis] && k < start_[axis] + size_[axis]; }
+
+  // Flat positions, for kernels that read many fields around one point: the array position of
+  // point g's first dof, and the distance from a point to its neighbour along an axis. Views of
+  // vectors of one DM with the same ghosting share both, so a position found in one serves all.
+  PetscInt position(const GridIndex& g) const { return offset_ + g.k() * stride_k_ + g.j() * stride_j_ + g.i() * dof_; }
+  PetscInt step(int axis) const { return axis == 0 ? dof_ : axis == 1 ? stride_j_ : stride_k_; }
+  PetscScalar& at(PetscInt position, PetscInt c = 0) const { return data_[position + c]; }
+  // Whether `other` lays its points out as this view does (the condition for sharing positions).
+  bool same_layout(const FieldView& other) const {
+    return dof_ == other.dof_ && start_ == other.start_ && size_ == other.size_;
   }
 
  private:
@@ -60,14 +73,25 @@ class FieldView {
   PetscInt stride_j_ = 0, stride_k_ = 0, offset_ = 0;  // the array index is offset + k sk + j sj + i dof + c
 };
 
-// The matrix row or column of a grid point (MatSetValuesStencil and friends).
-inline MatStencil stencil_of(const GridIndex& g) {
-  MatStencil s{};
-  s.i = g.i;
-  s.j = g.j;
-  s.k = g.k;
-  return s;
-}
+// The local (ghosted) numbers of a DMDA matrix's grid points, as MatSetValuesLocal and
+// MatSetValuesBlockedLocal take them (blocks for a matrix with several dof): what
+// MatSetValuesStencil works out on every call, set up here once per assembly.
+class MatrixIndex {
+ public:
+  explicit MatrixIndex(DM matrix_dm) {
+    PetscInt xm, ym, zm;
+    QS_CHECK(DMDAGetGhostCorners(matrix_dm, &start_[0], &start_[1], &start_[2], &xm, &ym, &zm));
+    stride_j_ = xm;
+    stride_k_ = xm * ym;
+  }
+  PetscInt operator()(const GridIndex& g) const {
+    return (g.k() - start_[2]) * stride_k_ + (g.j() - start_[1]) * stride_j_ + (g.i() - start_[0]);
+  }
+
+ private:
+  std::array<PetscInt, 3> start_{};
+  PetscInt stride_j_ = 0, stride_k_ = 0;
+};
 
 // A grid point shifted by `offset` along `axis`.
 inline GridIndex shifted(GridIndex g, int axis, PetscInt offset) {
