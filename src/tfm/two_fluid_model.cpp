@@ -117,10 +117,14 @@ void TwoFluidModel::update_coefficients() {
   FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
   const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, bed_eps_star = scene.closures.eps_star;
 
-  // The velocity of phase m at the centre of cell g: the mean of its two faces along each axis.
-  auto centre_velocity = [&](const GridIndex& g, int a, int m) {
-    const GridIndex low = shifted(g, a, -1);
-    return u[a]->contains(low) ? 0.5 * ((*u[a])(low, m) + (*u[a])(g, m)) : (*u[a])(g, m);
+  // Positions in the phase DM's local vectors, shared by eps and u (one layout): the point's
+  // own, and the step to the next point along each axis.
+  std::array<PetscInt, 3> step{};
+  for (int a = 0; a < dim; ++a) step[a] = eps.step(a);
+  // The velocity of phase m at the centre of the cell at position P (grid index g): the mean of
+  // its two faces along each axis.
+  auto centre_velocity = [&](const GridIndex& g, PetscInt P, int a, int m) {
+    return u[a]->contains_along(a, g[a] - 1) ? 0.5 * (u[a]->at(P - step[a], m) + u[a]->at(P, m)) : u[a]->at(P, m);
   };
   std::vector<double> solids_fractions(static_cast<std::size_t>(phases - 1)), diameters(static_cast<std::size_t>(phases - 1));
   for (int m = 1; m < phases; ++m) diameters[static_cast<std::size_t>(m - 1)] = scene.solids[static_cast<std::size_t>(m - 1)].diameter;
@@ -129,32 +133,39 @@ void TwoFluidModel::update_coefficients() {
   for (const auto& v : coefficients_.solids_drag) solids_drag.push_back(std::make_unique<FieldView>(grid_.cell_dm(), v, false, true));
 
   for_each_owned(grid_, [&](const GridIndex& g) {
-    const double eps_f = eps(g, 0);
+    const PetscInt P = eps.position(g);
+    const double eps_f = eps.at(P, 0);
     viscosity(g, 0) = eps_f * mu_f;
     for (int m = 0; m < phases; ++m) theta(g, m) = 0.0;
     double eps_s_total = 0;
-    for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps(g, m), 0.0);
+    for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps.at(P, m), 0.0);
     // The packing limit of this cell's mixture (a fine fraction fills the voids of a coarse one).
     const double eps_star = packing_ && eps_s_total > dilute_fraction
                                 ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
                                 : bed_eps_star;
+    // Are the points a strain rate reads in the local arrays? The kinetic stress reads each
+    // axis' low face (g - 1); the frictional one also the neighbours across, and asks for g - 2
+    // as well, so that the first cell above a low boundary takes no strain rate from the
+    // boundary cells.
+    bool normal_interior = true, friction_interior = true;
+    for (int b = 0; b < dim; ++b) {
+      normal_interior = normal_interior && eps.contains_along(b, g[b] - 1);
+      friction_interior = friction_interior && eps.contains_along(b, g[b] - 2) && eps.contains_along(b, g[b] + 1);
+    }
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
     closures::FrictionalStress plastic{0, 0, 0};
     if (friction_ && eps_s_total > dilute_fraction && eps_f < eps_star) {
       // I2D of the mixture from the first solid phase's strain rate (a packed bed moves as one).
       double i2d = 0;
-      bool interior = true;
-      for (int a = 0; a < dim && interior; ++a)
-        for (int b = 0; b < dim; ++b)
-          if (!u[a]->contains(shifted(shifted(g, b, -1), a, -1)) || !u[a]->contains(shifted(g, b, 1))) interior = false;
-      if (interior) {
+      if (friction_interior) {
         Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
         for (int a = 0; a < dim; ++a) {
-          D(a, a) = ((*u[a])(g, 1) - (*u[a])(shifted(g, a, -1), 1)) / grid_.width(a, g[a]);
+          D(a, a) = (u[a]->at(P, 1) - u[a]->at(P - step[a], 1)) / grid_.width(a, g[a]);
           for (int b = 0; b < dim; ++b) {
             if (b == a) continue;
             // dU_a/dx_b by central differences of the cell-centre velocities
-            const double gradient = (centre_velocity(shifted(g, b, 1), a, 1) - centre_velocity(shifted(g, b, -1), a, 1)) /
+            const double gradient = (centre_velocity(shifted(g, b, 1), P + step[b], a, 1) -
+                                     centre_velocity(shifted(g, b, -1), P - step[b], a, 1)) /
                                     (grid_.centre(b, g[b] + 1) - grid_.centre(b, g[b] - 1));
             D(a, b) += 0.5 * gradient;
             D(b, a) += 0.5 * gradient;
@@ -170,7 +181,7 @@ void TwoFluidModel::update_coefficients() {
       const double eps_m = solids_fractions[static_cast<std::size_t>(m - 1)];
       double slip_squared = 0;
       for (int a = 0; a < dim; ++a) {
-        const double difference = centre_velocity(g, a, m) - centre_velocity(g, a, 0);
+        const double difference = centre_velocity(g, P, a, m) - centre_velocity(g, P, a, 0);
         slip_squared += difference * difference;
       }
       beta(g, m) = eps_m > 0 ? drag_->beta({eps_f, eps_m, std::sqrt(slip_squared), solid.diameter, rho_f, mu_f}) : 0.0;
@@ -184,7 +195,7 @@ void TwoFluidModel::update_coefficients() {
         const double eps_l = solids_fractions[static_cast<std::size_t>(l - 1)];
         double slip_ml = 0;
         for (int a = 0; a < dim; ++a) {
-          const double difference = centre_velocity(g, a, l) - centre_velocity(g, a, m);
+          const double difference = centre_velocity(g, P, a, l) - centre_velocity(g, P, a, m);
           slip_ml += difference * difference;
         }
         double coupling = 0;
@@ -200,12 +211,9 @@ void TwoFluidModel::update_coefficients() {
       // The algebraic granular temperature's kinetic stress; at rest (no strain) it vanishes.
       if (kinetic_theory_ && eps_m > dilute_fraction && eps_s_total < 1.0) {
         double tr_D = 0, D_D = 0;
-        bool interior = true;
-        for (int a = 0; a < dim; ++a)
-          if (!u[a]->contains(shifted(g, a, -1))) interior = false;
-        if (interior) {
+        if (normal_interior) {
           for (int a = 0; a < dim; ++a) {
-            const double normal = ((*u[a])(g, m) - (*u[a])(shifted(g, a, -1), m)) / grid_.width(a, g[a]);
+            const double normal = (u[a]->at(P, m) - u[a]->at(P - step[a], m)) / grid_.width(a, g[a]);
             tr_D += normal;
             D_D += normal * normal;
           }
@@ -309,9 +317,18 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
     FieldView correction(cdm, local_solids_correction_, true);
     FieldView K(pdm, local_stiffness_, true);
     {
+      // A fraction the correction takes below zero is set to zero, and the solids mass that
+      // removes counts in this iteration's residual: an intermediate iterate that overshoots at
+      // the edge of a cavity need not fail the step, but a converged one conserves mass to the
+      // tolerance, clip included.
       FieldView eps(pdm, state_.fractions, false, true);
       for_each_owned(grid_, [&](const GridIndex& c) {
-        if (grid_.is_cell(c)) eps(c, m) += correction(c);
+        if (!grid_.is_cell(c)) return;
+        eps(c, m) += correction(c);
+        if (eps(c, m) < 0.0) {
+          residual += rho * -eps(c, m) * grid_.volume(c) / dt;
+          eps(c, m) = 0.0;
+        }
       });
     }
     for (int a = 0; a < dim; ++a) {
