@@ -21,7 +21,7 @@
 namespace quicksand {
 namespace {
 
-constexpr int max_phases = 8;
+constexpr int max_phases = FlowSolver::max_phases;
 // Row-major, as PETSc reads a block.
 using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, max_phases, max_phases>;
 using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_phases, 1>;
@@ -232,15 +232,15 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
   FieldView mu(dm, local_viscosity_, true), beta(dm, local_drag_, true), p_s(dm, local_solids_pressure_, true);
   FieldView p(grid_.cell_dm(), local_pressure_, true);
-  std::array<std::unique_ptr<FieldView>, 3> u;
-  for (int b = 0; b < dim; ++b) u[b] = std::make_unique<FieldView>(dm, local_velocity_[b], true);
+  std::array<std::optional<FieldView>, 3> u;
+  for (int b = 0; b < dim; ++b) u[b].emplace(dm, local_velocity_[b], true);
   FieldView u_old(dm, local_old_velocity_[a], true);
   FieldView rhs(dm, momentum_rhs_, false, true);
   FieldView d(dm, d_[a], false, true);
   FieldView e(dm, solids_response_[a], false, true);
   FieldView& ua = *u[a];
-  std::vector<std::unique_ptr<FieldView>> solids_drag;
-  for (const auto& v : local_solids_drag_) solids_drag.push_back(std::make_unique<FieldView>(grid_.cell_dm(), v, true));
+  std::array<std::optional<FieldView>, FlowSolver::max_solids_pairs> solids_drag;
+  for (std::size_t pair = 0; pair < local_solids_drag_.size(); ++pair) solids_drag[pair].emplace(grid_.cell_dm(), local_solids_drag_[pair], true);
   std::array<PetscInt, 3> step{};  // phase-DM positions from a point to its neighbour along each axis
   for (int b = 0; b < dim; ++b) step[b] = eps.step(b);
   const PetscInt step_a = step[a];
@@ -254,11 +254,11 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   // The deferred corrections, one per control-volume face: D_b(g) for the face on the +b side of
   // the control volume of face g (along a: the centre of cell g+1; across: the b-face of cells g
   // and g+1). The control volume of g takes -D_b(g) on its +b side and +D_b(g - e_b) on its -b side.
-  std::array<std::unique_ptr<FieldView>, 3> deferred;
+  std::array<std::optional<FieldView>, 3> deferred;
   if (tvd) {
     for (int b = 0; b < dim; ++b) {
       QS_CHECK(VecSet(local_deferred_[b], 0.0));
-      deferred[b] = std::make_unique<FieldView>(dm, local_deferred_[b], true, true);
+      deferred[b].emplace(dm, local_deferred_[b], true, true);
     }
     for (PetscInt k = grid_.begin(2) - (dim == 3 ? 1 : 0); k < grid_.end(2); ++k)
       for (PetscInt j = grid_.begin(1) - 1; j < grid_.end(1); ++j)
@@ -340,7 +340,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
                                              settings_.gravity[2] * settings_.gravity[2]);
   Block diagonal(phases, phases);
   // One block row: the diagonal block and up to six neighbour blocks, row-major as PETSc reads them.
-  std::vector<double> row_values(static_cast<std::size_t>(phases * 7 * phases));
+  std::array<double, max_phases * 7 * max_phases> row_values;
   const MatrixIndex matrix_index(grid_.phase_matrix_dm());
   PetscInt columns[7]{};
   for_each_owned(grid_, [&](const GridIndex& g) {
@@ -619,10 +619,10 @@ void FlowSolver::assemble_pressure_correction(double dt) {
   const double rho_f = settings_.density[0];
   DM dm = grid_.phase_dm();
   FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
-  std::array<std::unique_ptr<FieldView>, 3> u, d;
+  std::array<std::optional<FieldView>, 3> u, d;
   for (int a = 0; a < dim; ++a) {
-    u[a] = std::make_unique<FieldView>(dm, local_velocity_[a], true);
-    d[a] = std::make_unique<FieldView>(dm, local_d_[a], true);
+    u[a].emplace(dm, local_velocity_[a], true);
+    d[a].emplace(dm, local_d_[a], true);
   }
   FieldView rhs(grid_.cell_dm(), pressure_rhs_, false, true);
   QS_CHECK(MatZeroEntries(pressure_matrix_));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <span>
 
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
@@ -108,8 +110,8 @@ void TwoFluidModel::update_coefficients() {
   QS_CHECK(DMGlobalToLocal(grid_.phase_dm(), state_.fractions, INSERT_VALUES, local_fractions_));
   for (int a = 0; a < dim; ++a) QS_CHECK(DMGlobalToLocal(grid_.phase_dm(), state_.velocity[a], INSERT_VALUES, local_velocity_[a]));
   FieldView eps(grid_.phase_dm(), local_fractions_, true);
-  std::array<std::unique_ptr<FieldView>, 3> u;
-  for (int a = 0; a < dim; ++a) u[a] = std::make_unique<FieldView>(grid_.phase_dm(), local_velocity_[a], true);
+  std::array<std::optional<FieldView>, 3> u;
+  for (int a = 0; a < dim; ++a) u[a].emplace(grid_.phase_dm(), local_velocity_[a], true);
   FieldView viscosity(grid_.phase_dm(), coefficients_.viscosity, false, true);
   FieldView beta(grid_.phase_dm(), coefficients_.drag, false, true);
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
@@ -126,11 +128,15 @@ void TwoFluidModel::update_coefficients() {
   auto centre_velocity = [&](const GridIndex& g, PetscInt P, int a, int m) {
     return u[a]->contains_along(a, g[a] - 1) ? 0.5 * (u[a]->at(P - step[a], m) + u[a]->at(P, m)) : u[a]->at(P, m);
   };
-  std::vector<double> solids_fractions(static_cast<std::size_t>(phases - 1)), diameters(static_cast<std::size_t>(phases - 1));
+  // Fixed-size scratch (no allocation per iteration), seen through spans of the solids' count.
+  std::array<double, FlowSolver::max_phases> fraction_storage{}, diameter_storage{};
+  const std::span<double> solids_fractions(fraction_storage.data(), static_cast<std::size_t>(phases - 1));
+  const std::span<double> diameters(diameter_storage.data(), static_cast<std::size_t>(phases - 1));
   for (int m = 1; m < phases; ++m) diameters[static_cast<std::size_t>(m - 1)] = scene.solids[static_cast<std::size_t>(m - 1)].diameter;
 
-  std::vector<std::unique_ptr<FieldView>> solids_drag;
-  for (const auto& v : coefficients_.solids_drag) solids_drag.push_back(std::make_unique<FieldView>(grid_.cell_dm(), v, false, true));
+  std::array<std::optional<FieldView>, FlowSolver::max_solids_pairs> solids_drag;
+  for (std::size_t pair = 0; pair < coefficients_.solids_drag.size(); ++pair)
+    solids_drag[pair].emplace(grid_.cell_dm(), coefficients_.solids_drag[pair], false, true);
 
   for_each_owned(grid_, [&](const GridIndex& g) {
     const PetscInt P = eps.position(g);
@@ -250,10 +256,10 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
     const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
     {
       FieldView eps(pdm, local_fractions_, true), eps_old(pdm, local_old_fractions_, true), K(pdm, local_stiffness_, true);
-      std::array<std::unique_ptr<FieldView>, 3> u, e;
+      std::array<std::optional<FieldView>, 3> u, e;
       for (int a = 0; a < dim; ++a) {
-        u[a] = std::make_unique<FieldView>(pdm, local_velocity_[a], true);
-        e[a] = std::make_unique<FieldView>(pdm, local_response_[a], true);
+        u[a].emplace(pdm, local_velocity_[a], true);
+        e[a].emplace(pdm, local_response_[a], true);
       }
       FieldView rhs(cdm, solids_rhs_, false, true);
       QS_CHECK(MatZeroEntries(solids_matrix_));
