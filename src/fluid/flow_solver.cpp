@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "quicksand/fluid/field_view.hpp"
+#include "quicksand/fluid/fraction_flux.hpp"
 #include "quicksand/numerics/limiters.hpp"
 
 namespace quicksand {
@@ -653,7 +654,9 @@ void FlowSolver::assemble_pressure_correction(double dt) {
       const bool outflow = f.side * velocity > 0;
       const double eps_upwind = outflow ? eps.at(P) : eps.at(P + f.side * step);
       const double flux = rho_f * eps_upwind * velocity * f.area;
-      imbalance += f.side * flux;
+      const double tvd = fraction_flux_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
+                                                  f.side > 0 ? P : P - step, 0, rho_f * velocity * f.area);
+      imbalance += f.side * (flux + tvd);
       throughput += std::abs(flux);
       const double coefficient = rho_f * eps_upwind * d[f.axis]->at(face) * f.area;
       if (coefficient == 0.0) return;

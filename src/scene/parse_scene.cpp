@@ -433,8 +433,13 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   auto numerics_table = top.table_if("numerics");
   TableReader nu = numerics_table ? *numerics_table : TableReader(empty, "numerics", file);
   const std::string convection = nu.choice_or("convection", "superbee", {"upwind", "superbee", "minmod", "van-leer"});
-  scene.numerics.convection = convection == "upwind" ? Convection::upwind : convection == "superbee" ? Convection::superbee
-                            : convection == "minmod" ? Convection::minmod : Convection::van_leer;
+  auto scheme_of = [](const std::string& name) {
+    return name == "upwind" ? Convection::upwind : name == "superbee" ? Convection::superbee
+         : name == "minmod" ? Convection::minmod : Convection::van_leer;
+  };
+  scene.numerics.convection = scheme_of(convection);
+  scene.numerics.fraction_convection =
+      scheme_of(nu.choice_or("fraction_convection", "upwind", {"upwind", "superbee", "minmod", "van-leer"}));
   scene.numerics.tolerance = nu.number_or("tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-4, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));

@@ -221,6 +221,7 @@ std::string to_toml(const Scene& s) {
 
   w.section("numerics");
   w.text("convection", to_string(s.numerics.convection));
+  w.text("fraction_convection", to_string(s.numerics.fraction_convection));
   w.key("tolerance", s.numerics.tolerance);
   w.key("linear_tolerance", s.numerics.linear_tolerance);
   w.key("max_outer_iterations", s.numerics.max_outer_iterations);

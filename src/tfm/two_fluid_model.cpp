@@ -6,6 +6,7 @@
 #include <span>
 
 #include "quicksand/fluid/field_view.hpp"
+#include "quicksand/fluid/fraction_flux.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
 #include "quicksand/tfm/initial_state.hpp"
 
@@ -25,6 +26,7 @@ FlowSettings flow_settings(const scene::Scene& scene) {
   settings.pressure_relaxation = scene.numerics.under_relaxation.pressure;
   settings.linear_tolerance = scene.numerics.linear_tolerance;
   settings.convection = scene.numerics.convection;
+  settings.fraction_convection = scene.numerics.fraction_convection;
   return settings;
 }
 
@@ -290,7 +292,9 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
           const bool outflow = f.side * velocity > 0;
           const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
           const double flux = rho * eps_upwind * velocity * f.area;
-          imbalance += f.side * flux;
+          const double tvd = fraction_flux_correction(grid_, scene_.numerics.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
+                                                      face, m, rho * velocity * f.area);
+          imbalance += f.side * (flux + tvd);
           throughput += std::abs(flux);
           const double stiffness_face = 0.5 * (K.at(P, m) + K.at(across, m));
           const double packing = rho * eps_upwind * e[f.axis]->at(face, m) * stiffness_face * f.area;

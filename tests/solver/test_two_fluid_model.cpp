@@ -623,3 +623,134 @@ max_outer_iterations = 200
   CHECK(model.mass(2) == Approx(coarse0).epsilon(1e-10));
   CHECK(model.mass(0) == Approx(water0).epsilon(1e-10));
 }
+
+namespace {
+
+// A sine wave of solids, eps_s = 0.2 + 0.1 sin(k x), carried by water and sand moving together
+// at U through a periodic channel (no gravity, free-slip walls, no slip between the phases, no
+// solids stress: the uniform flow is an exact solution and the fractions are simply advected).
+// Returns the Fourier amplitude of the wave after `steps` steps of dt over its initial one, and
+// the extremes of eps_s over the run.
+struct AdvectedWave {
+  double amplitude_ratio, lowest, highest, solids_mass_change;
+};
+
+AdvectedWave advect_wave(const std::string& fraction_convection, int cells, double courant, int steps) {
+  const double length = 0.1, U = 0.01, dx = length / cells, dt = courant * dx / U;
+  const double k = 2.0 * M_PI / length;
+  const std::string text = R"(
+[domain]
+dimension = 2
+length = [0.1, 0.005]
+periodic = ["x"]
+gravity = [0.0, 0.0]
+[mesh]
+cells = [)" + std::to_string(cells) + R"(, 2]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.9
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+granular_temperature = "none"
+friction = "none"
+eps_star = 0.36
+[walls]
+fluid = "free-slip"
+solids = "free-slip"
+[initial]
+bed_state = "as-filled"
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.1, 0.005]
+eps_s = [0.2]
+[time]
+end = 100.0
+dt = 1.0e-3
+[numerics]
+convection = "upwind"
+fraction_convection = ")" + fraction_convection + R"("
+tolerance = 1.0e-10
+max_outer_iterations = 200
+)";
+  const scene::Scene s = scene::parse_scene(text, "advected_wave.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  const StaggeredGrid& grid = model.grid();
+  {
+    FieldView eps(grid.phase_dm(), model.state().fractions, false, true);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      const double solids = 0.2 + 0.1 * std::sin(k * grid.centre(0, c[0]));
+      eps(c, 1) = solids;
+      eps(c, 0) = 1.0 - solids;
+    });
+  }
+  for (int a = 0; a < 2; ++a) VecSet(model.state().velocity[a], a == 0 ? U : 0.0);
+  // The wave's Fourier amplitude on the interior cells (sin and cos parts, so a shift is no loss).
+  auto amplitude = [&]() {
+    double sums[2] = {0, 0}, global[2];
+    FieldView eps(grid.phase_dm(), model.state().fractions, false);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      if (!grid.is_cell(c)) return;
+      const double x = grid.centre(0, c[0]);
+      sums[0] += (eps(c, 1) - 0.2) * std::sin(k * x);
+      sums[1] += (eps(c, 1) - 0.2) * std::cos(k * x);
+    });
+    MPI_Allreduce(sums, global, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+    return std::hypot(global[0], global[1]);
+  };
+  auto extremes = [&](double& lowest, double& highest) {
+    FieldView eps(grid.phase_dm(), model.state().fractions, false);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      if (!grid.is_cell(c)) return;
+      lowest = std::min(lowest, eps(c, 1));
+      highest = std::max(highest, eps(c, 1));
+    });
+  };
+  const double initial = amplitude(), mass0 = model.mass(1);
+  AdvectedWave result{0, 1, 0, 0};
+  for (int step = 0; step < steps; ++step) {
+    const tfm::StepReport r = model.advance(dt);
+    INFO(fraction_convection << " step " << step << ": " << r.failure);
+    REQUIRE(r.converged);
+    extremes(result.lowest, result.highest);
+  }
+  result.amplitude_ratio = amplitude() / initial;
+  result.solids_mass_change = model.mass(1) / mass0 - 1.0;
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("advected volume fractions: upwind decays by its amplification factor, a limiter keeps the wave", "[tfm][verification][convection]") {
+  // Backward Euler with upwind fractions, (e_i^{n+1} - e_i^n)/dt + U (e_i^{n+1} - e_{i-1}^{n+1})/dx = 0,
+  // multiplies a Fourier mode of phase theta = k dx by G = 1 / (1 + c (1 - exp(-i theta))) each
+  // step (c = U dt/dx): the wave's amplitude after N steps is |G|^N, computed here by hand.
+  const int cells = 40, steps = 100;
+  const double courant = 0.2, theta = 2.0 * M_PI / cells;
+  const double re = 1.0 + courant * (1.0 - std::cos(theta)), im = courant * std::sin(theta);
+  const double upwind_expected = std::pow(1.0 / std::hypot(re, im), steps);  // 0.745
+  // Backward Euler alone (exact space) would keep |1 / (1 + i c theta)|^N = 0.952 of it.
+  const double time_only = std::pow(1.0 / std::hypot(1.0, courant * theta), steps);
+
+  const AdvectedWave upwind = advect_wave("upwind", cells, courant, steps);
+  CHECK(upwind.amplitude_ratio == Approx(upwind_expected).epsilon(1e-6));
+  CHECK(upwind.solids_mass_change == Approx(0.0).margin(1e-10));
+
+  const AdvectedWave superbee = advect_wave("superbee", cells, courant, steps);
+  INFO("amplitude kept: upwind " << upwind.amplitude_ratio << ", superbee " << superbee.amplitude_ratio << ", time error alone "
+                                 << time_only);
+  // Conservative and bounded (TVD: no new extrema beyond the initial 0.1 .. 0.3)...
+  CHECK(superbee.solids_mass_change == Approx(0.0).margin(1e-10));
+  CHECK(superbee.lowest >= 0.1 - 1e-9);
+  CHECK(superbee.highest <= 0.3 + 1e-9);
+  // ...and far less diffusive: its amplitude stays near what the time error alone leaves, its
+  // departure from it a fraction of upwind's (on 40 cells a wavelength upwind's spatial diffusion
+  // U dx/2 is 2.5 times backward Euler's U^2 dt/2 at c = 0.2; a limited scheme's spatial error
+  // is of higher order, and superbee, the most compressive limiter, squares the crests, which
+  // raises the wave's first Fourier amplitude a little rather than lowering it).
+  CHECK(std::abs(time_only - superbee.amplitude_ratio) < 0.25 * (time_only - upwind.amplitude_ratio));
+}

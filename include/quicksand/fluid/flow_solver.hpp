@@ -47,7 +47,8 @@ struct FlowSettings {
   double pressure_relaxation = 0.8;
   double linear_tolerance = 1e-4;     // relative tolerance of the momentum and pressure solves
   bool solids_fixed = false;          // solids held still (a fixed bed)
-  scene::Convection convection = scene::Convection::upwind;  // TVD limiter of the deferred correction
+  scene::Convection convection = scene::Convection::upwind;  // TVD limiter of the momentum's deferred correction
+  scene::Convection fraction_convection = scene::Convection::upwind;  // and of the fluid fraction in the pressure correction
   // A body force on the fluid per unit volume at a point [N/m3] (manufactured solutions); none when empty.
   std::function<std::array<double, 3>(const std::array<double, 3>& x)> fluid_body_force;
 };

@@ -151,7 +151,11 @@ struct UnderRelaxation {
 };
 
 struct Numerics {
-  Convection convection;
+  Convection convection;           // momentum
+  // The volume fractions in the continuity equations (MFiX's DISCRETIZE(1) and (2)). Upwind by
+  // default: a limiter there sharpens a cavity's or a bed surface's edge, but its switching at a
+  // sharp fluidized-bed surface can stall the outer iteration.
+  Convection fraction_convection = Convection::upwind;
   double tolerance;
   // Relative residual reduction asked of each linear solve inside an outer iteration (MFiX's
   // LEQ_TOL): the outer loop converges the nonlinear system, so the inner solves need not be exact.
