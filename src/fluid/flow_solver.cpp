@@ -16,7 +16,7 @@
 #include <optional>
 
 #include "quicksand/fluid/field_view.hpp"
-#include "quicksand/fluid/fraction_flux.hpp"
+#include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/numerics/limiters.hpp"
 
 namespace quicksand {
@@ -269,52 +269,29 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           const PetscInt P0 = eps.position(g), P1 = P0 + step_a;
           const double w0 = grid_.width(a, g[a]), w1 = grid_.width(a, g[a] + 1);
           const double area = grid_.face_area(a, g);
-          // The geometry of each stencil, shared by the phases; `valid` where all four values exist.
-          struct Stencil {
-            bool valid = false;
-            numerics::FaceStencil around{};
-          };
-          std::array<Stencil, 3> stencils;  // [a]: along, [b]: across b
-          {
-            // The four faces along a around the control-volume face at the centre of cell g+1.
-            const PetscInt west = g[a];
-            bool valid = true;
-            for (PetscInt q = west - 1; q <= west + 2; ++q) valid = valid && real_face(a, q) && ua.contains_along(a, q);
-            if (valid)
-              stencils[a] = {true, {0, 0, 0, 0, face_position(a, west - 1), face_position(a, west), face_position(a, west + 1),
-                                    face_position(a, west + 2), grid_.centre(a, west + 1)}};
-          }
-          for (int b = 0; b < dim; ++b) {
-            if (b == a || !eps.contains_along(b, g[b] + 1)) continue;
-            // The four cells along b around the CV face on the high b-face of cell g.
-            const PetscInt south = g[b];
-            bool valid = true;
-            for (PetscInt q = south - 1; q <= south + 2; ++q) {
-              const bool inside = grid_.periodic(b) || (q >= grid_.first_cell(b) && q <= grid_.last_cell(b));
-              valid = valid && inside && ua.contains_along(b, q);
-            }
-            if (valid)
-              stencils[b] = {true, {0, 0, 0, 0, grid_.centre(b, south - 1), grid_.centre(b, south), grid_.centre(b, south + 1),
-                                    grid_.centre(b, south + 2), face_position(b, south)}};
-          }
+          // The four faces along a around the control-volume face at the centre of cell g+1: their
+          // geometry, shared by the phases, where all four are faces the velocity lives on.
+          const PetscInt west = g[a];
+          bool along_valid = true;
+          for (PetscInt q = west - 1; q <= west + 2; ++q) along_valid = along_valid && real_face(a, q) && ua.contains_along(a, q);
+          const numerics::FaceStencil along_geometry{0, 0, 0, 0, face_position(a, west - 1), face_position(a, west),
+                                                     face_position(a, west + 1), face_position(a, west + 2), grid_.centre(a, west + 1)};
           for (int m = 0; m < phases; ++m) {
             const double rho = settings_.density[static_cast<std::size_t>(m)];
-            // The values of the four points of a stencil along axis b starting one before P0.
-            auto filled = [&](numerics::FaceStencil s, int b) {
-              const PetscInt first = P0 - step[b] + m;
-              s.phi_w2 = ua.at(first);
-              s.phi_w = ua.at(first + step[b]);
-              s.phi_e = ua.at(first + 2 * step[b]);
-              s.phi_e2 = ua.at(first + 3 * step[b]);
-              return s;
-            };
             // Along a: the face at the centre of cell g+1, flux rho eps u A with u the mean of faces g and g+1.
-            if (stencils[a].valid) {
+            if (along_valid) {
+              numerics::FaceStencil along = along_geometry;
+              along.phi_w2 = ua.at(P0 - step_a, m);
+              along.phi_w = ua.at(P0, m);
+              along.phi_e = ua.at(P1, m);
+              along.phi_e2 = ua.at(P1 + step_a, m);
               const double flux = rho * eps.at(P1, m) * 0.5 * (ua.at(P0, m) + ua.at(P1, m)) * area;
-              deferred[a]->at(P0, m) = numerics::deferred_correction(scheme, filled(stencils[a].around, a), flux);
+              deferred[a]->at(P0, m) = numerics::deferred_correction(scheme, along, flux);
             }
+            // Across b: the CV face on the high b-face of cells g and g+1, whose stencil is the
+            // velocities u_a at the four cells along b around it.
             for (int b = 0; b < dim; ++b) {
-              if (b == a || !stencils[b].valid) continue;
+              if (b == a || !eps.contains_along(b, g[b] + 1)) continue;
               const FieldView& ub = *u[b];
               const int third = 3 - a - b;
               const double third_width = dim == 3 ? grid_.width(third, g[third]) : 1.0;
@@ -322,7 +299,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
               const double eps_b0 = to_face(eps.at(P0, m), eps.at(P0 + step[b], m), wb, wb_across);
               const double eps_b1 = to_face(eps.at(P1, m), eps.at(P1 + step[b], m), wb, wb_across);
               const double flux = rho * (eps_b0 * ub.at(P0, m) * 0.5 * w0 + eps_b1 * ub.at(P1, m) * 0.5 * w1) * third_width;
-              deferred[b]->at(P0, m) = numerics::deferred_correction(scheme, filled(stencils[b].around, b), flux);
+              deferred[b]->at(P0, m) = cell_face_correction(grid_, scheme, ua, b, g, P0, m, flux);
             }
           }
         }
@@ -654,7 +631,7 @@ void FlowSolver::assemble_pressure_correction(double dt) {
       const bool outflow = f.side * velocity > 0;
       const double eps_upwind = outflow ? eps.at(P) : eps.at(P + f.side * step);
       const double flux = rho_f * eps_upwind * velocity * f.area;
-      const double tvd = fraction_flux_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
+      const double tvd = cell_face_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
                                                   f.side > 0 ? P : P - step, 0, rho_f * velocity * f.area);
       imbalance += f.side * (flux + tvd);
       throughput += std::abs(flux);

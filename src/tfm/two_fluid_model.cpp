@@ -6,7 +6,7 @@
 #include <span>
 
 #include "quicksand/fluid/field_view.hpp"
-#include "quicksand/fluid/fraction_flux.hpp"
+#include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
 #include "quicksand/tfm/initial_state.hpp"
 
@@ -152,9 +152,10 @@ void TwoFluidModel::update_coefficients() {
                                 ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
                                 : bed_eps_star;
     // Are the points a strain rate reads in the local arrays? The kinetic stress reads each
-    // axis' low face (g - 1); the frictional one also the neighbours across, and asks for g - 2
-    // as well, so that the first cell above a low boundary takes no strain rate from the
-    // boundary cells.
+    // axis' low face (g - 1), the frictional one also the neighbours across. The frictional test
+    // asks for g - 2 as well, more than it reads: the first cell above a low boundary gets no
+    // strain rate (I2D = 0, so the frictional viscosity sits at its cap there). That is how the
+    // solver has always behaved; whether that cell should see the wall's shear is open.
     bool normal_interior = true, friction_interior = true;
     for (int b = 0; b < dim; ++b) {
       normal_interior = normal_interior && eps.contains_along(b, g[b] - 1);
@@ -292,7 +293,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
           const bool outflow = f.side * velocity > 0;
           const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
           const double flux = rho * eps_upwind * velocity * f.area;
-          const double tvd = fraction_flux_correction(grid_, scene_.numerics.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
+          const double tvd = cell_face_correction(grid_, scene_.numerics.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
                                                       face, m, rho * velocity * f.area);
           imbalance += f.side * (flux + tvd);
           throughput += std::abs(flux);
