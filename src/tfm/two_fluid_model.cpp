@@ -130,6 +130,25 @@ void TwoFluidModel::update_coefficients() {
   auto centre_velocity = [&](const GridIndex& g, PetscInt P, int a, int m) {
     return u[a]->contains_along(a, g[a] - 1) ? 0.5 * (u[a]->at(P - step[a], m) + u[a]->at(P, m)) : u[a]->at(P, m);
   };
+  // The strain-rate tensor D = (grad u + grad u^T)/2 of phase m at the centre of the cell g (at
+  // position P): normal rates from the cell's two faces, shear rates by central differences of
+  // the cell-centre velocities of the neighbours across.
+  auto strain_rate = [&](const GridIndex& g, PetscInt P, int m) {
+    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < dim; ++a) {
+      D(a, a) = (u[a]->at(P, m) - u[a]->at(P - step[a], m)) / grid_.width(a, g[a]);
+      for (int b = 0; b < dim; ++b) {
+        if (b == a) continue;
+        // dU_a/dx_b, shared half and half between D_ab and D_ba
+        const double gradient = (centre_velocity(shifted(g, b, 1), P + step[b], a, m) -
+                                 centre_velocity(shifted(g, b, -1), P - step[b], a, m)) /
+                                (grid_.centre(b, g[b] + 1) - grid_.centre(b, g[b] - 1));
+        D(a, b) += 0.5 * gradient;
+        D(b, a) += 0.5 * gradient;
+      }
+    }
+    return D;
+  };
   // Fixed-size scratch (no allocation per iteration), seen through spans of the solids' count.
   std::array<double, FlowSolver::max_phases> fraction_storage{}, diameter_storage{};
   const std::span<double> solids_fractions(fraction_storage.data(), static_cast<std::size_t>(phases - 1));
@@ -151,14 +170,14 @@ void TwoFluidModel::update_coefficients() {
     const double eps_star = packing_ && eps_s_total > dilute_fraction
                                 ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
                                 : bed_eps_star;
-    // Are the points a strain rate reads in the local arrays? The kinetic stress reads each
-    // axis' low face (g - 1), the frictional one also the neighbours across. The frictional test
-    // asks for g - 2 as well, more than it reads: the first cell above a low boundary gets no
-    // strain rate (I2D = 0, so the frictional viscosity sits at its cap there). That is how the
-    // solver has always behaved; whether that cell should see the wall's shear is open.
-    bool normal_interior = true, friction_interior = true;
+    // Are the points a strain rate reads (the neighbours on either side along every axis) in the
+    // local arrays? The frictional test asks for g - 2 as well, more than it reads: the first
+    // cell above a low boundary gets no strain rate there (I2D = 0, so the frictional viscosity
+    // sits at its cap). That is how the solver has always behaved; whether that cell should see
+    // the wall's shear is open.
+    bool strain_interior = true, friction_interior = true;
     for (int b = 0; b < dim; ++b) {
-      normal_interior = normal_interior && eps.contains_along(b, g[b] - 1);
+      strain_interior = strain_interior && eps.contains_along(b, g[b] - 1) && eps.contains_along(b, g[b] + 1);
       friction_interior = friction_interior && eps.contains_along(b, g[b] - 2) && eps.contains_along(b, g[b] + 1);
     }
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
@@ -167,19 +186,7 @@ void TwoFluidModel::update_coefficients() {
       // I2D of the mixture from the first solid phase's strain rate (a packed bed moves as one).
       double i2d = 0;
       if (friction_interior) {
-        Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
-        for (int a = 0; a < dim; ++a) {
-          D(a, a) = (u[a]->at(P, 1) - u[a]->at(P - step[a], 1)) / grid_.width(a, g[a]);
-          for (int b = 0; b < dim; ++b) {
-            if (b == a) continue;
-            // dU_a/dx_b by central differences of the cell-centre velocities
-            const double gradient = (centre_velocity(shifted(g, b, 1), P + step[b], a, 1) -
-                                     centre_velocity(shifted(g, b, -1), P - step[b], a, 1)) /
-                                    (grid_.centre(b, g[b] + 1) - grid_.centre(b, g[b] - 1));
-            D(a, b) += 0.5 * gradient;
-            D(b, a) += 0.5 * gradient;
-          }
-        }
+        const Eigen::Matrix3d D = strain_rate(g, P, 1);
         i2d = closures::strain_rate_second_invariant(D);
       }
       plastic = friction_->stress({eps_f, eps_star, scene.solids.front().friction_angle, i2d});
@@ -219,13 +226,13 @@ void TwoFluidModel::update_coefficients() {
       }
       // The algebraic granular temperature's kinetic stress; at rest (no strain) it vanishes.
       if (kinetic_theory_ && eps_m > dilute_fraction && eps_s_total < 1.0) {
+        // tr(D) and D:D of the solid's own strain rate, shear included: a sheared bed produces
+        // granular temperature as much as a compressed one.
         double tr_D = 0, D_D = 0;
-        if (normal_interior) {
-          for (int a = 0; a < dim; ++a) {
-            const double normal = (u[a]->at(P, m) - u[a]->at(P - step[a], m)) / grid_.width(a, g[a]);
-            tr_D += normal;
-            D_D += normal * normal;
-          }
+        if (strain_interior) {
+          const Eigen::Matrix3d D = strain_rate(g, P, m);
+          tr_D = D.trace();
+          D_D = D.squaredNorm();
         }
         if (D_D > 0) {
           const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),

@@ -754,3 +754,73 @@ TEST_CASE("advected volume fractions: upwind decays by its amplification factor,
   // raises the wave's first Fourier amplitude a little rather than lowering it).
   CHECK(std::abs(time_only - superbee.amplitude_ratio) < 0.25 * (time_only - upwind.amplitude_ratio));
 }
+
+TEST_CASE("the algebraic granular temperature of a sheared suspension comes from its shear rate", "[tfm][verification]") {
+  // Simple shear u_x = gamma y of the solids, at rest otherwise: D has only D_xy = D_yx =
+  // gamma/2, so tr(D) = 0 and D:D = gamma^2/2. The local-equilibrium temperature of the cells is
+  // then the kinetic-theory closure's own algebraic_temperature(state, 0, gamma^2/2), evaluated
+  // here apart from the solver; a solver that saw only the normal rates would find Theta = 0.
+  const scene::Scene s = scene::parse_scene(R"(
+[domain]
+dimension = 2
+length = [0.04, 0.08]
+periodic = ["x"]
+gravity = [0.0, 0.0]
+[mesh]
+cells = [4, 8]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.8
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+kinetic_theory = "syamlal-1993"
+granular_temperature = "algebraic"
+friction = "none"
+eps_star = 0.36
+[walls]
+fluid = "free-slip"
+solids = "free-slip"
+[initial]
+bed_state = "as-filled"
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.04, 0.08]
+eps_s = [0.3]
+[time]
+end = 1.0
+dt = 1.0e-3
+)", "sheared_suspension.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  const auto& grid = model.grid();
+  const double gamma = 2.0;  // [1/s]
+  {
+    // u_x of the solids on every x-face point: gamma times the height of the row's centres.
+    FieldView u(grid.phase_dm(), model.state().velocity[0], false, true);
+    for_each_owned(grid, [&](const GridIndex& g) { u(g, 1) = gamma * grid.centre(1, g[1]); });
+  }
+  model.update_coefficients();
+
+  const auto kinetic_theory = closures::make_kinetic_theory(s.closures.kinetic_theory.model, s.closures.kinetic_theory.parameters);
+  const auto radial = closures::make_radial_distribution(s.closures.radial_distribution.model, s.closures.radial_distribution.parameters);
+  const std::vector<double> fractions{0.3}, diameters{1.0e-3};
+  const double g0 = radial->g0(fractions, diameters, s.closures.eps_star, 0, 0);
+  const closures::KineticTheoryState state{0.3, 0.0, 1.0e-3, 2650.0, 0.8, g0};
+  const double expected = kinetic_theory->algebraic_temperature(state, 0.0, 0.5 * gamma * gamma);
+  REQUIRE(expected > 0.0);
+
+  FieldView theta(grid.phase_dm(), model.granular_temperature(), false);
+  int checked = 0;
+  for_each_owned(grid, [&](const GridIndex& c) {
+    // Interior rows: the neighbours above and below are cells with the same linear profile, so
+    // the central difference is exact.
+    if (!grid.is_cell(c) || c[1] == grid.first_cell(1) || c[1] == grid.last_cell(1)) return;
+    CHECK(theta(c, 1) == Approx(expected).epsilon(1e-12));
+    ++checked;
+  });
+  CHECK(checked > 0);
+}
