@@ -59,10 +59,6 @@ class FieldView {
   PetscInt position(const GridIndex& g) const { return offset_ + g.k() * stride_k_ + g.j() * stride_j_ + g.i() * dof_; }
   PetscInt step(int axis) const { return axis == 0 ? dof_ : axis == 1 ? stride_j_ : stride_k_; }
   PetscScalar& at(PetscInt position, PetscInt c = 0) const { return data_[position + c]; }
-  // Whether `other` lays its points out as this view does (the condition for sharing positions).
-  bool same_layout(const FieldView& other) const {
-    return dof_ == other.dof_ && start_ == other.start_ && size_ == other.size_;
-  }
 
  private:
   Vec vector_;
