@@ -227,7 +227,8 @@ std::string to_toml(const Scene& s) {
   w.key("max_outer_iterations", s.numerics.max_outer_iterations);
   w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
                                 number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
-                                number(s.numerics.under_relaxation.solids_fraction) + " }");
+                                number(s.numerics.under_relaxation.solids_fraction) + ", solids_viscosity = " +
+                                number(s.numerics.under_relaxation.solids_viscosity) + " }");
 
   w.section("output");
   w.text("directory", s.output.directory.string());

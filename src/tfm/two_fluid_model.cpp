@@ -106,7 +106,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   update_coefficients();
 }
 
-void TwoFluidModel::update_coefficients() {
+void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   const auto& scene = scene_;
   QS_CHECK(DMGlobalToLocal(grid_.phase_dm(), state_.fractions, INSERT_VALUES, local_fractions_));
@@ -203,6 +203,7 @@ void TwoFluidModel::update_coefficients() {
       beta(g, m) = eps_m > 0 ? drag_->beta({eps_f, eps_m, std::sqrt(slip_squared), solid.diameter, rho_f, mu_f}) : 0.0;
       const double share = eps_s_total > dilute_fraction ? eps_m / eps_s_total : 0.0;
       p_s(g, m) = share * plastic.p_s;
+      const double previous_viscosity = viscosity(g, m);
       viscosity(g, m) = share * plastic.mu_s;
       stiffness(g, m) = share * plastic.dp_s_deps_s;
       // Drag between this solid and the following ones (Syamlal 1987), g0 between the two.
@@ -247,6 +248,8 @@ void TwoFluidModel::update_coefficients() {
           stiffness(g, m) += 2.0 * c.p_s / eps_m;
         }
       }
+      if (viscosity_relaxation < 1.0)
+        viscosity(g, m) = previous_viscosity + viscosity_relaxation * (viscosity(g, m) - previous_viscosity);
     }
   });
 }
@@ -414,7 +417,12 @@ StepReport TwoFluidModel::advance(double dt) {
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
       report.outer_iterations = outer;
-      update_coefficients();
+      // The solids viscosity relaxed from the second iteration on: Schaeffer's mu ~ 1/sqrt(I2D)
+      // fed back through the strain rate it produces makes the lagged viscosity flip between
+      // high and low on alternate iterations where the bed starts to yield (the outer iteration
+      // then stalls with a period-2 residual). The first iteration takes the closures' value
+      // at the start-of-step state, so a step and its retry start alike.
+      update_coefficients(outer == 1 ? 1.0 : scene_.numerics.under_relaxation.solids_viscosity);
       const OuterIterationReport flow = flow_.iterate(state_, old_, coefficients_, dt);
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;

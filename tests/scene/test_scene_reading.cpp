@@ -42,10 +42,11 @@ TEST_CASE("the minimal scene gets the documented defaults", "[scene]") {
   CHECK(s.numerics.convection == scene::Convection::superbee);
   CHECK(s.numerics.tolerance == 1e-3);
   CHECK(s.numerics.max_outer_iterations == 50);
-  CHECK(s.numerics.linear_tolerance == 1e-4);
+  CHECK(s.numerics.linear_tolerance == 1e-3);
   CHECK(s.numerics.under_relaxation.pressure == 0.8);
   CHECK(s.numerics.under_relaxation.momentum == 0.7);
   CHECK(s.numerics.under_relaxation.solids_fraction == 0.8);
+  CHECK(s.numerics.under_relaxation.solids_viscosity == 0.5);
   CHECK(s.output.directory == "out/minimal");
   CHECK(s.output.fields_every == Approx(0.05));
   CHECK(s.output.monitors.at(0).every == 0.0);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/fluid/field_view.hpp"
@@ -755,12 +756,12 @@ TEST_CASE("advected volume fractions: upwind decays by its amplification factor,
   CHECK(std::abs(time_only - superbee.amplitude_ratio) < 0.25 * (time_only - upwind.amplitude_ratio));
 }
 
-TEST_CASE("the algebraic granular temperature of a sheared suspension comes from its shear rate", "[tfm][verification]") {
-  // Simple shear u_x = gamma y of the solids, at rest otherwise: D has only D_xy = D_yx =
-  // gamma/2, so tr(D) = 0 and D:D = gamma^2/2. The local-equilibrium temperature of the cells is
-  // then the kinetic-theory closure's own algebraic_temperature(state, 0, gamma^2/2), evaluated
-  // here apart from the solver; a solver that saw only the normal rates would find Theta = 0.
-  const scene::Scene s = scene::parse_scene(R"(
+namespace {
+
+// A suspension at eps_s = 0.3 in a periodic channel, no gravity, no friction: the solids' stress is
+// the kinetic theory's alone, driven by whatever strain rate a test sets.
+scene::Scene sheared_suspension() {
+  return scene::parse_scene(R"(
 [domain]
 dimension = 2
 length = [0.04, 0.08]
@@ -795,14 +796,27 @@ eps_s = [0.3]
 end = 1.0
 dt = 1.0e-3
 )", "sheared_suspension.toml");
+}
+
+// Simple shear u_x = gamma y of the solids on every x-face point.
+void shear_solids(tfm::TwoFluidModel& model, double gamma) {
+  const auto& grid = model.grid();
+  FieldView u(grid.phase_dm(), model.state().velocity[0], false, true);
+  for_each_owned(grid, [&](const GridIndex& g) { u(g, 1) = gamma * grid.centre(1, g[1]); });
+}
+
+}  // namespace
+
+TEST_CASE("the algebraic granular temperature of a sheared suspension comes from its shear rate", "[tfm][verification]") {
+  // Simple shear u_x = gamma y of the solids, at rest otherwise: D has only D_xy = D_yx =
+  // gamma/2, so tr(D) = 0 and D:D = gamma^2/2. The local-equilibrium temperature of the cells is
+  // then the kinetic-theory closure's own algebraic_temperature(state, 0, gamma^2/2), evaluated
+  // here apart from the solver; a solver that saw only the normal rates would find Theta = 0.
+  const scene::Scene s = sheared_suspension();
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   const auto& grid = model.grid();
   const double gamma = 2.0;  // [1/s]
-  {
-    // u_x of the solids on every x-face point: gamma times the height of the row's centres.
-    FieldView u(grid.phase_dm(), model.state().velocity[0], false, true);
-    for_each_owned(grid, [&](const GridIndex& g) { u(g, 1) = gamma * grid.centre(1, g[1]); });
-  }
+  shear_solids(model, gamma);
   model.update_coefficients();
 
   const auto kinetic_theory = closures::make_kinetic_theory(s.closures.kinetic_theory.model, s.closures.kinetic_theory.parameters);
@@ -823,4 +837,41 @@ dt = 1.0e-3
     ++checked;
   });
   CHECK(checked > 0);
+}
+
+TEST_CASE("the relaxed solids viscosity moves the set fraction of the way to the closures' value", "[tfm][numerics]") {
+  // The kinetic-theory viscosity grows with the shear rate (through the algebraic Theta), so the
+  // closures give mu_A at gamma = 2/s and mu_B at 4/s. Updating at 4/s with relaxation 0.5 from
+  // the coefficients of 2/s must give mu_A + 0.5 (mu_B - mu_A) in every cell; the fluid's
+  // viscosity and every other coefficient stay the closures' own.
+  const scene::Scene s = sheared_suspension();
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  const auto& grid = model.grid();
+  auto values = [&](Vec v) {
+    std::vector<double> out;
+    FieldView f(grid.phase_dm(), v, false);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      if (grid.is_cell(c)) for (int m = 0; m < grid.phases(); ++m) out.push_back(f(c, m));
+    });
+    return out;
+  };
+  shear_solids(model, 4.0);
+  model.update_coefficients();
+  const std::vector<double> mu_b = values(model.coefficients().viscosity), p_s_b = values(model.coefficients().solids_pressure);
+  shear_solids(model, 2.0);
+  model.update_coefficients();
+  const std::vector<double> mu_a = values(model.coefficients().viscosity);
+  shear_solids(model, 4.0);
+  model.update_coefficients(0.5);
+  const std::vector<double> mu = values(model.coefficients().viscosity), p_s = values(model.coefficients().solids_pressure);
+  REQUIRE(mu.size() == mu_a.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < mu.size(); ++i) {
+    const bool solid = i % 2 == 1;  // phase 0 the fluid, phase 1 the solids
+    if (solid && mu_b[i] > 1.01 * mu_a[i]) ++differing;
+    const double expected = solid ? mu_a[i] + 0.5 * (mu_b[i] - mu_a[i]) : mu_b[i];
+    CHECK(mu[i] == Approx(expected).epsilon(1e-13));
+    CHECK(p_s[i] == Approx(p_s_b[i]).epsilon(1e-13));
+  }
+  CHECK(differing > 0);  // the two shear rates give different viscosities somewhere
 }

@@ -148,6 +148,7 @@ struct TimeControl {
 
 struct UnderRelaxation {
   double pressure, momentum, solids_fraction;
+  double solids_viscosity;  // of the lagged solids viscosity between outer iterations of a step
 };
 
 struct Numerics {

@@ -50,8 +50,11 @@ class TwoFluidModel {
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
 
-  // Closures at the current iterate (called by advance; public for tests and output).
-  void update_coefficients();
+  // Closures at the current iterate (called by advance; public for tests and output). With
+  // viscosity_relaxation w < 1 the solids viscosity moves only the fraction w of the way from
+  // its value at the previous iterate to the closures' value (advance does so from a step's
+  // second outer iteration on); every other coefficient is the closures' value.
+  void update_coefficients(double viscosity_relaxation = 1.0);
 
  private:
   double correct_solids_fractions(double dt);  // returns the normalised solids continuity residual
