@@ -445,6 +445,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   // either way; the coarse leaking pipe 24.6) for a fifth fewer linear iterations.
   scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));
+  scene.numerics.extrapolate_first_iterate = nu.boolean_or("extrapolate_first_iterate", true);
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).

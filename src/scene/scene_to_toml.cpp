@@ -225,6 +225,7 @@ std::string to_toml(const Scene& s) {
   w.key("tolerance", s.numerics.tolerance);
   w.key("linear_tolerance", s.numerics.linear_tolerance);
   w.key("max_outer_iterations", s.numerics.max_outer_iterations);
+  w.key("extrapolate_first_iterate", s.numerics.extrapolate_first_iterate);
   w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
                                 number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
                                 number(s.numerics.under_relaxation.solids_fraction) + ", solids_viscosity = " +

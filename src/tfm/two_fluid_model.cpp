@@ -62,6 +62,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   }
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), solids_stiffness_.out()));
+  for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecDuplicate(state_.velocity[a], previous_velocity_[a].out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), granular_temperature_.out()));
   for (OwnedVec* v : {&local_stiffness_, &local_fractions_, &local_old_fractions_})
     QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), v->out()));
@@ -130,6 +131,27 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
   auto centre_velocity = [&](const GridIndex& g, PetscInt P, int a, int m) {
     return u[a]->contains_along(a, g[a] - 1) ? 0.5 * (u[a]->at(P - step[a], m) + u[a]->at(P, m)) : u[a]->at(P, m);
   };
+  // The velocity u_a of phase m at the centre of the cell next to g (at position P) on side
+  // `sign` along b. Beyond the box that cell's centre is the mirror image of g's, and its velocity
+  // the one the boundary implies, as the momentum equations take it: minus g's where the side
+  // holds the phase's tangential velocity at zero (a no-slip wall for it, a velocity inflow),
+  // g's own where the gradient is zero (a free-slip wall, a pressure patch). The boundary cells'
+  // stored tangential velocities are not kept up to date and are not read.
+  auto across_velocity = [&](const GridIndex& g, PetscInt P, int b, int sign, int a, int m) {
+    const PetscInt across = g[b] + sign;
+    if (grid_.periodic(b) || (across >= grid_.first_cell(b) && across <= grid_.last_cell(b)))
+      return centre_velocity(shifted(g, b, sign), P + sign * step[b], a, m);
+    const GridIndex face = sign > 0 ? g : shifted(g, b, -1);
+    const BoundaryKind kind = grid_.boundary(b, face);
+    bool at_rest = kind == BoundaryKind::velocity_inflow;
+    if (kind == BoundaryKind::wall) {
+      const scene::Patch* patch = grid_.patch(b, face);
+      const scene::Walls slip = patch != nullptr ? patch->slip : scene.walls;
+      at_rest = (m == 0 ? slip.fluid : slip.solids) == scene::Slip::no_slip;
+    }
+    const double inner = centre_velocity(g, P, a, m);
+    return at_rest ? -inner : inner;
+  };
   // The strain-rate tensor D = (grad u + grad u^T)/2 of phase m at the centre of the cell g (at
   // position P): normal rates from the cell's two faces, shear rates by central differences of
   // the cell-centre velocities of the neighbours across.
@@ -140,8 +162,7 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
       for (int b = 0; b < dim; ++b) {
         if (b == a) continue;
         // dU_a/dx_b, shared half and half between D_ab and D_ba
-        const double gradient = (centre_velocity(shifted(g, b, 1), P + step[b], a, m) -
-                                 centre_velocity(shifted(g, b, -1), P - step[b], a, m)) /
+        const double gradient = (across_velocity(g, P, b, +1, a, m) - across_velocity(g, P, b, -1, a, m)) /
                                 (grid_.centre(b, g[b] + 1) - grid_.centre(b, g[b] - 1));
         D(a, b) += 0.5 * gradient;
         D(b, a) += 0.5 * gradient;
@@ -171,21 +192,16 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
                                 ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
                                 : bed_eps_star;
     // Are the points a strain rate reads (the neighbours on either side along every axis) in the
-    // local arrays? The frictional test asks for g - 2 as well, more than it reads: the first
-    // cell above a low boundary gets no strain rate there (I2D = 0, so the frictional viscosity
-    // sits at its cap). That is how the solver has always behaved; whether that cell should see
-    // the wall's shear is open.
-    bool strain_interior = true, friction_interior = true;
-    for (int b = 0; b < dim; ++b) {
+    // local arrays? (Always, with the DMDA's stencil width of 2; the check keeps it so.)
+    bool strain_interior = true;
+    for (int b = 0; b < dim; ++b)
       strain_interior = strain_interior && eps.contains_along(b, g[b] - 1) && eps.contains_along(b, g[b] + 1);
-      friction_interior = friction_interior && eps.contains_along(b, g[b] - 2) && eps.contains_along(b, g[b] + 1);
-    }
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
     closures::FrictionalStress plastic{0, 0, 0};
     if (friction_ && eps_s_total > dilute_fraction && eps_f < eps_star) {
       // I2D of the mixture from the first solid phase's strain rate (a packed bed moves as one).
       double i2d = 0;
-      if (friction_interior) {
+      if (strain_interior) {
         const Eigen::Matrix3d D = strain_rate(g, P, 1);
         i2d = closures::strain_rate_second_invariant(D);
       }
@@ -410,6 +426,18 @@ bool TwoFluidModel::fractions_in_bounds() {
 StepReport TwoFluidModel::advance(double dt) {
   StepReport report;
   old_.copy_from(state_);
+  if (scene_.numerics.extrapolate_first_iterate && previous_dt_ > 0) {
+    // u = u^n + (dt / dt_prev) (u^n - u^(n-1)): a step whose flow changes smoothly starts closer
+    // to its answer (the jet benchmark: 9.8 instead of 10.6 outer iterations a step). The ratio
+    // is capped so that a step much longer than the last does not extrapolate far. Fractions
+    // are not extrapolated (they must stay in bounds), nor the pressure (no gain measured).
+    const double ratio = std::min(dt / previous_dt_, 2.0);
+    for (int a = 0; a < grid_.dimension(); ++a) {
+      QS_CHECK(VecAXPY(state_.velocity[a], ratio, old_.velocity[a]));
+      QS_CHECK(VecAXPY(state_.velocity[a], -ratio, previous_velocity_[a]));
+    }
+    flow_.apply_boundary_values(state_);
+  }
   flow_.begin_step();
   const bool solids_move = !physics_.fluid_only;
   const double tolerance = scene_.numerics.tolerance;
@@ -444,6 +472,8 @@ StepReport TwoFluidModel::advance(double dt) {
       }
       if (report.momentum_residual < tolerance && report.continuity_residual < tolerance && report.solids_residual < tolerance) {
         report.converged = true;
+        for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecCopy(old_.velocity[a], previous_velocity_[a]));
+        previous_dt_ = dt;
         return report;
       }
       watch.record(std::max({report.momentum_residual, report.continuity_residual, report.solids_residual}) / tolerance);

@@ -875,3 +875,83 @@ TEST_CASE("the relaxed solids viscosity moves the set fraction of the way to the
   }
   CHECK(differing > 0);  // the two shear rates give different viscosities somewhere
 }
+
+TEST_CASE("a step whose velocities change linearly in time starts from its answer when extrapolated", "[tfm][numerics]") {
+  // A uniform suspension in a channel periodic along x, gravity along x: both phases fall
+  // together at g (the periodic pressure has no gradient, the phases no slip), u = g t. Each
+  // step's answer is u^n + g dt, which the linear extrapolation from the last two steps gives
+  // exactly, so from the third step on the first outer iteration already meets the tolerance;
+  // starting from u^n it does not (its momentum residual is of order dt/t). Both give u = g t.
+  // Under-relaxation 1 lets a step converge in one iteration from its answer.
+  const std::string text = R"(
+[domain]
+dimension = 2
+length = [0.02, 0.02]
+periodic = ["x"]
+gravity = [9.81, 0.0]
+[mesh]
+cells = [4, 4]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.8
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+friction = "none"
+eps_star = 0.36
+[walls]
+fluid = "free-slip"
+solids = "free-slip"
+[initial]
+bed_state = "as-filled"
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.02, 0.02]
+eps_s = [0.3]
+[time]
+end = 1.0
+dt = 1.0e-3
+[numerics]
+tolerance = 1.0e-9
+linear_tolerance = 1.0e-12
+under_relaxation = { pressure = 1.0, momentum = 1.0, solids_fraction = 1.0 }
+)";
+  for (const bool extrapolate : {true, false}) {
+    scene::Scene s = scene::parse_scene(text, "falling_suspension.toml");
+    s.numerics.extrapolate_first_iterate = extrapolate;
+    tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+    // The start-up's hydrostatic pressure follows gravity along x, which a periodic axis cannot
+    // hold: start from a uniform pressure instead.
+    VecSet(model.state().pressure, 0.0);
+    const double dt = 1e-3;
+    const int steps = 5;
+    for (int step = 1; step <= steps; ++step) {
+      const tfm::StepReport r = model.advance(dt);
+      INFO("extrapolate " << extrapolate << ", step " << step << ": " << r.failure);
+      REQUIRE(r.converged);
+      if (step >= 3) {
+        if (extrapolate) CHECK(r.outer_iterations == 1);
+        else CHECK(r.outer_iterations > 1);
+      }
+    }
+    // Every x-face of the interior rows, both phases; and no granular temperature anywhere,
+    // the cells along the free-slip walls included (no shear against them).
+    const auto& grid = model.grid();
+    FieldView u(grid.phase_dm(), model.state().velocity[0], false);
+    FieldView theta(grid.phase_dm(), model.granular_temperature(), false);
+    int checked = 0;
+    for_each_owned(grid, [&](const GridIndex& g) {
+      if (!grid.is_cell(g)) return;
+      for (int m = 0; m < 2; ++m) CHECK(u(g, m) == Approx(9.81 * dt * steps).epsilon(1e-9));
+      // Round-off shear only: a wall row that saw the boundary cells' unset (zero) tangential
+      // velocities would shear at u / (2 dy) = 5/s, for Theta of order 1e-5 m2/s2.
+      CHECK(theta(g, 1) < 1e-20);
+      ++checked;
+    });
+    CHECK(checked == 16);
+  }
+}

@@ -163,6 +163,9 @@ struct Numerics {
   double linear_tolerance;
   int max_outer_iterations;
   UnderRelaxation under_relaxation;
+  // Start each step's outer iteration from the velocities extrapolated linearly from the last
+  // two steps instead of the last step's: only the first iterate changes, not the answer.
+  bool extrapolate_first_iterate = true;
 };
 
 struct Probe {

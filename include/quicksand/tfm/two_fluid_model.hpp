@@ -11,6 +11,7 @@
 //       fluid pressure correction, velocity correction                (FlowSolver)
 //       solids volume-fraction correction with d p_s / d eps_s       -> the packed limit stays stable
 //     not converged, or a volume fraction out of bounds: restore t_n, report why
+#include <array>
 #include <memory>
 #include <string>
 
@@ -65,6 +66,10 @@ class TwoFluidModel {
   StaggeredGrid grid_;
   FlowSolver flow_;
   FlowState state_, old_;
+  // The velocities of the last accepted step's start, t_(n-1), and that step's size: the first
+  // iterate of a step is extrapolated from them and t_n.
+  std::array<OwnedVec, 3> previous_velocity_;
+  double previous_dt_ = 0;  // 0 until a step has been accepted
   FlowCoefficients coefficients_;
   OwnedVec hydrostatic_;
   OwnedVec granular_temperature_;  // phase_dm: the algebraic Theta of each solid [m2/s2] (0 for the fluid dof)
