@@ -71,6 +71,7 @@ void FlowState::copy_from(const FlowState& other) {
 
 FlowCoefficients::FlowCoefficients(const StaggeredGrid& grid) {
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), viscosity.out()));
+  QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), second_viscosity.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), drag.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), solids_pressure.out()));
   const int solids = grid.phases() - 1;
@@ -106,7 +107,8 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_d_[a].out()));
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), local_deferred_[a].out()));
   }
-  for (OwnedVec* v : {&local_fractions_, &local_old_fractions_, &local_viscosity_, &local_drag_, &local_solids_pressure_})
+  for (OwnedVec* v : {&local_fractions_, &local_old_fractions_, &local_viscosity_, &local_second_viscosity_, &local_drag_,
+                       &local_solids_pressure_})
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), v->out()));
   QS_CHECK(DMCreateLocalVector(grid.cell_dm(), local_pressure_.out()));
   QS_CHECK(DMCreateLocalVector(grid.cell_dm(), local_pressure_correction_.out()));
@@ -232,6 +234,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   // the cells on either side of the face, cell0 and cell1 in the cell DM).
   FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
   FieldView mu(dm, local_viscosity_, true), beta(dm, local_drag_, true), p_s(dm, local_solids_pressure_, true);
+  FieldView lambda(dm, local_second_viscosity_, true);
   FieldView p(grid_.cell_dm(), local_pressure_, true);
   std::array<std::optional<FieldView>, 3> u;
   for (int b = 0; b < dim; ++b) u[b].emplace(dm, local_velocity_[b], true);
@@ -304,6 +307,13 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           }
         }
   }
+
+  // tr(D) = div u of phase m in the interior cell c (at position P), from its faces.
+  auto dilatation = [&](const GridIndex& c, PetscInt P, int m) {
+    double rate = 0;
+    for (int b = 0; b < dim; ++b) rate += (u[b]->at(P, m) - u[b]->at(P - step[b], m)) / grid_.width(b, c[b]);
+    return rate;
+  };
 
   // Solid m's share of the solids volume in the cell at position P, eps_m / sum of eps_l (zero in
   // a cell with almost no solids, where the mixture holds no frictional pressure either).
@@ -522,7 +532,13 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         for (int b = 0; b < dim; ++b) x[b] = b == a ? grid_.centre(a, g[a]) + 0.5 * w0 : grid_.centre(b, g[b]);
         source += settings_.fluid_body_force(x)[a] * volume;
       }
-      b_vector(m) = source + correction + transposed_stress;
+      // The bulk part of the stress, lambda tr(D) I: its difference across the face, from the
+      // current iterate (explicit, as MFiX takes it). Between two interior cells only: an open
+      // boundary face has no tr(D) beyond it, and takes the zero gradient.
+      double bulk_stress = 0;
+      if (!open_low && !open_high)
+        bulk_stress = area * (lambda.at(P1, m) * dilatation(shifted(g, a, 1), P1, m) - lambda.at(P0, m) * dilatation(g, P0, m));
+      b_vector(m) = source + correction + transposed_stress + bulk_stress;
       d_rhs(m) = eps_face * area;
       // The weight on the face: the scale of the momentum residual of a phase at rest.
       momentum_weight_ += eps_face * rho * gravity_magnitude * volume;
@@ -689,6 +705,7 @@ OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old,
   to_local(dm, state.fractions, local_fractions_);
   to_local(dm, old.fractions, local_old_fractions_);
   to_local(dm, k.viscosity, local_viscosity_);
+  to_local(dm, k.second_viscosity, local_second_viscosity_);
   to_local(dm, k.drag, local_drag_);
   for (std::size_t pair = 0; pair < local_solids_drag_.size(); ++pair)
     to_local(grid_.cell_dm(), k.solids_drag[pair], local_solids_drag_[pair]);

@@ -116,6 +116,7 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
   std::array<std::optional<FieldView>, 3> u;
   for (int a = 0; a < dim; ++a) u[a].emplace(grid_.phase_dm(), local_velocity_[a], true);
   FieldView viscosity(grid_.phase_dm(), coefficients_.viscosity, false, true);
+  FieldView second_viscosity(grid_.phase_dm(), coefficients_.second_viscosity, false, true);
   FieldView beta(grid_.phase_dm(), coefficients_.drag, false, true);
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
@@ -184,6 +185,7 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
     const PetscInt P = eps.position(g);
     const double eps_f = eps.at(P, 0);
     viscosity(g, 0) = eps_f * mu_f;
+    second_viscosity(g, 0) = -2.0 / 3.0 * eps_f * mu_f;  // a Newtonian fluid's (Stokes' hypothesis: no bulk viscosity)
     for (int m = 0; m < phases; ++m) theta(g, m) = 0.0;
     double eps_s_total = 0;
     for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps.at(P, m), 0.0);
@@ -221,6 +223,8 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
       p_s(g, m) = share * plastic.p_s;
       const double previous_viscosity = viscosity(g, m);
       viscosity(g, m) = share * plastic.mu_s;
+      // The frictional stress has no bulk part (MFiX: lambda of the Schaeffer model is zero).
+      second_viscosity(g, m) = 0.0;
       stiffness(g, m) = share * plastic.dp_s_deps_s;
       // Drag between this solid and the following ones (Syamlal 1987), g0 between the two.
       for (int l = m + 1; l < phases && solids_drag_; ++l) {
@@ -260,6 +264,7 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
           const closures::KineticTheoryCoefficients c = kinetic_theory_->coefficients(kt);
           p_s(g, m) += c.p_s;
           viscosity(g, m) += c.mu_s;
+          second_viscosity(g, m) = c.lambda_s;
           // d(K1 eps^2 Theta)/d eps at fixed Theta and g0: 2 p_s/eps
           stiffness(g, m) += 2.0 * c.p_s / eps_m;
         }

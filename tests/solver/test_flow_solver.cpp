@@ -300,3 +300,100 @@ TEST_CASE("manufactured flow: limited convection is second order, upwind first",
   CHECK(std::log2(u32 / u64) == Approx(1.0).margin(0.2));    // 0.86
   CHECK(s64 < u64 / 10.0);                                    // 0.0017 against 0.032
 }
+
+namespace {
+
+// Steady flow at superficial velocity U up through solids held still at a fraction rising
+// linearly with height, eps_s = s0 + k y, with no drag, a constant shear viscosity mu and second
+// viscosity lambda. Continuity gives v = U / eps_f with eps_f = 1 - s0 - k y, and the 1D momentum
+// balance rho U v' = -eps_f p' + (2 mu + lambda) v'' integrates in closed form between heights a
+// and b (v' = U k / eps_f^2, v'' = 2 U k^2 / eps_f^3):
+//   p(b) - p(a) = (2 mu + lambda) (2 U k / 3) (eps_f(b)^-3 - eps_f(a)^-3) - (rho U^2 / 2) (eps_f(b)^-2 - eps_f(a)^-2).
+// Returns the relative error of the solver's p(b) - p(a) between the centres of the 4th cell and
+// the 4th from the top; `expected` receives the closed form's value.
+double expanding_flow_pressure_error(int cells, double lambda, double* expected) {
+  const std::string text = R"(
+[domain]
+dimension = 2
+length = [0.02, 0.1]
+gravity = [0.0, 0.0]
+[mesh]
+cells = [2, )" + std::to_string(cells) + R"(]
+[fluid]
+density = 1.0
+viscosity = 1.0
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[closures]
+eps_star = 0.37
+[walls]
+fluid = "free-slip"
+[[boundaries]]
+name = "inlet"
+type = "velocity-inflow"
+side = "y-"
+velocity = 1.0e-2
+[[boundaries]]
+name = "outlet"
+type = "pressure-outflow"
+side = "y+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 1.0
+dt = 1.0
+)";
+  const scene::Scene s = scene::parse_scene(text, "expanding_flow.toml");
+  const double U = 1.0e-2, rho = 1.0, mu = 1.0, s0 = 0.2, k = 3.0;
+  StaggeredGrid grid(PETSC_COMM_WORLD, s, 2);
+  FlowSettings settings;
+  settings.density = {rho, 2650.0};
+  settings.patch_pressure = {0.0, 0.0};
+  settings.solids_fixed = true;
+  settings.momentum_relaxation = 0.5;
+  // The fluid fraction at the faces by a limiter: on a linear profile it is the exact face value,
+  // where upwind would take the cell's below and shift v = U/eps_f by half a cell (first order).
+  settings.fraction_convection = scene::Convection::superbee;
+  FlowSolver solver(grid, settings);
+  FlowState state(grid), old(grid);
+  FlowCoefficients coefficients(grid);
+  {
+    FieldView eps(grid.phase_dm(), state.fractions, false, true);
+    for_each_owned(grid, [&](const GridIndex& g) {
+      const double solids = s0 + k * grid.centre(1, g[1]);
+      eps(g, 0) = 1.0 - solids;
+      eps(g, 1) = solids;
+    });
+  }
+  fill(grid, coefficients.viscosity, grid.phase_dm(), {mu, 0.0});
+  fill(grid, coefficients.second_viscosity, grid.phase_dm(), {lambda, 0.0});
+  solver.apply_boundary_values(state);
+  run_to_steady_state(solver, state, old, coefficients, 100.0, 1e-12);
+
+  FieldView p(grid.cell_dm(), state.pressure, false);
+  const PetscInt low = grid.first_cell(1) + 3, high = grid.last_cell(1) - 3;
+  const GridIndex a{grid.first_cell(0), low, 0}, b{grid.first_cell(0), high, 0};
+  auto eps_f = [&](PetscInt j) { return 1.0 - s0 - k * grid.centre(1, j); };
+  *expected = (2.0 * mu + lambda) * (2.0 * U * k / 3.0) * (std::pow(eps_f(high), -3) - std::pow(eps_f(low), -3)) -
+              0.5 * rho * U * U * (std::pow(eps_f(high), -2) - std::pow(eps_f(low), -2));
+  return (p(b) - p(a)) / *expected - 1.0;
+}
+
+}  // namespace
+
+TEST_CASE("an expanding flow's pressure carries the bulk part of its viscous stress", "[solver][verification]") {
+  // Through a bed whose fluid fraction falls with height the water speeds up, so tr(D) = v' is
+  // not zero and lambda tr(D) adds to the normal stress 2 mu v'. With lambda = 2 mu it doubles
+  // the viscous pressure change; leaving the term out would miss half of it.
+  double expected_coarse = 0, expected_fine = 0;
+  const double coarse = expanding_flow_pressure_error(20, 2.0, &expected_coarse);
+  const double fine = expanding_flow_pressure_error(40, 2.0, &expected_fine);
+  CAPTURE(coarse, fine, expected_coarse, expected_fine);
+  // Second order: halving the cells quarters the error (1.0e-4 on 20 cells, 2.8e-5 on 40; the
+  // upwind convection of the momentum adds a first-order error of order rho U h / mu, 1e-6 of it).
+  CHECK(std::abs(fine) < 1e-4);
+  CHECK(std::abs(coarse / fine) == Approx(4.0).margin(0.5));
+}

@@ -26,6 +26,9 @@ struct FlowState {
 struct FlowCoefficients {
   explicit FlowCoefficients(const StaggeredGrid& grid);
   OwnedVec viscosity;        // phase_dm: effective shear viscosity of each phase (fluid: eps_f mu_f) [Pa s]
+  // phase_dm: the second viscosity lambda of each phase, tau = 2 mu D + lambda tr(D) I (fluid:
+  // -2/3 eps_f mu_f; a solid: the kinetic theory's lambda_s, the bulk viscosity less 2/3 mu_s) [Pa s]
+  OwnedVec second_viscosity;
   OwnedVec drag;             // phase_dm: slot m >= 1: beta between the fluid and solid m; slot 0 unused [kg/(m3 s)]
   // phase_dm [Pa]: slot m >= 1: the solids pressure of solid m (kinetic, plus its share of the
   // frictional); slot 0: the frictional (plastic) pressure P of the solids mixture, whose
@@ -111,7 +114,8 @@ class FlowSolver {
   OwnedVec pressure_rhs_, pressure_correction_;
   std::array<OwnedVec, 3> d_;  // phase_dm: velocity change per unit pressure-correction difference [m/(s Pa)]
   std::array<OwnedVec, 3> solids_response_;
-  OwnedVec local_fractions_, local_old_fractions_, local_pressure_, local_viscosity_, local_drag_, local_solids_pressure_;
+  OwnedVec local_fractions_, local_old_fractions_, local_pressure_, local_viscosity_, local_second_viscosity_, local_drag_,
+      local_solids_pressure_;
   std::array<OwnedVec, 3> local_velocity_, local_old_velocity_, local_d_;
   // The TVD deferred correction of the momentum control-volume face on the +b side of each face
   // (per axis b, per phase), computed once per assembly: neighbouring control volumes share it.
