@@ -449,16 +449,19 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).
-  // The solids viscosity's 0.5 keeps the Schaeffer viscosity from flipping between iterations
-  // (the jet benchmark to 0.5 s: 4 instead of 16 retried steps, 10.6 instead of 11.8 outer a step).
-  const UnderRelaxation defaults{0.8, 0.7, 0.8, 0.5};
+  // The frictional viscosity's 0.5 keeps the Schaeffer viscosity from flipping between iterations
+  // (the jet benchmark to 0.5 s: 4 instead of 16 retried steps, 10.6 instead of 11.8 outer a
+  // step); the granular temperature's 0.5 (MFiX's UR_FAC(8)) does the same for the kinetic stress
+  // of a loosening bed.
+  const UnderRelaxation defaults{0.8, 0.7, 0.8, 0.5, 0.5};
   scene.numerics.under_relaxation = defaults;
   if (auto ur = nu.table_if("under_relaxation")) {
     const Range factor{0.0, 1.0, true, false, "-"};
     scene.numerics.under_relaxation.pressure = ur->number_or("pressure", defaults.pressure, factor);
     scene.numerics.under_relaxation.momentum = ur->number_or("momentum", defaults.momentum, factor);
     scene.numerics.under_relaxation.solids_fraction = ur->number_or("solids_fraction", defaults.solids_fraction, factor);
-    scene.numerics.under_relaxation.solids_viscosity = ur->number_or("solids_viscosity", defaults.solids_viscosity, factor);
+    scene.numerics.under_relaxation.frictional_viscosity = ur->number_or("frictional_viscosity", defaults.frictional_viscosity, factor);
+    scene.numerics.under_relaxation.granular_temperature = ur->number_or("granular_temperature", defaults.granular_temperature, factor);
     ur->finish();
   }
   nu.finish();

@@ -228,8 +228,9 @@ std::string to_toml(const Scene& s) {
   w.key("extrapolate_first_iterate", s.numerics.extrapolate_first_iterate);
   w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
                                 number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
-                                number(s.numerics.under_relaxation.solids_fraction) + ", solids_viscosity = " +
-                                number(s.numerics.under_relaxation.solids_viscosity) + " }");
+                                number(s.numerics.under_relaxation.solids_fraction) + ", frictional_viscosity = " +
+                                number(s.numerics.under_relaxation.frictional_viscosity) + ", granular_temperature = " +
+                                number(s.numerics.under_relaxation.granular_temperature) + " }");
 
   w.section("output");
   w.text("directory", s.output.directory.string());

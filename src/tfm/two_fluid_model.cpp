@@ -62,6 +62,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   }
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), solids_stiffness_.out()));
+  QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), frictional_viscosity_.out()));
   for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecDuplicate(state_.velocity[a], previous_velocity_[a].out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), granular_temperature_.out()));
   for (OwnedVec* v : {&local_stiffness_, &local_fractions_, &local_old_fractions_})
@@ -107,7 +108,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   update_coefficients();
 }
 
-void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
+void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   const auto& scene = scene_;
   QS_CHECK(DMGlobalToLocal(grid_.phase_dm(), state_.fractions, INSERT_VALUES, local_fractions_));
@@ -121,6 +122,9 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
   FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
+  FieldView frictional_viscosity(grid_.phase_dm(), frictional_viscosity_, false, true);
+  // The value at the previous iterate moved the fraction w toward the closures' value.
+  auto relaxed = [](double previous, double closure_value, double w) { return w < 1.0 ? previous + w * (closure_value - previous) : closure_value; };
   const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, bed_eps_star = scene.closures.eps_star;
 
   // Positions in the phase DM's local vectors, shared by eps and u (one layout): the point's
@@ -186,7 +190,7 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
     const double eps_f = eps.at(P, 0);
     viscosity(g, 0) = eps_f * mu_f;
     second_viscosity(g, 0) = -2.0 / 3.0 * eps_f * mu_f;  // a Newtonian fluid's (Stokes' hypothesis: no bulk viscosity)
-    for (int m = 0; m < phases; ++m) theta(g, m) = 0.0;
+    theta(g, 0) = 0.0;
     double eps_s_total = 0;
     for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps.at(P, m), 0.0);
     // The packing limit of this cell's mixture (a fine fraction fills the voids of a coarse one).
@@ -221,8 +225,8 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
       beta(g, m) = eps_m > 0 ? drag_->beta({eps_f, eps_m, std::sqrt(slip_squared), solid.diameter, rho_f, mu_f}) : 0.0;
       const double share = eps_s_total > dilute_fraction ? eps_m / eps_s_total : 0.0;
       p_s(g, m) = share * plastic.p_s;
-      const double previous_viscosity = viscosity(g, m);
-      viscosity(g, m) = share * plastic.mu_s;
+      frictional_viscosity(g, m) = relaxed(frictional_viscosity(g, m), share * plastic.mu_s, relaxation.frictional_viscosity);
+      viscosity(g, m) = frictional_viscosity(g, m);
       // The frictional stress has no bulk part (MFiX: lambda of the Schaeffer model is zero).
       second_viscosity(g, m) = 0.0;
       stiffness(g, m) = share * plastic.dp_s_deps_s;
@@ -246,6 +250,8 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
         (*solids_drag[FlowCoefficients::pair_index(m, l, phases)])(g) = coupling;
       }
       // The algebraic granular temperature's kinetic stress; at rest (no strain) it vanishes.
+      const double previous_theta = theta(g, m);
+      theta(g, m) = 0.0;
       if (kinetic_theory_ && eps_m > dilute_fraction && eps_s_total < 1.0) {
         // tr(D) and D:D of the solid's own strain rate, shear included: a sheared bed produces
         // granular temperature as much as a compressed one.
@@ -255,11 +261,12 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
           tr_D = D.trace();
           D_D = D.squaredNorm();
         }
-        if (D_D > 0) {
-          const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                     static_cast<std::size_t>(m - 1));
-          closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, std::min(g0, 1e6)};
-          kt.theta = kinetic_theory_->algebraic_temperature(kt, tr_D, D_D);
+        const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
+                                                   static_cast<std::size_t>(m - 1));
+        closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, std::min(g0, 1e6)};
+        const double local_equilibrium = D_D > 0 ? kinetic_theory_->algebraic_temperature(kt, tr_D, D_D) : 0.0;
+        kt.theta = relaxed(previous_theta, local_equilibrium, relaxation.granular_temperature);
+        if (kt.theta > 0) {
           theta(g, m) = kt.theta;
           const closures::KineticTheoryCoefficients c = kinetic_theory_->coefficients(kt);
           p_s(g, m) += c.p_s;
@@ -269,8 +276,6 @@ void TwoFluidModel::update_coefficients(double viscosity_relaxation) {
           stiffness(g, m) += 2.0 * c.p_s / eps_m;
         }
       }
-      if (viscosity_relaxation < 1.0)
-        viscosity(g, m) = previous_viscosity + viscosity_relaxation * (viscosity(g, m) - previous_viscosity);
     }
   });
 }
@@ -450,12 +455,14 @@ StepReport TwoFluidModel::advance(double dt) {
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
       report.outer_iterations = outer;
-      // The solids viscosity relaxed from the second iteration on: Schaeffer's mu ~ 1/sqrt(I2D)
-      // fed back through the strain rate it produces makes the lagged viscosity flip between
-      // high and low on alternate iterations where the bed starts to yield (the outer iteration
-      // then stalls with a period-2 residual). The first iteration takes the closures' value
-      // at the start-of-step state, so a step and its retry start alike.
-      update_coefficients(outer == 1 ? 1.0 : scene_.numerics.under_relaxation.solids_viscosity);
+      // The solids stress relaxed from the second iteration on: Schaeffer's mu ~ 1/sqrt(I2D), and
+      // the algebraic Theta ~ D:D, fed back through the strain rate they produce make the lagged
+      // coefficients flip between high and low on alternate iterations where a bed yields or
+      // loosens (the outer iteration then stalls with a period-2 residual). The first iteration
+      // takes the closures' values at the start-of-step state, so a step and its retry start alike.
+      const auto& factors = scene_.numerics.under_relaxation;
+      update_coefficients(outer == 1 ? CoefficientRelaxation{}
+                                     : CoefficientRelaxation{factors.frictional_viscosity, factors.granular_temperature});
       const OuterIterationReport flow = flow_.iterate(state_, old_, coefficients_, dt);
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;

@@ -46,7 +46,8 @@ TEST_CASE("the minimal scene gets the documented defaults", "[scene]") {
   CHECK(s.numerics.under_relaxation.pressure == 0.8);
   CHECK(s.numerics.under_relaxation.momentum == 0.7);
   CHECK(s.numerics.under_relaxation.solids_fraction == 0.8);
-  CHECK(s.numerics.under_relaxation.solids_viscosity == 0.5);
+  CHECK(s.numerics.under_relaxation.frictional_viscosity == 0.5);
+  CHECK(s.numerics.under_relaxation.granular_temperature == 0.5);
   CHECK(s.output.directory == "out/minimal");
   CHECK(s.output.fields_every == Approx(0.05));
   CHECK(s.output.monitors.at(0).every == 0.0);

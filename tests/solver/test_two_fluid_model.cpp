@@ -839,11 +839,12 @@ TEST_CASE("the algebraic granular temperature of a sheared suspension comes from
   CHECK(checked > 0);
 }
 
-TEST_CASE("the relaxed solids viscosity moves the set fraction of the way to the closures' value", "[tfm][numerics]") {
-  // The kinetic-theory viscosity grows with the shear rate (through the algebraic Theta), so the
-  // closures give mu_A at gamma = 2/s and mu_B at 4/s. Updating at 4/s with relaxation 0.5 from
-  // the coefficients of 2/s must give mu_A + 0.5 (mu_B - mu_A) in every cell; the fluid's
-  // viscosity and every other coefficient stay the closures' own.
+TEST_CASE("a relaxed granular temperature moves the set fraction of the way, the kinetic stress with it", "[tfm][numerics]") {
+  // The algebraic Theta grows with the shear rate: Theta_A at gamma = 2/s, Theta_B at 4/s.
+  // Updating at 4/s with the granular temperature relaxed by 0.5 from the coefficients of 2/s
+  // must give Theta_A + 0.5 (Theta_B - Theta_A) in every cell, and the kinetic theory's mu_s and
+  // p_s at that Theta (the closure evaluated here apart from the solver); the fluid's viscosity
+  // and the drag stay the closures' own.
   const scene::Scene s = sheared_suspension();
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   const auto& grid = model.grid();
@@ -857,23 +858,35 @@ TEST_CASE("the relaxed solids viscosity moves the set fraction of the way to the
   };
   shear_solids(model, 4.0);
   model.update_coefficients();
-  const std::vector<double> mu_b = values(model.coefficients().viscosity), p_s_b = values(model.coefficients().solids_pressure);
+  const std::vector<double> theta_b = values(model.granular_temperature()), mu_b = values(model.coefficients().viscosity),
+                            beta_b = values(model.coefficients().drag);
   shear_solids(model, 2.0);
   model.update_coefficients();
-  const std::vector<double> mu_a = values(model.coefficients().viscosity);
+  const std::vector<double> theta_a = values(model.granular_temperature());
   shear_solids(model, 4.0);
-  model.update_coefficients(0.5);
-  const std::vector<double> mu = values(model.coefficients().viscosity), p_s = values(model.coefficients().solids_pressure);
-  REQUIRE(mu.size() == mu_a.size());
+  tfm::TwoFluidModel::CoefficientRelaxation relaxation;
+  relaxation.granular_temperature = 0.5;
+  model.update_coefficients(relaxation);
+  const std::vector<double> theta = values(model.granular_temperature()), mu = values(model.coefficients().viscosity),
+                            p_s = values(model.coefficients().solids_pressure), beta = values(model.coefficients().drag);
+
+  const auto kinetic_theory = closures::make_kinetic_theory(s.closures.kinetic_theory.model, s.closures.kinetic_theory.parameters);
+  const auto radial = closures::make_radial_distribution(s.closures.radial_distribution.model, s.closures.radial_distribution.parameters);
+  const std::vector<double> fractions{0.3}, diameters{1.0e-3};
+  const double g0 = radial->g0(fractions, diameters, s.closures.eps_star, 0, 0);
+  REQUIRE(theta.size() == theta_a.size());
   int differing = 0;
-  for (std::size_t i = 0; i < mu.size(); ++i) {
-    const bool solid = i % 2 == 1;  // phase 0 the fluid, phase 1 the solids
-    if (solid && mu_b[i] > 1.01 * mu_a[i]) ++differing;
-    const double expected = solid ? mu_a[i] + 0.5 * (mu_b[i] - mu_a[i]) : mu_b[i];
-    CHECK(mu[i] == Approx(expected).epsilon(1e-13));
-    CHECK(p_s[i] == Approx(p_s_b[i]).epsilon(1e-13));
+  for (std::size_t i = 1; i < theta.size(); i += 2) {  // the solids' slots (phase 1)
+    if (theta_b[i] > 1.01 * theta_a[i]) ++differing;
+    const double expected_theta = theta_a[i] + 0.5 * (theta_b[i] - theta_a[i]);
+    CHECK(theta[i] == Approx(expected_theta).epsilon(1e-13));
+    const closures::KineticTheoryCoefficients c = kinetic_theory->coefficients({0.3, expected_theta, 1.0e-3, 2650.0, 0.8, g0});
+    CHECK(mu[i] == Approx(c.mu_s).epsilon(1e-12));
+    CHECK(p_s[i] == Approx(c.p_s).epsilon(1e-12));
+    CHECK(mu[i - 1] == mu_b[i - 1]);  // the fluid's eps_f mu_f
+    CHECK(beta[i] == beta_b[i]);
   }
-  CHECK(differing > 0);  // the two shear rates give different viscosities somewhere
+  CHECK(differing > 0);  // the two shear rates give different temperatures somewhere
 }
 
 TEST_CASE("a step whose velocities change linearly in time starts from its answer when extrapolated", "[tfm][numerics]") {

@@ -148,7 +148,10 @@ struct TimeControl {
 
 struct UnderRelaxation {
   double pressure, momentum, solids_fraction;
-  double solids_viscosity;  // of the lagged solids viscosity between outer iterations of a step
+  // Of the lagged solids-stress coefficients between the outer iterations of a step (MFiX's
+  // UR_FAC(8) relaxes the granular temperature by 0.5).
+  double frictional_viscosity;
+  double granular_temperature;
 };
 
 struct Numerics {

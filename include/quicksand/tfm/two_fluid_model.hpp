@@ -51,11 +51,17 @@ class TwoFluidModel {
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
 
-  // Closures at the current iterate (called by advance; public for tests and output). With
-  // viscosity_relaxation w < 1 the solids viscosity moves only the fraction w of the way from
-  // its value at the previous iterate to the closures' value (advance does so from a step's
-  // second outer iteration on); every other coefficient is the closures' value.
-  void update_coefficients(double viscosity_relaxation = 1.0);
+  // Closures at the current iterate (called by advance; public for tests and output). A factor
+  // w < 1 in `relaxation` moves the frictional viscosity, or the algebraic granular temperature
+  // (and with it the kinetic theory's p_s, mu_s and lambda_s), only the fraction w of the way from
+  // its value at the previous iterate to the closures' value; advance does so from a step's second
+  // outer iteration on. Every other coefficient is the closures' value.
+  struct CoefficientRelaxation {
+    double frictional_viscosity = 1.0;
+    double granular_temperature = 1.0;
+  };
+  void update_coefficients(const CoefficientRelaxation& relaxation);
+  void update_coefficients() { update_coefficients(CoefficientRelaxation{}); }
 
  private:
   double correct_solids_fractions(double dt);  // returns the normalised solids continuity residual
@@ -74,6 +80,7 @@ class TwoFluidModel {
   OwnedVec hydrostatic_;
   OwnedVec granular_temperature_;  // phase_dm: the algebraic Theta of each solid [m2/s2] (0 for the fluid dof)
   OwnedVec solids_stiffness_;  // phase_dm: d p_s / d eps_s of each solid [Pa]
+  OwnedVec frictional_viscosity_;  // phase_dm: each solid's share of the frictional viscosity at the last update [Pa s]
   OwnedVec local_stiffness_, local_fractions_, local_old_fractions_;
   std::array<OwnedVec, 3> local_velocity_, local_response_;
   OwnedMat solids_matrix_;
