@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "quicksand/closures/registry.hpp"
@@ -760,8 +761,8 @@ namespace {
 
 // A suspension at eps_s = 0.3 in a periodic channel, no gravity, no friction: the solids' stress is
 // the kinetic theory's alone, driven by whatever strain rate a test sets.
-scene::Scene sheared_suspension() {
-  return scene::parse_scene(R"(
+std::string sheared_suspension_text() {
+  return R"(
 [domain]
 dimension = 2
 length = [0.04, 0.08]
@@ -795,8 +796,9 @@ eps_s = [0.3]
 [time]
 end = 1.0
 dt = 1.0e-3
-)", "sheared_suspension.toml");
+)";
 }
+scene::Scene sheared_suspension() { return scene::parse_scene(sheared_suspension_text(), "sheared_suspension.toml"); }
 
 // Simple shear u_x = gamma y of the solids on every x-face point.
 void shear_solids(tfm::TwoFluidModel& model, double gamma) {
@@ -967,4 +969,48 @@ under_relaxation = { pressure = 1.0, momentum = 1.0, solids_fraction = 1.0 }
     });
     CHECK(checked == 16);
   }
+}
+
+TEST_CASE("a relaxed frictional viscosity moves the set fraction of the way", "[tfm][numerics]") {
+  // A dense bed (eps_f = 0.355 below eps_star = 0.36: Schaeffer's P = 1e24 (0.005)^10 = 9.8 Pa)
+  // sheared at 2/s and at 4/s: mu = P sin(phi) / (2 sqrt(I2D)) halves between the two (2.4 and
+  // 1.2 Pa s, below the cap). Relaxed by 0.5, the update at 4/s from the coefficients of 2/s must
+  // land half way in every cell. No kinetic theory, so the frictional viscosity is all of mu.
+  std::string text = sheared_suspension_text();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  replace("eps_s = [0.3]", "eps_s = [0.645]");
+  replace("friction = \"none\"", "friction = \"schaeffer\"");
+  replace("granular_temperature = \"algebraic\"", "granular_temperature = \"none\"");
+  const scene::Scene s = scene::parse_scene(text, "sheared_dense_bed.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  const auto& grid = model.grid();
+  auto solids_viscosity = [&]() {
+    std::vector<double> out;
+    FieldView f(grid.phase_dm(), model.coefficients().viscosity, false);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      if (grid.is_cell(c)) out.push_back(f(c, 1));
+    });
+    return out;
+  };
+  shear_solids(model, 4.0);
+  model.update_coefficients();
+  const std::vector<double> mu_b = solids_viscosity();
+  shear_solids(model, 2.0);
+  model.update_coefficients();
+  const std::vector<double> mu_a = solids_viscosity();
+  shear_solids(model, 4.0);
+  tfm::TwoFluidModel::CoefficientRelaxation relaxation;
+  relaxation.frictional_viscosity = 0.5;
+  model.update_coefficients(relaxation);
+  const std::vector<double> mu = solids_viscosity();
+  int halved = 0;
+  for (std::size_t i = 0; i < mu.size(); ++i) {
+    if (mu_b[i] == Approx(0.5 * mu_a[i]).epsilon(1e-9)) ++halved;
+    CHECK(mu[i] == Approx(mu_a[i] + 0.5 * (mu_b[i] - mu_a[i])).epsilon(1e-13));
+  }
+  CHECK(halved > 0);  // the interior cells, where the shear is exactly gamma
 }
