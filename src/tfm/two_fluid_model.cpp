@@ -280,7 +280,7 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   });
 }
 
-double TwoFluidModel::correct_solids_fractions(double dt) {
+TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double dt) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM pdm = grid_.phase_dm(), cdm = grid_.cell_dm();
   QS_CHECK(DMGlobalToLocal(pdm, state_.fractions, INSERT_VALUES, local_fractions_));
@@ -290,7 +290,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
     QS_CHECK(DMGlobalToLocal(pdm, state_.velocity[a], INSERT_VALUES, local_velocity_[a]));
     QS_CHECK(DMGlobalToLocal(pdm, flow_.solids_response(a), INSERT_VALUES, local_response_[a]));
   }
-  double residual = 0, throughput = 0;
+  double residual = 0, throughput = 0, clipped = 0;
   for (int m = 1; m < phases; ++m) {
     const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
     {
@@ -365,7 +365,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
     FieldView K(pdm, local_stiffness_, true);
     {
       // A fraction the correction takes below zero is set to zero, and the solids mass that
-      // removes counts in this iteration's residual: an intermediate iterate that overshoots at
+      // adds counts in this iteration's residual: an intermediate iterate that overshoots at
       // the edge of a cavity need not fail the step, but a converged one conserves mass to the
       // tolerance, clip included.
       FieldView eps(pdm, state_.fractions, false, true);
@@ -374,6 +374,7 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
         eps(c, m) += correction(c);
         if (eps(c, m) < 0.0) {
           residual += rho * -eps(c, m) * grid_.volume(c) / dt;
+          ++clipped;
           eps(c, m) = 0.0;
         }
       });
@@ -398,9 +399,9 @@ double TwoFluidModel::correct_solids_fractions(double dt) {
       eps(c, 0) = 1.0 - solids;
     });
   }
-  double totals[2] = {residual, throughput}, global[2];
-  QS_CHECK(MPI_Allreduce(totals, global, 2, MPI_DOUBLE, MPI_SUM, grid_.comm()));
-  return global[1] > 0 ? global[0] / global[1] : global[0];
+  double totals[3] = {residual, throughput, clipped}, global[3];
+  QS_CHECK(MPI_Allreduce(totals, global, 3, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  return {global[1] > 0 ? global[0] / global[1] : global[0], static_cast<long>(global[2])};
 }
 
 bool TwoFluidModel::fractions_in_bounds() {
@@ -467,7 +468,11 @@ StepReport TwoFluidModel::advance(double dt) {
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;
       report.linear_iterations += flow.momentum_iterations + flow.pressure_iterations;
-      report.solids_residual = solids_move ? correct_solids_fractions(dt) : 0.0;
+      if (solids_move) {
+        const SolidsCorrection solids = correct_solids_fractions(dt);
+        report.solids_residual = solids.residual;
+        report.clipped_fractions += solids.clipped_fractions;
+      }
       flow_.apply_boundary_values(state_);
       if (monitor_)
         QS_CHECK(PetscPrintf(grid_.comm(), "  outer %d: momentum %.3e continuity %.3e solids %.3e\n", outer,

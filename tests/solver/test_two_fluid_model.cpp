@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -632,12 +633,14 @@ namespace {
 // at U through a periodic channel (no gravity, free-slip walls, no slip between the phases, no
 // solids stress: the uniform flow is an exact solution and the fractions are simply advected).
 // Returns the Fourier amplitude of the wave after `steps` steps of dt over its initial one, and
-// the extremes of eps_s over the run.
+// the extremes of eps_s over the run. `profile` replaces the sine wave when given: eps_s at x / L.
 struct AdvectedWave {
   double amplitude_ratio, lowest, highest, solids_mass_change;
+  long clipped_fractions;  // over all steps
 };
 
-AdvectedWave advect_wave(const std::string& fraction_convection, int cells, double courant, int steps) {
+AdvectedWave advect_wave(const std::string& fraction_convection, int cells, double courant, int steps,
+                         const std::function<double(double)>& profile = {}) {
   const double length = 0.1, U = 0.01, dx = length / cells, dt = courant * dx / U;
   const double k = 2.0 * M_PI / length;
   const std::string text = R"(
@@ -685,7 +688,8 @@ max_outer_iterations = 200
   {
     FieldView eps(grid.phase_dm(), model.state().fractions, false, true);
     for_each_owned(grid, [&](const GridIndex& c) {
-      const double solids = 0.2 + 0.1 * std::sin(k * grid.centre(0, c[0]));
+      const double x = grid.centre(0, c[0]);
+      const double solids = profile ? profile(x / length) : 0.2 + 0.1 * std::sin(k * x);
       eps(c, 1) = solids;
       eps(c, 0) = 1.0 - solids;
     });
@@ -713,11 +717,12 @@ max_outer_iterations = 200
     });
   };
   const double initial = amplitude(), mass0 = model.mass(1);
-  AdvectedWave result{0, 1, 0, 0};
+  AdvectedWave result{0, 1, 0, 0, 0};
   for (int step = 0; step < steps; ++step) {
     const tfm::StepReport r = model.advance(dt);
     INFO(fraction_convection << " step " << step << ": " << r.failure);
     REQUIRE(r.converged);
+    result.clipped_fractions += r.clipped_fractions;
     extremes(result.lowest, result.highest);
   }
   result.amplitude_ratio = amplitude() / initial;
@@ -755,6 +760,22 @@ TEST_CASE("advected volume fractions: upwind decays by its amplification factor,
   // is of higher order, and superbee, the most compressive limiter, squares the crests, which
   // raises the wave's first Fourier amplitude a little rather than lowering it).
   CHECK(std::abs(time_only - superbee.amplitude_ratio) < 0.25 * (time_only - upwind.amplitude_ratio));
+}
+
+TEST_CASE("a solids front the correction overshoots is clipped at zero and the step still converges", "[tfm][verification][convection]") {
+  // A slab of sand (eps_s = 0.3 over a quarter of the channel, none elsewhere) carried at half a
+  // cell a step with superbee fractions: the deferred correction from the previous iterate makes
+  // the linearised solids correction take empty cells next to the slab's edges below zero on the
+  // way (thousands of times over the run). Each is set to zero instead of failing the step, the
+  // mass that adds counting in that iteration's solids residual; the steps converge, no fraction
+  // ends below zero, and the solids mass is conserved to the tolerance's order. (At this tight
+  // tolerance the clips of the last iterations are round-off, so the mass would hold without the
+  // accounting too; what it guards is a loose tolerance's last iterate.)
+  const AdvectedWave slab = advect_wave("superbee", 40, 0.5, 20, [](double x) { return x > 0.25 && x < 0.5 ? 0.3 : 0.0; });
+  CHECK(slab.clipped_fractions > 0);  // the test needs the clip to happen
+  CHECK(slab.lowest >= 0.0);
+  CHECK(slab.highest <= 0.3 + 1e-9);
+  CHECK(slab.solids_mass_change == Approx(0.0).margin(1e-9));
 }
 
 namespace {

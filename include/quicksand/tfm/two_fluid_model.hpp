@@ -29,6 +29,9 @@ struct StepReport {
   int outer_iterations = 0;
   double momentum_residual = 0, continuity_residual = 0, solids_residual = 0;
   PetscInt linear_iterations = 0;
+  // Solids fractions a correction took below zero and were set to zero, over the step's outer
+  // iterations (the mass that adds counts in each iteration's solids residual).
+  long clipped_fractions = 0;
   numerics::StepFailure failure_kind = numerics::StepFailure::outer_not_converged;  // when not converged
   std::string failure;  // why the step was refused, in words (empty when it converged)
 };
@@ -64,7 +67,11 @@ class TwoFluidModel {
   void update_coefficients() { update_coefficients(CoefficientRelaxation{}); }
 
  private:
-  double correct_solids_fractions(double dt);  // returns the normalised solids continuity residual
+  struct SolidsCorrection {
+    double residual;         // the normalised solids continuity residual, clipped mass included
+    long clipped_fractions;  // fractions set to zero from below (all ranks)
+  };
+  SolidsCorrection correct_solids_fractions(double dt);
   bool fractions_in_bounds();
 
   const scene::Scene& scene_;
