@@ -513,6 +513,19 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       // b = rho eps^n V u^n/dt + eps rho g V - eps A (p_E - p_W) - A (p_s,E - p_s,W)
       double source = transient * u_old.at(P0, m) + eps_face * rho * settings_.gravity[a] * volume -
                       eps_face * area * (p.at(cell1) - p.at(cell0));
+      if (m == 0 && open_patch != nullptr && open_patch->total_pressure) {
+        // A total-pressure inflow: the boundary cell holds the upstream total pressure P, and the
+        // static pressure at the patch is P - rho s^2 / 2 for the inflowing speed s. Linearised
+        // about the current iterate s*: P + rho s*^2 / 2 - rho s* s, whose last part goes to
+        // the diagonal (implicit: a lagged one lets the jet's speed oscillate from one iteration
+        // to the next, its feedback being of order one where drag is weak).
+        const double inward = open_low ? 1.0 : -1.0;
+        const double speed = inward * ua.at(P0, m);
+        if (speed > 0) {
+          a_p(m) += eps_face * area * rho * speed;
+          source += inward * eps_face * area * 0.5 * rho * speed * speed;
+        }
+      }
       if (m > 0) {
         // -grad p_kinetic,m - (eps_m / eps_s) grad P: the frictional pressure P of the mixture
         // pushes each solid by its share of the solids volume (so a layered bed of two mixtures

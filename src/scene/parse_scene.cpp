@@ -244,7 +244,10 @@ Patch read_patch(TableReader& t, const Domain& domain, std::size_t phases, const
     case PatchType::pressure_outflow:
       p.pressure = t.number("pressure", any_number("Pa"));
       p.pressure_reference = t.choice("pressure_reference", references) == "excess" ? PressureReference::excess : PressureReference::gauge;
-      if (p.type == PatchType::pressure_inflow) p.solids_pass = t.boolean_or("solids_pass", false);
+      if (p.type == PatchType::pressure_inflow) {
+        p.solids_pass = t.boolean_or("solids_pass", false);
+        p.total_pressure = t.choice_or("pressure_kind", "static", {"static", "total"}) == "total";
+      }
       break;
     case PatchType::velocity_inflow:
       p.velocity = t.number("velocity", any_number("m/s"));

@@ -204,7 +204,10 @@ std::string to_toml(const Scene& s) {
       w.key("pressure", p.pressure);
       w.text("pressure_reference", to_string(p.pressure_reference));
     }
-    if (p.type == PatchType::pressure_inflow) w.key("solids_pass", p.solids_pass);
+    if (p.type == PatchType::pressure_inflow) {
+      w.key("solids_pass", p.solids_pass);
+      w.text("pressure_kind", p.total_pressure ? "total" : "static");
+    }
     if (p.type == PatchType::velocity_inflow) {
       w.key("velocity", p.velocity);
       w.key("eps_s", numbers(p.eps_s));

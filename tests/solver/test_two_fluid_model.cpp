@@ -1035,3 +1035,74 @@ TEST_CASE("a relaxed frictional viscosity moves the set fraction of the way", "[
   }
   CHECK(halved > 0);  // the interior cells, where the shear is exactly gamma
 }
+
+TEST_CASE("a total-pressure inflow drives water at Bernoulli's speed, a static one without bound", "[tfm][verification][boundaries]") {
+  // Water alone in a frictionless channel (free-slip walls, no sand) between a pressure inflow
+  // at p0 = 50 Pa and an outflow at 0. With p0 the total pressure of water at rest upstream, the
+  // steady flow has the outflow's static pressure everywhere and p0 = rho u^2 / 2 at the inlet:
+  // u = sqrt(2 p0 / rho) = 0.3162 m/s. Taken as the static pressure at the inlet, p0 keeps
+  // accelerating the water: u = p0 t / (rho L'), with L' = L + dx = 0.105 m the distance between
+  // the two pressures (held in the boundary cells, half a cell beyond each end): 2.381 m/s after
+  // 5 s, exact for backward Euler, and no steady state.
+  const std::string text = R"(
+[domain]
+dimension = 2
+length = [0.1, 0.01]
+gravity = [0.0, 0.0]
+[mesh]
+cells = [20, 2]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[closures]
+eps_star = 0.36
+friction = "none"
+granular_temperature = "none"
+[walls]
+fluid = "free-slip"
+solids = "free-slip"
+[[boundaries]]
+name = "inlet"
+type = "pressure-inflow"
+side = "x-"
+pressure = 50.0
+pressure_reference = "gauge"
+pressure_kind = "KIND"
+[[boundaries]]
+name = "outlet"
+type = "pressure-outflow"
+side = "x+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 5.0
+dt = 0.05
+[numerics]
+tolerance = 1.0e-9
+linear_tolerance = 1.0e-12
+)";
+  auto speed_after = [&](const std::string& kind, double seconds) {
+    std::string scene_text = text;
+    scene_text.replace(scene_text.find("KIND"), 4, kind);
+    const scene::Scene s = scene::parse_scene(scene_text, "channel_" + kind + ".toml");
+    tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+    const double dt = 0.05;
+    for (int step = 0; step < static_cast<int>(std::lround(seconds / dt)); ++step) {
+      const tfm::StepReport r = model.advance(dt);
+      INFO(kind << " step " << step << ": " << r.failure);
+      REQUIRE(r.converged);
+    }
+    PetscReal fastest = 0;
+    VecStrideMax(model.state().velocity[0], 0, nullptr, &fastest);
+    return fastest;
+  };
+  const double bernoulli = std::sqrt(2.0 * 50.0 / 1000.0);
+  // e^(-t u / L) of the start-up left after 5 s: the flow is steady to round-off.
+  CHECK(speed_after("total", 5.0) == Approx(bernoulli).epsilon(1e-5));
+  CHECK(speed_after("static", 5.0) == Approx(50.0 * 5.0 / (1000.0 * 0.105)).epsilon(1e-6));
+}

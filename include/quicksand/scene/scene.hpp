@@ -134,6 +134,10 @@ struct Patch {
   double velocity = 0;                     // inflow speed normal to the side, into the box [m/s]
   std::vector<double> eps_s;               // inflowing solids fractions (velocity inflow)
   bool solids_pass = false;                // pressure inflow: false = a screen that holds the sand back
+  // Pressure inflow: true = `pressure` is the total (stagnation) pressure of water at rest
+  // upstream, p + rho_f u^2 / 2 at the patch for the inflowing water (Bernoulli, no loss); false =
+  // the static pressure at the patch (MFiX's PI).
+  bool total_pressure = false;
   Walls slip{Slip::no_slip, Slip::free_slip};
   std::string side_name() const;           // "y-", "x+", ...
 };
