@@ -202,15 +202,14 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
     bool strain_interior = true;
     for (int b = 0; b < dim; ++b)
       strain_interior = strain_interior && eps.contains_along(b, g[b] - 1) && eps.contains_along(b, g[b] + 1);
+    // The first solid's strain rate, which both the friction and its kinetic theory read.
+    const Eigen::Matrix3d first_solid_strain =
+        strain_interior && phases > 1 && (friction_ || kinetic_theory_) ? strain_rate(g, P, 1) : Eigen::Matrix3d::Zero();
     // Frictional stress of the packed mixture, shared among the phases by volume fraction (MFiX).
     closures::FrictionalStress plastic{0, 0, 0};
     if (friction_ && eps_s_total > dilute_fraction && eps_f < eps_star) {
       // I2D of the mixture from the first solid phase's strain rate (a packed bed moves as one).
-      double i2d = 0;
-      if (strain_interior) {
-        const Eigen::Matrix3d D = strain_rate(g, P, 1);
-        i2d = closures::strain_rate_second_invariant(D);
-      }
+      const double i2d = strain_interior ? closures::strain_rate_second_invariant(first_solid_strain) : 0.0;
       plastic = friction_->stress({eps_f, eps_star, scene.solids.front().friction_angle, i2d});
     }
     p_s(g, 0) = plastic.p_s;
@@ -257,15 +256,19 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
         // granular temperature as much as a compressed one.
         double tr_D = 0, D_D = 0;
         if (strain_interior) {
-          const Eigen::Matrix3d D = strain_rate(g, P, m);
+          const Eigen::Matrix3d D = m == 1 ? first_solid_strain : strain_rate(g, P, m);
           tr_D = D.trace();
           D_D = D.squaredNorm();
         }
-        const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                   static_cast<std::size_t>(m - 1));
-        closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, std::min(g0, 1e6)};
-        const double local_equilibrium = D_D > 0 ? kinetic_theory_->algebraic_temperature(kt, tr_D, D_D) : 0.0;
-        kt.theta = relaxed(previous_theta, local_equilibrium, relaxation.granular_temperature);
+        // A cell at rest with no temperature left to relax keeps Theta = 0 (no g0 needed).
+        closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, 0.0};
+        if (D_D > 0 || previous_theta > 0) {
+          const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
+                                                     static_cast<std::size_t>(m - 1));
+          kt.g0 = std::min(g0, 1e6);
+          const double local_equilibrium = D_D > 0 ? kinetic_theory_->algebraic_temperature(kt, tr_D, D_D) : 0.0;
+          kt.theta = relaxed(previous_theta, local_equilibrium, relaxation.granular_temperature);
+        }
         if (kt.theta > 0) {
           theta(g, m) = kt.theta;
           const closures::KineticTheoryCoefficients c = kinetic_theory_->coefficients(kt);
