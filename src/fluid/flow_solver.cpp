@@ -94,6 +94,8 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
   QS_CHECK(DMCreateMatrix(grid.phase_matrix_dm(), momentum_matrix_.out()));
   QS_CHECK(DMCreateMatrix(grid.cell_matrix_dm(), pressure_matrix_.out()));
   QS_CHECK(MatSetOption(momentum_matrix_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  momentum_entries_.emplace(momentum_matrix_, grid.phase_matrix_dm());
+  pressure_entries_.emplace(pressure_matrix_, grid.cell_matrix_dm());
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), momentum_rhs_.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), momentum_residual_.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), momentum_diagonal_.out()));
@@ -323,16 +325,11 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     return total > least_fraction ? std::max(eps.at(P, m), 0.0) / total : 0.0;
   };
 
-  QS_CHECK(MatZeroEntries(momentum_matrix_));
+  StencilMatrix::Assembly matrix(*momentum_entries_);
   const double gravity_magnitude = std::sqrt(settings_.gravity[0] * settings_.gravity[0] + settings_.gravity[1] * settings_.gravity[1] +
                                              settings_.gravity[2] * settings_.gravity[2]);
   Block diagonal(phases, phases);
-  // One block row: the diagonal block and up to six neighbour blocks, row-major as PETSc reads them.
-  std::array<double, max_phases * 7 * max_phases> row_values;
-  const MatrixIndex matrix_index(grid_.phase_matrix_dm());
-  PetscInt columns[7]{};
   for_each_owned(grid_, [&](const GridIndex& g) {
-    const PetscInt row = matrix_index(g);
     diagonal.setIdentity();
     Column b_vector = Column::Zero(phases);
     Column d_rhs = Column::Zero(phases);
@@ -352,8 +349,8 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     const PetscInt out = rhs.position(g);  // in the global vectors rhs, d and e
     if (!solved) {
       // A fixed value: walls, inflows, and the grid points that are not faces at all.
-      QS_CHECK(MatSetValuesBlockedLocal(momentum_matrix_, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
       for (int m = 0; m < phases; ++m) {
+        matrix.at(g, StencilMatrix::diagonal_slot, m, m) += 1.0;
         rhs.at(out, m) = ua.at(P0, m);
         d.at(out, m) = 0.0;
         e.at(out, m) = 0.0;
@@ -382,15 +379,13 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     // Neighbour coefficients a_nb per phase, one slot per direction as above (2 a and 2 a + 1 along
     // a); neighbours beyond the box are not unknowns and enter through the boundary terms instead.
     std::array<bool, 6> used{};
-    std::array<PetscInt, 6> neighbour_column;
     std::array<std::array<double, max_phases>, 6> neighbour_coefficient;  // the first `phases` entries of the used slots
-    auto use_slot = [&](int slot, const GridIndex& at) {
+    auto use_slot = [&](int slot) {
       used[static_cast<std::size_t>(slot)] = true;
-      neighbour_column[static_cast<std::size_t>(slot)] = matrix_index(at);
       std::fill_n(neighbour_coefficient[static_cast<std::size_t>(slot)].begin(), phases, 0.0);
     };
-    if (!open_high) use_slot(2 * a, shifted(g, a, 1));
-    if (!open_low) use_slot(2 * a + 1, shifted(g, a, -1));
+    if (!open_high) use_slot(2 * a);
+    if (!open_low) use_slot(2 * a + 1);
     for (int b = 0; b < dim; ++b) {
       if (b == a) continue;
       const int third = 3 - a - b;  // the remaining axis in 3D
@@ -420,7 +415,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           s.slip_fluid = slip.fluid;
           s.slip_solids = slip.solids;
         } else {
-          use_slot(slot, shifted(g, b, sign));
+          use_slot(slot);
         }
       }
     }
@@ -590,23 +585,16 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         diagonal(m, l) -= coupling;
         diagonal(l, m) -= coupling;
       }
-    // The whole block row in one call: the diagonal block, then each neighbour's diagonal block.
-    int count = 0;
-    columns[count++] = row;
-    for (int slot = 0; slot < 6; ++slot)
-      if (used[static_cast<std::size_t>(slot)]) columns[count++] = neighbour_column[static_cast<std::size_t>(slot)];
-    const std::size_t stride = static_cast<std::size_t>(count * phases);
-    std::fill(row_values.begin(), row_values.begin() + static_cast<std::ptrdiff_t>(stride * phases), 0.0);
+    // The block row: the phase-coupling block on the diagonal, and each neighbour's coefficient
+    // on its block's diagonal (neighbours couple a phase only to itself). Slot s of this loop is
+    // the stencil's neighbour slot 1 + s.
     for (int r = 0; r < phases; ++r)
-      for (int q = 0; q < phases; ++q) row_values[r * stride + q] = diagonal(r, q);
-    int block = 1;
+      for (int q = 0; q < phases; ++q) matrix.at(g, StencilMatrix::diagonal_slot, r, q) += diagonal(r, q);
     for (int slot = 0; slot < 6; ++slot) {
       if (!used[static_cast<std::size_t>(slot)]) continue;
       for (int m = 0; m < phases; ++m)
-        row_values[m * stride + block * phases + m] = -neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)];
-      ++block;
+        matrix.at(g, 1 + slot, m, m) -= neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)];
     }
-    QS_CHECK(MatSetValuesBlockedLocal(momentum_matrix_, 1, &row, count, columns, row_values.data(), ADD_VALUES));
     for (int m = 0; m < phases; ++m) rhs.at(out, m) = b_vector(m);
     // d = M^-1 (A eps_face): how each phase's velocity answers a unit pressure difference; and
     // how each solid answers a unit difference of its own solids pressure, [M^-1 A e_m]_m.
@@ -617,8 +605,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     e.at(out, 0) = 0.0;
     for (int m = 1; m < phases; ++m) e.at(out, m) = fixed_row[static_cast<std::size_t>(m)] ? 0.0 : inverse(m, m) * area;
   });
-  QS_CHECK(MatAssemblyBegin(momentum_matrix_, MAT_FINAL_ASSEMBLY));
-  QS_CHECK(MatAssemblyEnd(momentum_matrix_, MAT_FINAL_ASSEMBLY));
+  matrix.finish();
 }
 
 void FlowSolver::assemble_pressure_correction(double dt) {
@@ -632,17 +619,12 @@ void FlowSolver::assemble_pressure_correction(double dt) {
     d[a].emplace(dm, local_d_[a], true);
   }
   FieldView rhs(grid_.cell_dm(), pressure_rhs_, false, true);
-  QS_CHECK(MatZeroEntries(pressure_matrix_));
+  StencilMatrix::Assembly matrix(*pressure_entries_);
   double reference = 0;
-  const MatrixIndex matrix_index(grid_.cell_matrix_dm());
-  PetscInt columns[7]{};
-  PetscScalar values[7];
   for_each_owned(grid_, [&](const GridIndex& c) {
-    const PetscInt row = matrix_index(c);
     if (!grid_.is_cell(c)) {
       // Boundary cells: p' = 0 (a pressure patch holds its pressure; elsewhere nothing couples).
-      const PetscScalar one = 1.0;
-      QS_CHECK(MatSetValuesLocal(pressure_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
+      matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
       rhs(c) = 0.0;
       return;
     }
@@ -652,7 +634,6 @@ void FlowSolver::assemble_pressure_correction(double dt) {
     double imbalance = rho_f * (eps.at(P) - eps_old.at(P)) * grid_.volume(c) / dt;
     double throughput = 0;
     double diagonal_value = 0;
-    int count = 1;
     for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
       const PetscInt step = eps.step(f.axis);
       const PetscInt face = f.side > 0 ? P : P - step;
@@ -669,19 +650,15 @@ void FlowSolver::assemble_pressure_correction(double dt) {
       diagonal_value += coefficient;
       // A boundary cell's p' is zero: its column drops out and the matrix stays symmetric.
       if (f.beyond) return;
-      columns[count] = matrix_index(f.neighbour);
-      values[count++] = -coefficient;
+      matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) -= coefficient;
     });
-    columns[0] = row;
-    values[0] = diagonal_value > 0 ? diagonal_value : 1.0;
-    QS_CHECK(MatSetValuesLocal(pressure_matrix_, 1, &row, count, columns, values, ADD_VALUES));
+    matrix.at(c, StencilMatrix::diagonal_slot) += diagonal_value > 0 ? diagonal_value : 1.0;
     rhs(c) = -imbalance;
     // The scale of the imbalance: the mass flowing through the cell, plus a thousandth of the
     // cell's mass per step, so that a fluid at rest (no throughput) converges on round-off too.
     reference += throughput + 1e-3 * rho_f * eps.at(P) * grid_.volume(c) / dt;
   });
-  QS_CHECK(MatAssemblyBegin(pressure_matrix_, MAT_FINAL_ASSEMBLY));
-  QS_CHECK(MatAssemblyEnd(pressure_matrix_, MAT_FINAL_ASSEMBLY));
+  matrix.finish();
   QS_CHECK(MPI_Allreduce(&reference, &continuity_reference_, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
 }
 

@@ -72,6 +72,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_response_[a].out()));
   }
   QS_CHECK(DMCreateMatrix(grid_.cell_matrix_dm(), solids_matrix_.out()));
+  solids_entries_.emplace(solids_matrix_, grid_.cell_matrix_dm());
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), solids_rhs_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), solids_correction_.out()));
   QS_CHECK(DMCreateLocalVector(grid_.cell_dm(), local_solids_correction_.out()));
@@ -304,15 +305,10 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
         e[a].emplace(pdm, local_response_[a], true);
       }
       FieldView rhs(cdm, solids_rhs_, false, true);
-      QS_CHECK(MatZeroEntries(solids_matrix_));
-      const MatrixIndex matrix_index(grid_.cell_matrix_dm());
-      PetscInt columns[7]{};
-      PetscScalar values[7];
+      StencilMatrix::Assembly matrix(*solids_entries_);
       for_each_owned(grid_, [&](const GridIndex& c) {
-        const PetscInt row = matrix_index(c);
         if (!grid_.is_cell(c)) {
-          const PetscScalar one = 1.0;
-          QS_CHECK(MatSetValuesLocal(solids_matrix_, 1, &row, 1, &row, &one, ADD_VALUES));
+          matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
           rhs(c) = 0.0;
           return;
         }
@@ -324,7 +320,6 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
         const PetscInt P = eps.position(c);
         double imbalance = rho * (eps.at(P, m) - eps_old.at(P, m)) * volume / dt;
         double diagonal = rho * volume / dt;
-        int count = 1;
         for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
           const PetscInt step = eps.step(f.axis);
           const PetscInt face = f.side > 0 ? P : P - step, across = P + f.side * step;
@@ -341,18 +336,14 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
           diagonal += packing + (outflow ? rho * std::abs(velocity) * f.area : 0.0);
           const double off = -packing - (outflow ? 0.0 : rho * std::abs(velocity) * f.area);
           if (f.beyond || off == 0.0) return;
-          columns[count] = matrix_index(f.neighbour);
-          values[count++] = off;
+          matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) += off;
         });
-        columns[0] = row;
-        values[0] = diagonal;
-        QS_CHECK(MatSetValuesLocal(solids_matrix_, 1, &row, count, columns, values, ADD_VALUES));
+        matrix.at(c, StencilMatrix::diagonal_slot) += diagonal;
         rhs(c) = -imbalance;
         residual += std::abs(imbalance);  // this rank's cells; summed over the ranks below
         throughput += 1e-3 * rho * eps.at(P, m) * volume / dt;  // as the fluid's continuity scale
       });
-      QS_CHECK(MatAssemblyBegin(solids_matrix_, MAT_FINAL_ASSEMBLY));
-      QS_CHECK(MatAssemblyEnd(solids_matrix_, MAT_FINAL_ASSEMBLY));
+      matrix.finish();
     }
     QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
     QS_CHECK(VecSet(solids_correction_, 0.0));

@@ -5,9 +5,11 @@
 // tfm-numerics.md sections 2, 3 and 6 describe the method.
 #include <array>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "quicksand/fluid/stencil_matrix.hpp"
 #include "quicksand/grid.hpp"
 #include "quicksand/petsc.hpp"
 
@@ -110,6 +112,7 @@ class FlowSolver {
 
   // Created once, reused every iteration.
   OwnedMat momentum_matrix_, pressure_matrix_;
+  std::optional<StencilMatrix> momentum_entries_, pressure_entries_;  // where each stencil entry lives in their arrays
   OwnedVec momentum_rhs_, momentum_residual_, momentum_diagonal_;
   OwnedVec pressure_rhs_, pressure_correction_;
   std::array<OwnedVec, 3> d_;  // phase_dm: velocity change per unit pressure-correction difference [m/(s Pa)]

@@ -13,6 +13,7 @@
 //     not converged, or a volume fraction out of bounds: restore t_n, report why
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "quicksand/closures/registry.hpp"
@@ -91,6 +92,7 @@ class TwoFluidModel {
   OwnedVec local_stiffness_, local_fractions_, local_old_fractions_;
   std::array<OwnedVec, 3> local_velocity_, local_response_;
   OwnedMat solids_matrix_;
+  std::optional<StencilMatrix> solids_entries_;  // where each stencil entry lives in its arrays
   OwnedVec solids_rhs_, solids_correction_, local_solids_correction_;
   OwnedKsp solids_ksp_;
   bool monitor_ = false;  // -tfm_monitor: print the residuals of every outer iteration
