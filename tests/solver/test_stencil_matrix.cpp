@@ -39,7 +39,9 @@ double assembly_difference(MPI_Comm comm, int dimension, std::array<PetscInt, 3>
 
   PetscInt xs, ys, zs, xm, ym, zm;
   QS_CHECK(DMDAGetCorners(dm, &xs, &ys, &zs, &xm, &ym, &zm));
-  const MatrixIndex index(dm);
+  PetscInt gxs, gys, gzs, gxm, gym, gzm;  // a point's local (ghosted) number, as MatSetValuesBlockedLocal takes it
+  QS_CHECK(DMDAGetGhostCorners(dm, &gxs, &gys, &gzs, &gxm, &gym, &gzm));
+  auto index = [&](const GridIndex& p) { return ((p.k() - gzs) * gym + (p.j() - gys)) * gxm + (p.i() - gxs); };
   StencilMatrix writer(in_place, dm);
   StencilMatrix::Assembly assembly(writer);
   for (PetscInt k = zs; k < zs + zm; ++k)

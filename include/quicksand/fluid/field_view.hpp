@@ -69,26 +69,6 @@ class FieldView {
   PetscInt stride_j_ = 0, stride_k_ = 0, offset_ = 0;  // the array index is offset + k sk + j sj + i dof + c
 };
 
-// The local (ghosted) numbers of a DMDA matrix's grid points, as MatSetValuesLocal and
-// MatSetValuesBlockedLocal take them (blocks for a matrix with several dof): what
-// MatSetValuesStencil works out on every call, set up here once per assembly.
-class MatrixIndex {
- public:
-  explicit MatrixIndex(DM matrix_dm) {
-    PetscInt xm, ym, zm;
-    QS_CHECK(DMDAGetGhostCorners(matrix_dm, &start_[0], &start_[1], &start_[2], &xm, &ym, &zm));
-    stride_j_ = xm;
-    stride_k_ = xm * ym;
-  }
-  PetscInt operator()(const GridIndex& g) const {
-    return (g.k() - start_[2]) * stride_k_ + (g.j() - start_[1]) * stride_j_ + (g.i() - start_[0]);
-  }
-
- private:
-  std::array<PetscInt, 3> start_{};
-  PetscInt stride_j_ = 0, stride_k_ = 0;
-};
-
 // A grid point shifted by `offset` along `axis`.
 inline GridIndex shifted(GridIndex g, int axis, PetscInt offset) {
   g[axis] += offset;
