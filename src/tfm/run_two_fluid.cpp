@@ -72,7 +72,7 @@ void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Com
 }
 
 RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredGrid& grid, long cells, long linear_iterations,
-                     double start_time, double setup_seconds, double loop_seconds, long field_outputs) {
+                     long clipped_fractions, double start_time, double setup_seconds, double loop_seconds, long field_outputs) {
   const numerics::TimeStepStatistics& s = clock.statistics();
   RunSummary r;
   r.cells = cells;
@@ -81,6 +81,7 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
   r.retries = s.retries;
   r.outer_iterations_per_step = s.outer_iterations_per_step();
   r.linear_iterations_per_step = s.steps > 0 ? static_cast<double>(linear_iterations) / static_cast<double>(s.steps) : 0.0;
+  r.clipped_fractions = clipped_fractions;
   r.mean_dt = s.mean_dt();
   r.min_dt = s.min_dt;
   r.max_dt = s.max_dt;
@@ -117,7 +118,7 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
 std::string RunSummary::text() const {
   return std::to_string(cells) + " cells, " + std::to_string(steps) + " steps (" + std::to_string(retries) + " retried), " +
          number("%.1f", outer_iterations_per_step) + " outer and " + number("%.1f", linear_iterations_per_step) +
-         " linear iterations per step, dt mean " + number("%.2g", mean_dt) + " s (" + number("%.2g", min_dt) + " .. " +
+         " linear iterations per step, " + std::to_string(clipped_fractions) + " solids fractions clipped at zero, dt mean " + number("%.2g", mean_dt) + " s (" + number("%.2g", min_dt) + " .. " +
          number("%.2g", max_dt) + " s), t = " + number("%g", start_time) + " -> " + number("%g", end_time) + " s, wall " +
          number("%.3g", wall_seconds) + " s (set-up " + number("%.2g", setup_seconds) + " s), " +
          number("%.3g", microseconds_per_cell_step) + " us per cell per step, " + number("%.3g", wall_per_simulated_second) +
@@ -163,17 +164,18 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   const Clock::time_point loop_started = Clock::now();
   const numerics::ProgressLine progress(time.end);
   double last_progress = -1.0;
-  long linear_iterations = 0;
+  long linear_iterations = 0, clipped_fractions = 0;
   const long cells = scene.mesh.cell_count();
   while (!clock.finished()) {
     const double dt = clock.next_dt();
     const StepReport report = model.advance(dt);
     linear_iterations += static_cast<long>(report.linear_iterations);
+    clipped_fractions += report.clipped_fractions;
     if (!report.converged) {
       if (clock.reject(report.failure_kind, report.outer_iterations, report.failure) == numerics::AfterFailure::give_up) {
         // The model restored the start of the step: the last good state.
         if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-        const RunSummary summary = summarise(clock, model.grid(), cells, linear_iterations, 0.0, setup_seconds,
+        const RunSummary summary = summarise(clock, model.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
                                              seconds_since(loop_started), output.field_outputs());
         throw RunGaveUp(clock.give_up_message(), summary);
       }
@@ -202,7 +204,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   }
   // An end between two output times (--end) still leaves its state on disk.
   if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-  return summarise(clock, model.grid(), cells, linear_iterations, 0.0, setup_seconds, seconds_since(loop_started),
+  return summarise(clock, model.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds, seconds_since(loop_started),
                    output.field_outputs());
 }
 

@@ -7,7 +7,9 @@ Each run is examples/leaking_pipe_2d.toml (the paper's 324 x 60 cells) or, with 
 examples/leaking_pipe_2d_coarse.toml (96 x 45, rows graded to 0.73 mm at the slot), with the slot pressure and the end time set.
 
 Usage:
-  python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190] [--no-run]
+  python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190]
+                                         [--pressure-kind static|total] [--no-run]
+--pressure-kind sets the slot's inlet (the scene's own when not given) and writes to out/<kind>/.
 --no-run summarises and plots the runs already in out/ (several pressures may be run apart,
 in parallel, and brought together afterwards).
 Writes validation/leaking_pipe/out/<pressure>kPa/ (the runs), out/summary.csv (flowrate per
@@ -26,12 +28,16 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SCENE = os.path.join(ROOT, "examples", "leaking_pipe_2d.toml")
 COARSE_SCENE = os.path.join(ROOT, "examples", "leaking_pipe_2d_coarse.toml")
-QUICKSAND = os.path.join(ROOT, "build", "quicksand")
+QUICKSAND = os.environ.get("QUICKSAND", os.path.join(ROOT, "build", "quicksand"))  # another build: QUICKSAND=path
 
 
-def scene_text(pressure_kpa, directory, coarse):
+def scene_text(pressure_kpa, directory, coarse, pressure_kind):
     text = open(COARSE_SCENE if coarse else SCENE).read()
     text = re.sub(r"pressure = 27\.0e3 ", f"pressure = {pressure_kpa * 1e3:.1f} ", text)
+    if pressure_kind:
+        # the slot patch's pressure_kind (the only pressure inflow in the scene)
+        text = re.sub(r'\npressure_kind = "[a-z]+"[^\n]*', "", text)
+        text = re.sub(r"(\npressure = [0-9.e+-]+ [^\n]*upstream pressure[^\n]*)", rf'\1\npressure_kind = "{pressure_kind}"', text)
     text = re.sub(r'directory = ".*"', f'directory = "{directory}"', text)
     return text
 
@@ -49,15 +55,16 @@ def main():
     parser.add_argument("--end", type=float, default=3.0)
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--pressures", default="10,27,60,190")
+    parser.add_argument("--pressure-kind", choices=["static", "total"])
     parser.add_argument("--no-run", action="store_true")
     args = parser.parse_args()
-    out = os.path.join(HERE, "out")
+    out = os.path.join(HERE, "out", args.pressure_kind) if args.pressure_kind else os.path.join(HERE, "out")
     os.makedirs(out, exist_ok=True)
     summary = []
     for kpa in [float(p) for p in args.pressures.split(",")]:
         directory = os.path.join(out, f"{kpa:g}kPa")
         scene = os.path.join(out, f"leaking_pipe_{kpa:g}kPa.toml")
-        open(scene, "w").write(scene_text(kpa, directory, args.coarse))
+        open(scene, "w").write(scene_text(kpa, directory, args.coarse, args.pressure_kind))
         if not args.no_run:
             command = [QUICKSAND, "run", scene, "--end", str(args.end), "--overwrite", "--quiet"]
             if args.ranks > 1:

@@ -48,6 +48,8 @@ struct FlowSettings {
   // Per scene patch, the pressure datum of a pressure patch [Pa]: its boundary cells hold
   // p = datum + rho_f g . x at their centres.
   std::vector<double> patch_pressure;
+  // The solver's own defaults are MFiX's; a scene's (numerics.under_relaxation.momentum 0.7,
+  // numerics.linear_tolerance 1e-3) are set where the two-fluid model builds these settings.
   double momentum_relaxation = 0.5;   // Patankar under-relaxation of the momentum diagonal
   double pressure_relaxation = 0.8;
   double linear_tolerance = 1e-4;     // relative tolerance of the momentum and pressure solves

@@ -48,6 +48,7 @@ struct RunSummary {
   long retries = 0;                        // failed tries followed by another try
   double outer_iterations_per_step = 0;    // failed tries included
   double linear_iterations_per_step = 0;   // momentum + pressure Krylov iterations, failed tries included
+  long clipped_fractions = 0;              // solids fractions a correction took below zero, set to zero (failed tries included)
   double mean_dt = 0, min_dt = 0, max_dt = 0;  // accepted steps [s]
   double start_time = 0, end_time = 0;     // simulated span [s]
   double setup_seconds = 0;                // wall time before the time loop (model, t = 0 outputs)
@@ -56,8 +57,9 @@ struct RunSummary {
   double wall_per_simulated_second = 0;    // wall_seconds / (end_time - start_time)
   long field_outputs = 0;
 
-  // "32 cells, 4 steps (0 retried), 3.0 outer and 21.5 linear iterations per step, dt mean 5.0e-3 s,
-  //  wall 0.04 s (set-up 0.01 s), 310 us per cell per step, 2.0 wall s per simulated s, 1 rank"
+  // "32 cells, 4 steps (0 retried), 3.0 outer and 21.5 linear iterations per step, 0 solids fractions
+  //  clipped at zero, dt mean 5.0e-3 s, wall 0.04 s (set-up 0.01 s), 310 us per cell per step,
+  //  2.0 wall s per simulated s, 1 rank"
   std::string text() const;
 };
 
