@@ -1,0 +1,78 @@
+#pragma once
+// Particles and fluid cells in unresolved CFD-DEM: which cells each sphere's volume belongs to.
+//
+// A sphere's volume is shared among fluid cells, either all of it to the cell that holds its
+// centre (the centroid method: cheap, but the cell's solid fraction jumps as a sphere crosses a
+// face), or divided among the cells its volume overlaps (the divided method: a fixed set of
+// sample points of equal volume inside the sphere, each counted in the cell that holds it, as
+// CFDEM's divided void fraction does). The same shares then carry every per-particle quantity to
+// the cells (solids volume, momentum, drag coefficient) and bring cell values back to the
+// particles, so what the fluid receives and what the particles feel are each other's transpose:
+// the fluid's drag reaction is minus the sum of the particles' drags to round-off.
+//
+// Pure geometry over the scene's mesh: no PETSc. Cells are numbered naturally over the interior
+// cells (x fastest, then y, then z).
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "quicksand/scene/scene.hpp"
+
+namespace quicksand::coupling {
+
+// The fluid cells by their faces along each axis.
+class CellLayout {
+ public:
+  CellLayout(const scene::Mesh& mesh, const std::array<bool, 3>& periodic);
+  std::size_t cell_count() const { return count_; }
+  std::size_t cells(int axis) const { return nodes_[static_cast<std::size_t>(axis)].size() - 1; }
+  // The cell holding point x. A point beyond a periodic side wraps; one beyond a wall counts in
+  // the cell next to the wall (a sphere pressed into a wall keeps its whole volume in the box).
+  std::size_t cell_of(const std::array<double, 3>& x) const;
+  double volume(std::size_t cell) const;
+
+ private:
+  std::size_t index_along(int axis, double x) const;
+  std::array<std::vector<double>, 3> nodes_;
+  std::array<bool, 3> periodic_{};
+  std::size_t count_ = 0;
+};
+
+// Centres and radii of the spheres, structure of arrays [m].
+struct Spheres {
+  std::span<const double> x, y, z, radius;
+  std::size_t size() const { return radius.size(); }
+};
+
+class ParticleCells {
+ public:
+  // The sample points of the divided method, as offsets in a unit sphere, each standing for the
+  // same share of the volume: equal-volume shells, each with the same number of directions.
+  static constexpr int divided_shells = 5;
+  static constexpr int divided_directions = 20;
+  static const std::vector<std::array<double, 3>>& divided_points();
+
+  // Work out every sphere's cells and shares (their sum is 1 for each sphere).
+  void update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method);
+
+  // per_cell[c] += sum over particles i of share(i, c) * per_particle[i].
+  void deposit(std::span<const double> per_particle, std::span<double> per_cell) const;
+  // The share-weighted mean of a cell field over particle i's cells.
+  double gather(std::size_t particle, std::span<const double> per_cell) const;
+
+  std::size_t particles() const { return first_.empty() ? 0 : first_.size() - 1; }
+  // Particle i's cells and shares: entries first_[i] .. first_[i+1]-1.
+  std::span<const std::size_t> cells_of(std::size_t particle) const {
+    return {cell_.data() + first_[particle], first_[particle + 1] - first_[particle]};
+  }
+  std::span<const double> shares_of(std::size_t particle) const {
+    return {share_.data() + first_[particle], first_[particle + 1] - first_[particle]};
+  }
+
+ private:
+  std::vector<std::size_t> first_, cell_;
+  std::vector<double> share_;
+};
+
+}  // namespace quicksand::coupling

@@ -1,0 +1,135 @@
+#include "quicksand/coupling/particle_cells.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace quicksand::coupling {
+
+CellLayout::CellLayout(const scene::Mesh& mesh, const std::array<bool, 3>& periodic) : periodic_(periodic) {
+  count_ = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    nodes_[a] = mesh.axes[a].nodes;
+    if (nodes_[a].size() < 2) throw std::invalid_argument("CellLayout: an axis without cells");
+    count_ *= nodes_[a].size() - 1;
+  }
+}
+
+std::size_t CellLayout::index_along(int axis, double x) const {
+  const std::vector<double>& nodes = nodes_[static_cast<std::size_t>(axis)];
+  const double low = nodes.front(), high = nodes.back();
+  if (periodic_[static_cast<std::size_t>(axis)]) {
+    x = low + std::fmod(x - low, high - low);
+    if (x < low) x += high - low;
+  }
+  // The cell whose faces bracket x; beyond the box, the outermost cell.
+  const auto above = std::upper_bound(nodes.begin() + 1, nodes.end() - 1, x);
+  return static_cast<std::size_t>(above - (nodes.begin() + 1));
+}
+
+std::size_t CellLayout::cell_of(const std::array<double, 3>& x) const {
+  const std::size_t i = index_along(0, x[0]), j = index_along(1, x[1]), k = index_along(2, x[2]);
+  return (k * cells(1) + j) * cells(0) + i;
+}
+
+double CellLayout::volume(std::size_t cell) const {
+  const std::size_t i = cell % cells(0), j = (cell / cells(0)) % cells(1), k = cell / (cells(0) * cells(1));
+  return (nodes_[0][i + 1] - nodes_[0][i]) * (nodes_[1][j + 1] - nodes_[1][j]) * (nodes_[2][k + 1] - nodes_[2][k]);
+}
+
+const std::vector<std::array<double, 3>>& ParticleCells::divided_points() {
+  static const std::vector<std::array<double, 3>> points = [] {
+    // The 20 vertices of a regular dodecahedron: directions whose mean is zero and whose second
+    // moment is isotropic, so the points' centroid is the sphere's centre.
+    const double phi = 0.5 * (1.0 + std::sqrt(5.0)), inverse = 1.0 / phi;
+    std::vector<std::array<double, 3>> directions;
+    for (double a : {-1.0, 1.0})
+      for (double b : {-1.0, 1.0}) {
+        for (double c : {-1.0, 1.0}) directions.push_back({a, b, c});
+        directions.push_back({0.0, a * inverse, b * phi});
+        directions.push_back({a * inverse, b * phi, 0.0});
+        directions.push_back({a * phi, 0.0, b * inverse});
+      }
+    for (auto& d : directions)
+      for (double& v : d) v /= std::sqrt(3.0);
+    // Shells of equal volume, each at its volume-median radius r = ((k + 1/2) / n)^(1/3), and each
+    // turned about a skew axis by its own angle, so that no plane of the grid meets the points of
+    // all shells at once. The turn of 0.76 rad per shell is the one (in steps of 0.01) with the
+    // least worst error of the share beyond an axis-aligned plane, over all the plane's
+    // positions: 0.034 of the sphere's volume, against 0.049 at 0.9 rad.
+    std::vector<std::array<double, 3>> result;
+    const std::array<double, 3> axis{1.0 / std::sqrt(14.0), 2.0 / std::sqrt(14.0), 3.0 / std::sqrt(14.0)};
+    for (int shell = 0; shell < divided_shells; ++shell) {
+      const double radius = std::cbrt((shell + 0.5) / divided_shells);
+      const double angle = 0.76 * shell, c = std::cos(angle), s = std::sin(angle);
+      for (const auto& d : directions) {
+        // Rodrigues' rotation of d about `axis` by `angle`.
+        const double along = axis[0] * d[0] + axis[1] * d[1] + axis[2] * d[2];
+        const std::array<double, 3> cross{axis[1] * d[2] - axis[2] * d[1], axis[2] * d[0] - axis[0] * d[2],
+                                          axis[0] * d[1] - axis[1] * d[0]};
+        std::array<double, 3> p{};
+        for (std::size_t a = 0; a < 3; ++a) p[a] = radius * (d[a] * c + cross[a] * s + axis[a] * along * (1.0 - c));
+        result.push_back(p);
+      }
+    }
+    return result;
+  }();
+  return points;
+}
+
+void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method) {
+  const std::size_t n = spheres.size();
+  first_.assign(n + 1, 0);
+  cell_.clear();
+  share_.clear();
+  const auto& points = divided_points();
+  const double point_share = 1.0 / static_cast<double>(points.size());
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::array<double, 3> centre{spheres.x[p], spheres.y[p], spheres.z[p]};
+    const std::size_t home = layout.cell_of(centre);
+    bool whole = method == scene::VoidFraction::centroid;
+    if (!whole) {
+      // A sphere whose bounding box lies in its centre's cell needs no sampling.
+      whole = true;
+      const double r = spheres.radius[p];
+      for (int a = 0; a < 3 && whole; ++a)
+        for (double side : {-r, r}) {
+          std::array<double, 3> corner = centre;
+          corner[static_cast<std::size_t>(a)] += side;
+          if (layout.cell_of(corner) != home) whole = false;
+        }
+    }
+    if (whole) {
+      cell_.push_back(home);
+      share_.push_back(1.0);
+    } else {
+      const std::size_t start = cell_.size();
+      for (const auto& offset : points) {
+        const std::array<double, 3> x{centre[0] + spheres.radius[p] * offset[0], centre[1] + spheres.radius[p] * offset[1],
+                                      centre[2] + spheres.radius[p] * offset[2]};
+        const std::size_t cell = layout.cell_of(x);
+        const auto seen = std::find(cell_.begin() + static_cast<std::ptrdiff_t>(start), cell_.end(), cell);
+        if (seen != cell_.end()) {
+          share_[static_cast<std::size_t>(seen - cell_.begin())] += point_share;
+        } else {
+          cell_.push_back(cell);
+          share_.push_back(point_share);
+        }
+      }
+    }
+    first_[p + 1] = cell_.size();
+  }
+}
+
+void ParticleCells::deposit(std::span<const double> per_particle, std::span<double> per_cell) const {
+  for (std::size_t p = 0; p + 1 < first_.size(); ++p)
+    for (std::size_t e = first_[p]; e < first_[p + 1]; ++e) per_cell[cell_[e]] += share_[e] * per_particle[p];
+}
+
+double ParticleCells::gather(std::size_t particle, std::span<const double> per_cell) const {
+  double value = 0;
+  for (std::size_t e = first_[particle]; e < first_[particle + 1]; ++e) value += share_[e] * per_cell[cell_[e]];
+  return value;
+}
+
+}  // namespace quicksand::coupling

@@ -1,0 +1,133 @@
+// Which fluid cells a sphere's volume belongs to (centroid and divided void fraction).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "quicksand/coupling/particle_cells.hpp"
+
+using namespace quicksand;
+using coupling::CellLayout;
+using coupling::ParticleCells;
+
+namespace {
+
+// Uniform cells of `width` along each axis, `cells` of them.
+scene::Mesh uniform_mesh(std::array<int, 3> cells, double width) {
+  scene::Mesh mesh;
+  for (std::size_t a = 0; a < 3; ++a) {
+    auto& axis = mesh.axes[a];
+    for (int i = 0; i <= cells[a]; ++i) axis.nodes.push_back(i * width);
+    axis.zones.push_back({cells[a] * width, cells[a], 1.0});
+  }
+  return mesh;
+}
+
+struct Cloud {
+  std::vector<double> x, y, z, r;
+  void add(double px, double py, double pz, double pr) {
+    x.push_back(px);
+    y.push_back(py);
+    z.push_back(pz);
+    r.push_back(pr);
+  }
+  coupling::Spheres spheres() const { return {x, y, z, r}; }
+};
+
+// Volume of a sphere of radius R beyond a plane at signed distance h from its centre, over the
+// sphere's volume: the cap (R - h)^2 (2R + h) pi/3 for h >= 0 (and its complement for h < 0).
+double beyond_plane(double h, double R) {
+  const double a = std::abs(h);
+  const double cap = (R - a) * (R - a) * (2.0 * R + a) / (4.0 * R * R * R);
+  return h >= 0 ? cap : 1.0 - cap;
+}
+
+}  // namespace
+
+TEST_CASE("centroid void fraction: the whole sphere to the cell of its centre", "[coupling]") {
+  const CellLayout layout(uniform_mesh({4, 4, 4}, 4e-3), {false, false, false});
+  Cloud cloud;
+  cloud.add(3.9e-3, 5e-3, 15e-3, 0.5e-3);  // straddles the x face at 4 mm
+  ParticleCells cells;
+  cells.update(layout, cloud.spheres(), scene::VoidFraction::centroid);
+  REQUIRE(cells.cells_of(0).size() == 1);
+  CHECK(cells.cells_of(0)[0] == (3 * 4 + 1) * 4 + 0);  // i = 0, j = 1, k = 3
+  CHECK(cells.shares_of(0)[0] == 1.0);
+}
+
+TEST_CASE("divided void fraction: the share beyond a face follows the spherical cap", "[coupling]") {
+  // A sphere of radius R centred at distance h from the face x = 4 mm, for h over the whole
+  // sphere: the share in the cell beyond is the cap's volume fraction. The 100-point rule's
+  // share is a multiple of 0.01, and scanning every plane position its worst departure from the
+  // cap is 0.034 of the sphere (the rule's construction says so), so that is the tolerance;
+  // the centroid method's error would be up to 0.5.
+  const CellLayout layout(uniform_mesh({2, 1, 1}, 4e-3), {false, false, false});
+  const double R = 0.6e-3;
+  double worst = 0;
+  for (int step = -40; step <= 40; ++step) {
+    const double h = R * step / 40.0;  // signed distance of the face beyond the centre
+    Cloud cloud;
+    cloud.add(4e-3 - h, 2e-3, 2e-3, R);
+    ParticleCells cells;
+    cells.update(layout, cloud.spheres(), scene::VoidFraction::divided);
+    double share_beyond = 0;
+    for (std::size_t e = 0; e < cells.cells_of(0).size(); ++e)
+      if (cells.cells_of(0)[e] == 1) share_beyond += cells.shares_of(0)[e];
+    worst = std::max(worst, std::abs(share_beyond - beyond_plane(h, R)));
+  }
+  CAPTURE(worst);
+  CHECK(worst <= 0.035);
+  CHECK(worst > 0.0);  // the rule is an approximation: a zero would mean the cut was not sampled
+}
+
+TEST_CASE("divided void fraction conserves each sphere's volume: faces, corners, periodic sides and walls", "[coupling]") {
+  // 4 mm cells, x periodic; spheres in a cell, across a face, at a corner of eight cells, across
+  // the periodic side, and pressed 0.2 mm into the wall at z = 0.
+  const CellLayout layout(uniform_mesh({4, 4, 4}, 4e-3), {true, false, false});
+  Cloud cloud;
+  cloud.add(2e-3, 2e-3, 2e-3, 0.5e-3);
+  cloud.add(4.1e-3, 6e-3, 6e-3, 0.7e-3);
+  cloud.add(8e-3, 8e-3, 8e-3, 0.9e-3);
+  cloud.add(0.1e-3, 6e-3, 6e-3, 0.7e-3);
+  cloud.add(10e-3, 10e-3, 0.4e-3, 0.6e-3);
+  ParticleCells cells;
+  cells.update(layout, cloud.spheres(), scene::VoidFraction::divided);
+  std::vector<double> volume(cloud.r.size());
+  for (std::size_t p = 0; p < volume.size(); ++p) volume[p] = 4.0 / 3.0 * M_PI * std::pow(cloud.r[p], 3);
+  std::vector<double> solids(layout.cell_count(), 0.0);
+  cells.deposit(volume, solids);
+  const double total = std::accumulate(volume.begin(), volume.end(), 0.0);
+  CHECK(std::accumulate(solids.begin(), solids.end(), 0.0) == Approx(total).epsilon(1e-14));
+  for (std::size_t p = 0; p < volume.size(); ++p) {
+    const auto shares = cells.shares_of(p);
+    CHECK(std::accumulate(shares.begin(), shares.end(), 0.0) == Approx(1.0).epsilon(1e-14));
+  }
+  CHECK(cells.cells_of(0).size() == 1);  // wholly inside its cell: not sampled
+  CHECK(cells.cells_of(1).size() == 2);
+  CHECK(cells.cells_of(2).size() == 8);
+  // Across the periodic side: part of it in the last cell along x (i = 3), the rest in i = 0.
+  const auto periodic = cells.cells_of(3);
+  REQUIRE(periodic.size() == 2);
+  CHECK(((periodic[0] % 4 == 0 && periodic[1] % 4 == 3) || (periodic[0] % 4 == 3 && periodic[1] % 4 == 0)));
+  // Into the wall: all of it in the cells of the lowest layer (k = 0).
+  for (std::size_t c : cells.cells_of(4)) CHECK(c / 16 == 0);
+}
+
+TEST_CASE("gathering from cells is the transpose of depositing to them", "[coupling]") {
+  // sum_i q_i gather_i(f) = sum_c f_c deposit(q)_c for any q and f: the force the fluid receives
+  // is minus the sum of the particles' forces when both go through the same shares.
+  const CellLayout layout(uniform_mesh({3, 3, 3}, 3e-3), {true, true, false});
+  Cloud cloud;
+  for (int p = 0; p < 40; ++p) cloud.add(0.23e-3 * p, 0.37e-3 * p, 0.21e-3 * p + 0.5e-3, 0.4e-3 + 0.01e-3 * p);
+  ParticleCells cells;
+  cells.update(layout, cloud.spheres(), scene::VoidFraction::divided);
+  std::vector<double> q(40), f(layout.cell_count()), deposited(layout.cell_count(), 0.0);
+  for (std::size_t p = 0; p < q.size(); ++p) q[p] = 1.0 + 0.1 * static_cast<double>(p);
+  for (std::size_t c = 0; c < f.size(); ++c) f[c] = std::sin(static_cast<double>(c));
+  cells.deposit(q, deposited);
+  double by_particles = 0, by_cells = 0;
+  for (std::size_t p = 0; p < q.size(); ++p) by_particles += q[p] * cells.gather(p, f);
+  for (std::size_t c = 0; c < f.size(); ++c) by_cells += f[c] * deposited[c];
+  CHECK(by_particles == Approx(by_cells).epsilon(1e-13));
+}
