@@ -4,12 +4,17 @@ include(Catch)
 add_library(quicksand_catch_main OBJECT catch_main.cpp)
 target_link_libraries(quicksand_catch_main PUBLIC Catch2::Catch2)
 
+# The main of the test folders whose tests call PETSc: one PETSc session around all of them.
+add_library(quicksand_petsc_main OBJECT support/petsc_main.cpp)
+target_link_libraries(quicksand_petsc_main PUBLIC Catch2::Catch2 quicksand_core)
+
 # One test executable per folder: tests/<folder>/*.cpp, linked to the lowest layer it needs
-# (the closures tests see no PETSc). A folder with its own main.cpp (PETSc initialised around the
-# tests) does not take the shared one.
+# (the closures tests see no PETSc). PETSC: the tests run inside a PETSc session.
 function(quicksand_test_folder folder library)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/main.cpp)
+  if("${ARGN}" STREQUAL "PETSC")
+    list(APPEND sources $<TARGET_OBJECTS:quicksand_petsc_main>)
+  else()
     list(APPEND sources $<TARGET_OBJECTS:quicksand_catch_main>)
   endif()
   add_executable(test_${folder} ${sources})
@@ -28,9 +33,9 @@ quicksand_test_folder(scene quicksand_core)
 quicksand_test_folder(io quicksand_core)
 quicksand_test_folder(cli quicksand_core)
 quicksand_test_folder(numerics quicksand_core)
-quicksand_test_folder(solver quicksand_core)
+quicksand_test_folder(solver quicksand_core PETSC)
 quicksand_test_folder(run quicksand_core)
-quicksand_test_folder(coupling quicksand_core)
+quicksand_test_folder(coupling quicksand_core PETSC)
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"

@@ -7,27 +7,17 @@
 
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/fluid/cell_face_tvd.hpp"
+#include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
 #include "quicksand/tfm/initial_state.hpp"
 
 namespace quicksand::tfm {
 namespace {
 
-FlowSettings flow_settings(const scene::Scene& scene) {
-  FlowSettings settings;
-  settings.density.push_back(scene.fluid.density);
-  for (const auto& solid : scene.solids) settings.density.push_back(solid.density);
-  for (int a = 0; a < 3; ++a) settings.gravity[a] = scene.domain.gravity[a];
-  for (const auto& patch : scene.patches) {
-    const bool pressure = patch.type == scene::PatchType::pressure_inflow || patch.type == scene::PatchType::pressure_outflow;
-    settings.patch_pressure.push_back(pressure ? pressure_datum(scene, patch) : 0.0);
-  }
-  settings.momentum_relaxation = scene.numerics.under_relaxation.momentum;
-  settings.pressure_relaxation = scene.numerics.under_relaxation.pressure;
-  settings.linear_tolerance = scene.numerics.linear_tolerance;
-  settings.convection = scene.numerics.convection;
-  settings.fraction_convection = scene.numerics.fraction_convection;
-  return settings;
+std::vector<double> phase_densities(const scene::Scene& scene) {
+  std::vector<double> density{scene.fluid.density};
+  for (const auto& solid : scene.solids) density.push_back(solid.density);
+  return density;
 }
 
 // Below this solids fraction a cell holds no solids stress: the kinetic-theory and frictional
@@ -42,7 +32,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     : scene_(scene),
       physics_(resolve_physics(scene)),
       grid_(comm, scene, 1 + static_cast<int>(scene.solids.size())),
-      flow_(grid_, flow_settings(scene)),
+      flow_(grid_, flow_settings(scene, phase_densities(scene))),
       state_(grid_),
       old_(grid_),
       coefficients_(grid_) {

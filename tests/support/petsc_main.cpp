@@ -1,5 +1,5 @@
-// The solver tests run inside one PETSc session (PETSc options may follow the Catch2 ones after
-// `--`, e.g. `test_solver -- -pressure_ksp_monitor`).
+// Tests that call PETSc run inside one PETSc session (PETSc options may follow the Catch2 ones
+// after `--`, e.g. `test_solver -- -pressure_ksp_monitor`).
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 

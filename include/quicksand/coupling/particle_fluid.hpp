@@ -1,0 +1,102 @@
+#pragma once
+// The fluid of unresolved CFD-DEM: the averaged Navier-Stokes solver of the two-fluid model, with
+// the particles standing in for the solid phase (dem-numerics.md section 4, "model A").
+//
+// The particles are deposited into the cells through ParticleCells' shares: the solid fraction,
+// the drag coefficient K = sum_i beta_i V_i / eps_s,i over the cell's volume (the two-fluid
+// model's beta where the particles match its phase), and the drag-weighted mean particle
+// velocity. The fluid solver then takes the solid as a phase whose velocity is known: the drag
+// K (v_s - u_f) is implicit in the fluid momentum, the fluid keeps -eps_f grad p, and the fluid
+// fraction's change from the last deposit enters its continuity. Each particle feels
+//   F_i = beta_i V_i / eps_s (u_f - v_i) - V_i grad p,
+// the fluid state gathered to it through the same shares and beta_i from the same drag closure
+// the two-fluid model calls, at the particle's own diameter and velocity.
+//
+// One MPI rank: the particles and the fluid cells live on the same process.
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "quicksand/closures/drag.hpp"
+#include "quicksand/coupling/particle_cells.hpp"
+#include "quicksand/fluid/flow_solver.hpp"
+#include "quicksand/grid.hpp"
+#include "quicksand/scene/scene.hpp"
+
+namespace quicksand::coupling {
+
+// The particles as the fluid sees them, structure of arrays [m, m/s].
+struct ParticleView {
+  Spheres spheres;
+  std::span<const double> vx, vy, vz;
+  std::size_t size() const { return spheres.size(); }
+};
+
+struct FluidStepReport {
+  bool converged = false;
+  int outer_iterations = 0;
+  double momentum_residual = 0, continuity_residual = 0;
+  PetscInt linear_iterations = 0;
+  std::string failure;  // why the step was refused, in words (empty when it converged)
+};
+
+class ParticleFluid {
+ public:
+  // Below this fluid fraction a cell's deposit is capped (a packing denser than spheres allow
+  // means particles overlapping in the deposit, not a denser bed); the count is reported.
+  static constexpr double least_fluid_fraction = 0.25;
+
+  ParticleFluid(MPI_Comm comm, const scene::Scene& scene);
+
+  // The particles into the cells, with the drag evaluated at the current fluid state. The next
+  // advance takes them as the solid phase at the end of its step.
+  void deposit(const ParticleView& particles);
+  // Advance the fluid by dt past the last deposit. A step that does not converge leaves the
+  // fluid at t_n (the deposit stays).
+  FluidStepReport advance(double dt);
+  // The fluid's force on each particle [N]: drag at the particle's current velocity, and the
+  // pressure gradient's -V grad p. Uses the shares of the last deposit.
+  void forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy, std::span<double> fz) const;
+
+  const StaggeredGrid& grid() const { return grid_; }
+  const FlowState& state() const { return state_; }
+  const CellLayout& layout() const { return layout_; }
+  // Per cell (natural order), after a deposit: the solid fraction and the drag coefficient K [kg/(m3 s)].
+  std::span<const double> solid_fraction() const { return solids_; }
+  std::span<const double> drag_coefficient() const { return drag_; }
+  long capped_cells() const { return capped_cells_; }  // cells of the last deposit held at least_fluid_fraction
+  // Fluid pressure and velocity at a cell centre (natural index) of the current state.
+  double pressure(std::size_t cell) const;
+  std::array<double, 3> pressure_gradient(std::size_t cell) const;
+  std::array<double, 3> fluid_velocity(std::size_t cell) const;
+
+ private:
+  // The cell-centred fluid fields the particles read, from the current state (after each step).
+  void update_cell_fields();
+  // Particle i's drag coefficient K_i = beta_i V_i / eps_s [kg/s] at fluid velocity u and fraction eps_f.
+  double particle_drag(std::size_t i, const ParticleView& particles, const std::array<double, 3>& u, double eps_f) const;
+  // The deposit into the solver's fractions, solid face velocities and coefficients.
+  void write_deposit();
+  GridIndex point_of(std::size_t cell) const;
+
+  const scene::Scene& scene_;
+  StaggeredGrid grid_;
+  FlowSolver flow_;
+  FlowState state_, old_;
+  FlowCoefficients coefficients_;
+  CellLayout layout_;
+  ParticleCells shares_;
+  std::unique_ptr<const closures::DragLaw> drag_law_;
+  bool deposited_ = false;  // the first deposit sets the start-of-step fractions too
+  std::vector<double> solids_, drag_, solid_velocity_;  // per cell: eps_s, K, and v_s (3 per cell)
+  long capped_cells_ = 0;
+  // Cell-centred fluid state for the particles: fraction, velocity (3 per cell), grad p (3 per cell).
+  std::vector<double> fluid_fraction_, fluid_velocity_, pressure_gradient_, pressure_;
+  std::vector<double> particle_scratch_, particle_drag_, cell_scratch_;
+  OwnedVec local_pressure_;
+  std::array<OwnedVec, 3> local_velocity_;
+};
+
+}  // namespace quicksand::coupling

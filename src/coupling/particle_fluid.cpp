@@ -1,0 +1,274 @@
+#include "quicksand/coupling/particle_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "quicksand/closures/registry.hpp"
+#include "quicksand/fluid/field_view.hpp"
+#include "quicksand/fluid/scene_settings.hpp"
+#include "quicksand/tfm/initial_state.hpp"
+
+namespace quicksand::coupling {
+namespace {
+
+FlowSettings particle_flow_settings(const scene::Scene& scene) {
+  // The solid phase's density does not enter: its velocity is given (the particles'), so its
+  // momentum is not solved.
+  FlowSettings settings = flow_settings(scene, {scene.fluid.density, scene.solids.front().density});
+  settings.solids_fixed = true;
+  return settings;
+}
+
+MPI_Comm single_rank(MPI_Comm comm) {
+  int ranks = 1;
+  QS_CHECK(MPI_Comm_size(comm, &ranks));
+  if (ranks != 1) throw std::invalid_argument("CFD-DEM runs on one MPI rank (this run has " + std::to_string(ranks) + ")");
+  return comm;
+}
+
+const scene::Scene& three_dimensional(const scene::Scene& scene) {
+  if (scene.domain.dimension != 3) throw std::invalid_argument("CFD-DEM needs a 3D domain (the particles are spheres)");
+  if (scene.solids.empty()) throw std::invalid_argument("CFD-DEM needs a solid phase (the particles' material)");
+  return scene;
+}
+
+}  // namespace
+
+ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
+    : scene_(three_dimensional(scene)),
+      grid_(single_rank(comm), scene, 2),
+      flow_(grid_, particle_flow_settings(scene)),
+      state_(grid_),
+      old_(grid_),
+      coefficients_(grid_),
+      layout_(scene.mesh, scene.domain.periodic),
+      drag_law_(closures::make_drag(scene.closures.drag.model, scene.closures.drag.parameters)) {
+  const std::size_t cells = layout_.cell_count();
+  solids_.assign(cells, 0.0);
+  drag_.assign(cells, 0.0);
+  solid_velocity_.assign(3 * cells, 0.0);
+  fluid_fraction_.assign(cells, 1.0);
+  fluid_velocity_.assign(3 * cells, 0.0);
+  pressure_gradient_.assign(3 * cells, 0.0);
+  pressure_.assign(cells, 0.0);
+  QS_CHECK(DMCreateLocalVector(grid_.cell_dm(), local_pressure_.out()));
+  for (int a = 0; a < 3; ++a) QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_velocity_[a].out()));
+  for (Vec v : {coefficients_.viscosity.get(), coefficients_.second_viscosity.get(), coefficients_.drag.get(),
+                coefficients_.solids_pressure.get()})
+    QS_CHECK(VecSet(v, 0.0));
+  // The fluid at rest with its hydrostatic pressure, as the two-fluid model starts.
+  const tfm::InitialState start = tfm::initial_state(scene);
+  {
+    FieldView p(grid_.cell_dm(), state_.pressure, false, true);
+    for (std::size_t c = 0; c < cells; ++c) p(point_of(c)) = start.pressure[c];
+  }
+  write_deposit();
+  old_.copy_from(state_);
+  update_cell_fields();
+}
+
+GridIndex ParticleFluid::point_of(std::size_t cell) const {
+  const std::size_t nx = layout_.cells(0), ny = layout_.cells(1);
+  const auto i = static_cast<PetscInt>(cell % nx), j = static_cast<PetscInt>((cell / nx) % ny), k = static_cast<PetscInt>(cell / (nx * ny));
+  return {i + grid_.first_cell(0), j + grid_.first_cell(1), k + grid_.first_cell(2)};
+}
+
+double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles, const std::array<double, 3>& u, double eps_f) const {
+  const double r = particles.spheres.radius[i];
+  const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+  const double slip = std::sqrt((u[0] - particles.vx[i]) * (u[0] - particles.vx[i]) + (u[1] - particles.vy[i]) * (u[1] - particles.vy[i]) +
+                                (u[2] - particles.vz[i]) * (u[2] - particles.vz[i]));
+  const double eps_s = 1.0 - eps_f;
+  const double beta = drag_law_->beta({eps_f, eps_s, slip, 2.0 * r, scene_.fluid.density, scene_.fluid.viscosity});
+  return beta * volume / eps_s;
+}
+
+void ParticleFluid::deposit(const ParticleView& particles) {
+  const std::size_t cells = layout_.cell_count(), n = particles.size();
+  shares_.update(layout_, particles.spheres, scene_.dem.void_fraction);
+  // The solid fraction first: the drag law reads each particle's fluid fraction.
+  // Scratch kept between deposits (it grows to the particle count once).
+  std::vector<double>& per_particle = particle_scratch_;
+  per_particle.resize(n);
+  for (std::size_t i = 0; i < n; ++i) per_particle[i] = 4.0 / 3.0 * M_PI * std::pow(particles.spheres.radius[i], 3);
+  std::fill(solids_.begin(), solids_.end(), 0.0);
+  shares_.deposit(per_particle, solids_);
+  capped_cells_ = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    solids_[c] /= layout_.volume(c);
+    if (solids_[c] > 1.0 - least_fluid_fraction) {
+      solids_[c] = 1.0 - least_fluid_fraction;
+      ++capped_cells_;
+    }
+  }
+  // K_i at the fluid state gathered to each particle (the fluid fraction of the new deposit).
+  std::vector<double>& fluid_fraction = cell_scratch_;
+  fluid_fraction.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c) fluid_fraction[c] = 1.0 - solids_[c];
+  std::vector<double>& drag = particle_drag_;
+  drag.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<double, 3> u{};
+    for (int a = 0; a < 3; ++a)
+      u[static_cast<std::size_t>(a)] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(static_cast<std::size_t>(a) * cells, cells));
+    drag[i] = particle_drag(i, particles, u, shares_.gather(i, fluid_fraction));
+  }
+  std::fill(drag_.begin(), drag_.end(), 0.0);
+  shares_.deposit(drag, drag_);
+  // The drag-weighted mean velocity: what makes sum_i K_i (u_f - v_i) = K_cell V (u_f - v_s).
+  const std::array<std::span<const double>, 3> v{particles.vx, particles.vy, particles.vz};
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t i = 0; i < n; ++i) per_particle[i] = drag[i] * v[a][i];
+    std::span<double> weighted(solid_velocity_.data() + a * cells, cells);
+    std::fill(weighted.begin(), weighted.end(), 0.0);
+    shares_.deposit(per_particle, weighted);
+    for (std::size_t c = 0; c < cells; ++c) weighted[c] = drag_[c] > 0 ? weighted[c] / drag_[c] : 0.0;
+  }
+  for (std::size_t c = 0; c < cells; ++c) drag_[c] /= layout_.volume(c);
+  write_deposit();
+  if (!deposited_) {
+    // The first deposit: the step starts from it too (no fraction change to carry).
+    old_.copy_from(state_);
+    deposited_ = true;
+  }
+}
+
+void ParticleFluid::write_deposit() {
+  const std::size_t cells = layout_.cell_count();
+  const double mu_f = scene_.fluid.viscosity;
+  {
+    FieldView eps(grid_.phase_dm(), state_.fractions, false, true);
+    FieldView viscosity(grid_.phase_dm(), coefficients_.viscosity, false, true);
+    FieldView second_viscosity(grid_.phase_dm(), coefficients_.second_viscosity, false, true);
+    FieldView beta(grid_.phase_dm(), coefficients_.drag, false, true);
+    for (std::size_t c = 0; c < cells; ++c) {
+      const GridIndex g = point_of(c);
+      eps(g, 1) = solids_[c];
+      eps(g, 0) = 1.0 - solids_[c];
+      viscosity(g, 0) = eps(g, 0) * mu_f;
+      second_viscosity(g, 0) = -2.0 / 3.0 * eps(g, 0) * mu_f;
+      beta(g, 1) = drag_[c];
+    }
+  }
+  // The solid's velocity on each face between two cells: the cells' velocities weighted by
+  // their drag (a face between a particle cell and an empty one takes the particles' velocity).
+  for (int a = 0; a < 3; ++a) {
+    FieldView u(grid_.phase_dm(), state_.velocity[a], false, true);
+    for (std::size_t c = 0; c < cells; ++c) {
+      const GridIndex g = point_of(c);
+      GridIndex next = shifted(g, a, 1);
+      std::size_t c_next;
+      if (next[a] > grid_.last_cell(a)) {
+        if (!grid_.periodic(a)) continue;  // the face of the box: the boundary conditions hold it
+        c_next = c - (layout_.cells(a) - 1) * (a == 0 ? 1 : a == 1 ? layout_.cells(0) : layout_.cells(0) * layout_.cells(1));
+      } else {
+        c_next = c + (a == 0 ? 1 : a == 1 ? layout_.cells(0) : layout_.cells(0) * layout_.cells(1));
+      }
+      const double k0 = drag_[c], k1 = drag_[c_next];
+      const double v0 = solid_velocity_[static_cast<std::size_t>(a) * cells + c], v1 = solid_velocity_[static_cast<std::size_t>(a) * cells + c_next];
+      u(g, 1) = k0 + k1 > 0 ? (k0 * v0 + k1 * v1) / (k0 + k1) : 0.0;
+    }
+  }
+  flow_.apply_boundary_values(state_);
+}
+
+FluidStepReport ParticleFluid::advance(double dt) {
+  FluidStepReport report;
+  flow_.begin_step();
+  const double tolerance = scene_.numerics.tolerance;
+  try {
+    for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
+      report.outer_iterations = outer;
+      const OuterIterationReport flow = flow_.iterate(state_, old_, coefficients_, dt);
+      flow_.apply_boundary_values(state_);
+      report.momentum_residual = flow.momentum_residual;
+      report.continuity_residual = flow.continuity_residual;
+      report.linear_iterations += flow.momentum_iterations + flow.pressure_iterations;
+      if (!std::isfinite(report.momentum_residual) || !std::isfinite(report.continuity_residual)) {
+        report.failure = "a residual is not finite";
+        break;
+      }
+      if (report.momentum_residual < tolerance && report.continuity_residual < tolerance) {
+        report.converged = true;
+        old_.copy_from(state_);
+        update_cell_fields();
+        return report;
+      }
+    }
+    if (report.failure.empty())
+      report.failure = "the outer iteration did not converge in " + std::to_string(scene_.numerics.max_outer_iterations) + " iterations";
+  } catch (const NumericalFailure& failure) {
+    report.failure = failure.what();
+  }
+  // Back to t_n, the deposit kept: the particles have not moved.
+  state_.copy_from(old_);
+  write_deposit();
+  return report;
+}
+
+void ParticleFluid::update_cell_fields() {
+  const std::size_t cells = layout_.cell_count();
+  DM pdm = grid_.phase_dm(), cdm = grid_.cell_dm();
+  QS_CHECK(DMGlobalToLocal(cdm, state_.pressure, INSERT_VALUES, local_pressure_));
+  for (int a = 0; a < 3; ++a) QS_CHECK(DMGlobalToLocal(pdm, state_.velocity[a], INSERT_VALUES, local_velocity_[a]));
+  FieldView p(cdm, local_pressure_, true);
+  FieldView eps(pdm, state_.fractions, false);
+  std::array<std::optional<FieldView>, 3> u;
+  for (int a = 0; a < 3; ++a) u[static_cast<std::size_t>(a)].emplace(pdm, local_velocity_[a], true);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const GridIndex g = point_of(c);
+    fluid_fraction_[c] = eps(g, 0);
+    pressure_[c] = p(g);
+    for (int a = 0; a < 3; ++a) {
+      const FieldView& ua = *u[static_cast<std::size_t>(a)];
+      const std::size_t slot = static_cast<std::size_t>(a) * cells + c;
+      fluid_velocity_[slot] = 0.5 * (ua(shifted(g, a, -1), 0) + ua(g, 0));
+      // grad p from the cell's faces: the mean of the two face gradients where both faces lie
+      // between cells of the fluid (or a pressure patch, whose boundary cell holds its pressure);
+      // next to a wall the boundary cell only copies this one, so the inner face's gradient alone.
+      double sum = 0;
+      int faces = 0;
+      for (int sign : {+1, -1}) {
+        const GridIndex across = shifted(g, a, sign);
+        const bool beyond = !grid_.periodic(a) && (across[a] < grid_.first_cell(a) || across[a] > grid_.last_cell(a));
+        if (beyond && grid_.boundary(a, sign > 0 ? g : across) != BoundaryKind::pressure) continue;
+        const double gap = grid_.centre_distance(a, sign > 0 ? g[a] : across[a]);
+        sum += sign * (p(across) - p(g)) / gap;
+        ++faces;
+      }
+      pressure_gradient_[slot] = faces > 0 ? sum / faces : 0.0;
+    }
+  }
+}
+
+void ParticleFluid::forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy, std::span<double> fz) const {
+  const std::size_t cells = layout_.cell_count();
+  const std::array<std::span<double>, 3> force{fx, fy, fz};
+  const std::array<std::span<const double>, 3> v{particles.vx, particles.vy, particles.vz};
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    std::array<double, 3> u{}, grad_p{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      u[a] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(a * cells, cells));
+      grad_p[a] = shares_.gather(i, std::span<const double>(pressure_gradient_).subspan(a * cells, cells));
+    }
+    const double K = particle_drag(i, particles, u, shares_.gather(i, fluid_fraction_));
+    const double r = particles.spheres.radius[i];
+    const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+    for (std::size_t a = 0; a < 3; ++a) force[a][i] = K * (u[a] - v[a][i]) - volume * grad_p[a];
+  }
+}
+
+double ParticleFluid::pressure(std::size_t cell) const { return pressure_[cell]; }
+
+std::array<double, 3> ParticleFluid::pressure_gradient(std::size_t cell) const {
+  const std::size_t cells = layout_.cell_count();
+  return {pressure_gradient_[cell], pressure_gradient_[cells + cell], pressure_gradient_[2 * cells + cell]};
+}
+
+std::array<double, 3> ParticleFluid::fluid_velocity(std::size_t cell) const {
+  const std::size_t cells = layout_.cell_count();
+  return {fluid_velocity_[cell], fluid_velocity_[cells + cell], fluid_velocity_[2 * cells + cell]};
+}
+
+}  // namespace quicksand::coupling
