@@ -85,7 +85,7 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
   const auto& points = divided_points();
   const double point_share = 1.0 / static_cast<double>(points.size());
   for (std::size_t p = 0; p < n; ++p) {
-    const std::array<double, 3> centre{spheres.x[p], spheres.y[p], spheres.z[p]};
+    const std::array<double, 3> centre{spheres.centre[p].x(), spheres.centre[p].y(), spheres.centre[p].z()};
     const std::size_t home = layout.cell_of(centre);
     bool whole = method == scene::VoidFraction::centroid;
     if (!whole) {

@@ -77,8 +77,8 @@ GridIndex ParticleFluid::point_of(std::size_t cell) const {
 double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles, const std::array<double, 3>& u, double eps_f) const {
   const double r = particles.spheres.radius[i];
   const double volume = 4.0 / 3.0 * M_PI * r * r * r;
-  const double slip = std::sqrt((u[0] - particles.vx[i]) * (u[0] - particles.vx[i]) + (u[1] - particles.vy[i]) * (u[1] - particles.vy[i]) +
-                                (u[2] - particles.vz[i]) * (u[2] - particles.vz[i]));
+  const Eigen::Vector3d& v = particles.velocity[i];
+  const double slip = std::sqrt((u[0] - v.x()) * (u[0] - v.x()) + (u[1] - v.y()) * (u[1] - v.y()) + (u[2] - v.z()) * (u[2] - v.z()));
   const double eps_s = 1.0 - eps_f;
   const double beta = drag_law_->beta({eps_f, eps_s, slip, 2.0 * r, scene_.fluid.density, scene_.fluid.viscosity});
   return beta * volume / eps_s;
@@ -117,9 +117,8 @@ void ParticleFluid::deposit(const ParticleView& particles) {
   std::fill(drag_.begin(), drag_.end(), 0.0);
   shares_.deposit(drag, drag_);
   // The drag-weighted mean velocity: what makes sum_i K_i (u_f - v_i) = K_cell V (u_f - v_s).
-  const std::array<std::span<const double>, 3> v{particles.vx, particles.vy, particles.vz};
   for (std::size_t a = 0; a < 3; ++a) {
-    for (std::size_t i = 0; i < n; ++i) per_particle[i] = drag[i] * v[a][i];
+    for (std::size_t i = 0; i < n; ++i) per_particle[i] = drag[i] * particles.velocity[i][static_cast<Eigen::Index>(a)];
     std::span<double> weighted(solid_velocity_.data() + a * cells, cells);
     std::fill(weighted.begin(), weighted.end(), 0.0);
     shares_.deposit(per_particle, weighted);
@@ -242,10 +241,8 @@ void ParticleFluid::update_cell_fields() {
   }
 }
 
-void ParticleFluid::forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy, std::span<double> fz) const {
+void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) const {
   const std::size_t cells = layout_.cell_count();
-  const std::array<std::span<double>, 3> force{fx, fy, fz};
-  const std::array<std::span<const double>, 3> v{particles.vx, particles.vy, particles.vz};
   for (std::size_t i = 0; i < particles.size(); ++i) {
     std::array<double, 3> u{}, grad_p{};
     for (std::size_t a = 0; a < 3; ++a) {
@@ -255,7 +252,10 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<double> fx, 
     const double K = particle_drag(i, particles, u, shares_.gather(i, fluid_fraction_));
     const double r = particles.spheres.radius[i];
     const double volume = 4.0 / 3.0 * M_PI * r * r * r;
-    for (std::size_t a = 0; a < 3; ++a) force[a][i] = K * (u[a] - v[a][i]) - volume * grad_p[a];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto axis = static_cast<Eigen::Index>(a);
+      force[i][axis] = K * (u[a] - particles.velocity[i][axis]) - volume * grad_p[a];
+    }
   }
 }
 

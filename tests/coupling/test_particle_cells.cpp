@@ -25,14 +25,13 @@ scene::Mesh uniform_mesh(std::array<int, 3> cells, double width) {
 }
 
 struct Cloud {
-  std::vector<double> x, y, z, r;
+  std::vector<Eigen::Vector3d> centre;
+  std::vector<double> r;
   void add(double px, double py, double pz, double pr) {
-    x.push_back(px);
-    y.push_back(py);
-    z.push_back(pz);
+    centre.emplace_back(px, py, pz);
     r.push_back(pr);
   }
-  coupling::Spheres spheres() const { return {x, y, z, r}; }
+  coupling::Spheres spheres() const { return {centre, r}; }
 };
 
 // Volume of a sphere of radius R beyond a plane at signed distance h from its centre, over the

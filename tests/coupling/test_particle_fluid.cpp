@@ -66,8 +66,9 @@ void_fraction = ")" + void_fraction + R"("
 }
 
 struct Lattice {
-  std::vector<double> x, y, z, r, vx, vy, vz;
-  coupling::ParticleView view() const { return {{x, y, z, r}, vx, vy, vz}; }
+  std::vector<Eigen::Vector3d> centre, velocity;
+  std::vector<double> r;
+  coupling::ParticleView view() const { return {{centre, r}, velocity}; }
 };
 
 // Eight spheres of diameter d in each 4 mm cell of the layers 4 .. 20 mm, at the centres of the
@@ -77,14 +78,10 @@ Lattice bed_lattice(double d) {
   for (int k = 0; k < 8; ++k)
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 4; ++i) {
-        bed.x.push_back(1e-3 + 2e-3 * i);
-        bed.y.push_back(1e-3 + 2e-3 * j);
-        bed.z.push_back(5e-3 + 2e-3 * k);
+        bed.centre.emplace_back(1e-3 + 2e-3 * i, 1e-3 + 2e-3 * j, 5e-3 + 2e-3 * k);
         bed.r.push_back(0.5 * d);
       }
-  bed.vx.assign(bed.r.size(), 0.0);
-  bed.vy = bed.vx;
-  bed.vz = bed.vx;
+  bed.velocity.assign(bed.r.size(), Eigen::Vector3d::Zero());
   return bed;
 }
 
@@ -124,12 +121,12 @@ TEST_CASE("CFD-DEM fluid through a fixed lattice of particles: the pressure grad
       CHECK(gradient == Approx(beta * U / (eps_f * eps_f) + rho_f * g).epsilon(1e-6));
       // Each particle feels the drag beta V_p / eps_s (u_f - 0) with u_f = U / eps_f, and the
       // pressure gradient's -V_p dp/dz (buoyancy and the seepage force's pressure part).
-      std::vector<double> fx(bed.r.size()), fy(bed.r.size()), fz(bed.r.size());
-      fluid.forces(bed.view(), fx, fy, fz);
+      std::vector<Eigen::Vector3d> force(bed.r.size());
+      fluid.forces(bed.view(), force);
       const std::size_t middle = 4 * 16 + 5;  // a particle in a bed cell of layer k = 2
       const double volume = M_PI / 6.0 * d * d * d;
       const double drag = beta * volume / eps_s * U / eps_f;
-      CHECK(fz[middle] == Approx(drag + volume * (beta * U / (eps_f * eps_f) + rho_f * g)).epsilon(1e-5));
-      CHECK(std::abs(fx[middle]) < 1e-9 * fz[middle]);
+      CHECK(force[middle].z() == Approx(drag + volume * (beta * U / (eps_f * eps_f) + rho_f * g)).epsilon(1e-5));
+      CHECK(std::abs(force[middle].x()) < 1e-9 * force[middle].z());
     }
 }

@@ -17,6 +17,8 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "quicksand/scene/scene.hpp"
 
 namespace quicksand::coupling {
@@ -39,9 +41,10 @@ class CellLayout {
   std::size_t count_ = 0;
 };
 
-// Centres and radii of the spheres, structure of arrays [m].
+// Centres and radii of the spheres, one array each [m] (the DEM's own arrays, viewed).
 struct Spheres {
-  std::span<const double> x, y, z, radius;
+  std::span<const Eigen::Vector3d> centre;
+  std::span<const double> radius;
   std::size_t size() const { return radius.size(); }
 };
 

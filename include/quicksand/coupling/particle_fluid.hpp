@@ -27,10 +27,10 @@
 
 namespace quicksand::coupling {
 
-// The particles as the fluid sees them, structure of arrays [m, m/s].
+// The particles as the fluid sees them [m, m/s].
 struct ParticleView {
   Spheres spheres;
-  std::span<const double> vx, vy, vz;
+  std::span<const Eigen::Vector3d> velocity;
   std::size_t size() const { return spheres.size(); }
 };
 
@@ -58,7 +58,7 @@ class ParticleFluid {
   FluidStepReport advance(double dt);
   // The fluid's force on each particle [N]: drag at the particle's current velocity, and the
   // pressure gradient's -V grad p. Uses the shares of the last deposit.
-  void forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy, std::span<double> fz) const;
+  void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) const;
 
   const StaggeredGrid& grid() const { return grid_; }
   const FlowState& state() const { return state_; }
