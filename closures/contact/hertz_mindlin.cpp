@@ -3,6 +3,9 @@
 // Hertz, H. (1882). Ueber die Beruehrung fester elastischer Koerper. J. reine angew. Math. 92,
 // 156-171. doi:10.1515/crll.1882.92.156
 // Mindlin, R. D. (1949). Compliance of elastic bodies in contact. J. Appl. Mech. 16, 259-268.
+// Rayleigh time: Li, Y., Xu, Y. & Thornton, C. (2005). A comparison of discrete element
+// simulations and experiments for 'sandpiles' composed of spherical particles. Powder Technol.
+// 160, 219-228. doi:10.1016/j.powtec.2005.09.002
 // Tsuji, Y., Tanaka, T. & Ishida, T. (1992). Powder Technol. 71, 239-250.
 // doi:10.1016/0032-5910(92)88030-L (damping proportional to sqrt(stiffness x mass)).
 // Coefficients as LIGGGHTS writes them (Kloss et al. 2012, Prog. Comput. Fluid Dyn. 12, 140-152),
@@ -70,6 +73,21 @@ double HertzMindlin::contact_time(double v_n, double r_eff, double m_eff) const 
   if (v_n <= 0.0) return std::numeric_limits<double>::infinity();
   // t_c = 2.87 (m*^2 / (R* E*^2 v_n))^(1/5), v_n the impact speed
   return 2.87 * std::pow(m_eff * m_eff / (r_eff * E_eff * E_eff * v_n), 0.2);
+}
+
+double HertzMindlin::stored_energy(double delta, double r_eff) const {
+  if (delta <= 0.0) return 0.0;
+  // The work of (4/3) E* sqrt(R*) delta^(3/2) from 0 to delta: (8/15) E* sqrt(R*) delta^(5/2)
+  return 8.0 / 15.0 * E_eff * std::sqrt(r_eff) * delta * delta * std::sqrt(delta);
+}
+
+double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio) {
+  if (!(radius > 0.0 && density > 0.0 && youngs_modulus > 0.0))
+    throw std::invalid_argument("Rayleigh time: radius, density and Young's modulus must be positive");
+  // G = E / (2 (1 + nu))
+  const double shear_modulus = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+  // T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)
+  return std::numbers::pi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 
 Outputs evaluate_hertz_mindlin(const ArgumentValues& in, const ParameterValues&) {

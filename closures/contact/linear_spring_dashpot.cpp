@@ -97,6 +97,12 @@ double LinearSpringDashpot::contact_time(double m_eff) const {
   return 2.0 * std::log(s2 / s1) / ((s1 - s2) * w0);
 }
 
+double LinearSpringDashpot::stored_energy(double delta) const {
+  if (delta <= 0.0) return 0.0;
+  // The work of the spring k_n delta: 0.5 k_n delta^2
+  return 0.5 * k_n * delta * delta;
+}
+
 Outputs evaluate_linear_spring_dashpot(const ArgumentValues& in, const ParameterValues&) {
   const double k_n = scalar(in, "k_n");
   const double m_eff = scalar(in, "m_eff");

@@ -321,3 +321,30 @@ TEST_CASE("contact laws through the registry", "[contact]") {
     CHECK(M.values[0] == 0.0);
   }
 }
+
+TEST_CASE("contact laws: the normal spring's stored energy is the work of its force", "[contact]") {
+  // Trapezoidal integral of the undamped force from 0 to delta, against the closed forms.
+  const double delta = 2e-6;
+  const auto work = [&](const std::function<double(double)>& force) {
+    const int n = 20000;
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += 0.5 * (force(delta * k / n) + force(delta * (k + 1) / n)) * delta / n;
+    return sum;
+  };
+  const LinearSpringDashpot linear{linear_stiffness, linear_stiffness, 0.6};
+  CHECK(linear.stored_energy(delta) == Approx(work([&](double d) { return linear.normal(d, 0.0, m_eff).force; })).epsilon(1e-8));
+  CHECK(linear.stored_energy(delta) == Approx(0.5 * linear_stiffness * delta * delta).epsilon(1e-14));
+  const HertzMindlin hertz = HertzMindlin::from_materials(young, poisson, young, poisson, 0.6);
+  CHECK(hertz.stored_energy(delta, r_eff) == Approx(work([&](double d) { return hertz.normal(d, 0.0, r_eff, m_eff).force; })).epsilon(1e-6));
+  CHECK(linear.stored_energy(-1e-6) == 0.0);
+  CHECK(hertz.stored_energy(0.0, r_eff) == 0.0);
+}
+
+TEST_CASE("rayleigh time: pi r sqrt(rho/G)/(0.1631 nu + 0.8766)", "[contact]") {
+  // By hand for the test sand, r = 0.3 mm: G = 8e6/2.6 = 3.0769e6 Pa, sqrt(2650/G) = 2.93470e-2 s/m,
+  // 0.1631 x 0.3 + 0.8766 = 0.92553: T_R = pi 3e-4 x 2.93470e-2 / 0.92553 = 2.98845e-5 s.
+  CHECK(rayleigh_time(3e-4, density, young, poisson) == Approx(2.98845e-5).epsilon(1e-5));
+  // Linear in the radius.
+  CHECK(rayleigh_time(6e-4, density, young, poisson) == Approx(2.0 * rayleigh_time(3e-4, density, young, poisson)).epsilon(1e-14));
+  CHECK_THROWS_AS(rayleigh_time(0.0, density, young, poisson), std::invalid_argument);
+}

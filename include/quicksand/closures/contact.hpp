@@ -28,6 +28,7 @@ struct LinearSpringDashpot {
   NormalContact normal(double delta, double v_n, double m_eff) const;
   double tangential_damping(double m_eff) const;  // c_t [kg/s], same ratio as the normal
   double contact_time(double m_eff) const;        // duration of the push (F_n > 0) of a collision [s]
+  double stored_energy(double delta) const;       // the normal spring's 0.5 k_n delta^2 [J]
 };
 
 // Hertz-Mindlin with damping from restitution (the LIGGGHTS `hertz` / Tsuji form).
@@ -43,7 +44,13 @@ struct HertzMindlin {
   double tangential_stiffness(double delta, double r_eff) const;                // S_t [N/m]
   double tangential_damping(double delta, double r_eff, double m_eff) const;   // c_t [kg/s]
   double contact_time(double v_n, double r_eff, double m_eff) const;           // 2.87 (m*^2/(R* E*^2 v_n))^(1/5) [s]
+  double stored_energy(double delta, double r_eff) const;                      // (8/15) E* sqrt(R*) delta^(5/2) [J]
 };
+
+// The Rayleigh time of a sphere of radius r: the time a Rayleigh surface wave takes to cross it,
+// T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2 (1 + nu)) the shear modulus [s]. The
+// DEM's stable step for Hertzian contacts is a fraction of it (Li, Xu & Thornton 2005).
+double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio);
 
 // Coulomb slider with tangential history: the spring xi is rotated into the current tangent plane
 // (its part along the normal removed, its length kept; a spring lying along the normal is dropped),
