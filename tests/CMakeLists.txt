@@ -30,6 +30,7 @@ quicksand_test_folder(cli quicksand_core)
 quicksand_test_folder(numerics quicksand_core)
 quicksand_test_folder(solver quicksand_core)
 quicksand_test_folder(run quicksand_core)
+quicksand_test_folder(dem quicksand_core)
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"

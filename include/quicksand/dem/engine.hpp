@@ -1,0 +1,150 @@
+#pragma once
+// The DEM engine: soft spheres (Cundall & Strack 1979) with the contact laws of
+// quicksand/closures/contact.hpp, a Verlet neighbour list over linked cells, velocity Verlet for
+// translation and rotation, planar walls, periodic axes and gravity. No fluid yet: this is the
+// inner loop of the CFD-DEM step (docs/design.md section 4), one DEM step per `step()`.
+//
+// Conventions (those of the contact closures): for a pair (i, j) the normal n points from i to j,
+// the overlap is delta = r_i + r_j - |x_j - x_i|, and the relative velocity at the contact point
+//   v_c = v_i - v_j + (l_i w_i + l_j w_j) x n,
+// with the lever arms l = r - delta/2 (the contact point halfway through the overlap, as LAMMPS's
+// `pair granular` puts it: the tangential torques then balance the pair's tangential forces exactly,
+// and the angular momentum of a free cluster is kept to round-off). v_n = v_c . n > 0 approaching.
+// A wall is a sphere of infinite radius and mass, at rest or moving along its normal.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quicksand/closures/contact.hpp"
+#include "quicksand/dem/domain.hpp"
+#include "quicksand/dem/neighbour_list.hpp"
+#include "quicksand/dem/particles.hpp"
+
+namespace quicksand::dem {
+
+enum class ContactLaw { linear_spring_dashpot, hertz_mindlin };
+
+// One solid's grains (or a wall's surface). A pair of unlike materials takes the mean of the two
+// restitutions, frictions and rolling frictions (LIGGGHTS asks for a matrix; this is the matrix a
+// pair gets unless told otherwise), the harmonic mean of the linear stiffnesses (equal materials:
+// the stiffness itself) and Hertz's E*, G* from both moduli and Poisson ratios.
+struct Material {
+  double density = 0;               // rho [kg/m3] (grains; a wall's is not used)
+  double youngs_modulus = 0;        // E [Pa] (Hertz-Mindlin)
+  double poisson_ratio = 0;         // nu [-] (Hertz-Mindlin)
+  double normal_stiffness = 0;      // k_n [N/m] (linear spring-dashpot)
+  double tangential_stiffness = 0;  // k_t [N/m] (linear spring-dashpot)
+  double friction = 0;              // Coulomb mu [-]
+  double rolling_friction = 0;      // mu_r [-] (constant directional torque)
+  double restitution = 1;           // e [-], in (0, 1]
+};
+
+// An infinite plane normal to one axis. A low wall (high_side = false) keeps the spheres on its
+// + side, a high wall on its - side. It moves at `velocity` along +axis (compaction, say).
+struct PlaneWall {
+  int axis = 2;            // 0 x, 1 y, 2 z
+  bool high_side = false;
+  double position = 0;     // [m]
+  double velocity = 0;     // [m/s], along +axis
+};
+
+struct DemSettings {
+  ContactLaw contact_law = ContactLaw::hertz_mindlin;
+  std::vector<Material> materials;  // indexed by Particles::material
+  Material wall_material;
+  // Constant directional torque rolling resistance; when off it is not computed at all.
+  bool rolling_resistance = false;
+  double rolling_threshold = 0;     // w_min [rad/s]: below it the rolling torque is off (chatter)
+  Domain domain;
+  std::vector<PlaneWall> walls;     // on non-periodic axes only
+  Vector3 gravity = Vector3::Zero();  // [m/s2]
+  // [s]; 0: the largest stable step. A larger step than that is refused.
+  double time_step = 0;
+  double time_step_safety = 0.2;    // fraction of the contact (or Rayleigh) time [-]
+  double impact_velocity = 1.0;     // characteristic impact speed for Hertz's contact time [m/s]
+  double skin = 0;                  // neighbour-list skin [m]; 0: 0.3 of the largest diameter
+  // Sort the spheres by cell at every n-th neighbour-list build (0: never): neighbours then lie
+  // near each other in memory.
+  int sort_every = 10;
+};
+
+// The law of one pair of materials (a sphere's and another's, or a wall's), set up once.
+struct PairContactLaw {
+  std::optional<closures::LinearSpringDashpot> linear;
+  std::optional<closures::HertzMindlin> hertz;
+  double friction = 0;          // mu [-]
+  double rolling_friction = 0;  // mu_r [-]
+};
+PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Material& b);
+
+// Where the time went (wall seconds) and what the neighbour list did.
+struct DemStatistics {
+  long steps = 0;
+  long list_builds = 0;
+  long sorts = 0;
+  double neighbour_seconds = 0;    // rebuild checks, wrapping, sorting, building
+  double contact_seconds = 0;      // forces and torques
+  double integration_seconds = 0;  // velocity Verlet
+};
+
+// The largest stable step for these materials and spheres (see engine.cpp for the times used),
+// before the safety factor: the contact time (linear), or the smaller of the Rayleigh time and
+// Hertz's contact time at the impact velocity (Hertz-Mindlin).
+double characteristic_contact_time(const DemSettings& settings, const Particles& particles);
+
+class DemEngine {
+ public:
+  // Validates the settings (std::invalid_argument) and the time step: a step above
+  // safety x characteristic_contact_time is refused with a std::runtime_error naming the
+  // largest stable step. Builds the neighbour list and evaluates the first forces.
+  DemEngine(DemSettings settings, Particles particles);
+
+  // One velocity Verlet step: half kick, drift, (rebuild), forces, half kick.
+  void step();
+  void run(long steps);
+
+  double time() const { return time_; }
+  double time_step() const { return time_step_; }
+  double largest_stable_time_step() const { return largest_stable_time_step_; }
+  const Particles& particles() const { return particles_; }
+  const DemSettings& settings() const { return settings_; }
+  const std::vector<PlaneWall>& walls() const { return walls_; }
+  const NeighbourList& neighbour_list() const { return list_; }
+  const DemStatistics& statistics() const { return statistics_; }
+
+  // Rebuild the neighbour list now (a test's handle on the history's carry-over).
+  void rebuild_neighbour_list(bool sort);
+
+  // Diagnostics at the current (full) step.
+  double translational_kinetic_energy() const;  // sum 0.5 m v^2 [J]
+  double rotational_kinetic_energy() const;     // sum 0.5 I w^2 [J] (held rotations excluded)
+  // The normal springs' stored energy [J]: 0.5 k_n delta^2 (linear) or (8/15) E* sqrt(R*) delta^(5/2)
+  // (Hertz), over sphere and wall contacts.
+  double normal_elastic_energy() const;
+  Vector3 linear_momentum() const;   // sum m v
+  Vector3 angular_momentum() const;  // sum x x m v + I w, about the origin (open boxes only)
+  // Contacts per sphere: 2 x (sphere-sphere contacts) / N, at the last force evaluation.
+  double coordination_number() const;
+  long contact_count() const { return contacts_; }
+
+ private:
+  template <class Law> void compute_forces_with(double spring_dt);
+  void compute_forces(double spring_dt);
+  void kick(double half_step);
+  bool sort_due() const;
+
+  DemSettings settings_;
+  Particles particles_;
+  std::vector<PlaneWall> walls_;
+  NeighbourList list_;
+  std::vector<PairContactLaw> pair_laws_;    // (materials + 1)^2, the last index the wall
+  std::vector<Vector3> wall_springs_;  // sphere i, wall w at i * walls + w
+  double time_ = 0;
+  double time_step_ = 0;
+  double largest_stable_time_step_ = 0;
+  long contacts_ = 0;
+  DemStatistics statistics_;
+};
+
+}  // namespace quicksand::dem

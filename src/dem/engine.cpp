@@ -1,0 +1,406 @@
+// The DEM engine's loop. The physics of a contact is the closures' (quicksand/closures/contact.hpp);
+// this file finds the contacts, hands each its geometry and relative velocity, and integrates.
+//
+// Velocity Verlet (Allen & Tildesley 2017, section 3.2.1) for translation and rotation: half kick,
+// drift, forces at the new positions, half kick. The damping and friction forces see the
+// half-step velocities, as in LIGGGHTS (first order in dt for damped contacts, second order
+// for elastic ones). A sphere's angular velocity needs no Euler equations: I is isotropic.
+#include "quicksand/dem/engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace quicksand::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Pair mixing rules (see Material).
+double mean(double a, double b) { return 0.5 * (a + b); }
+double harmonic_mean(double a, double b) { return a > 0.0 && b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
+
+// The normal force and the tangential spring's coefficients of one contact, from the closures.
+struct ContactCoefficients {
+  double normal_force;  // F_n [N]
+  double k_t;           // [N/m]
+  double c_t;           // [kg/s]
+};
+inline ContactCoefficients coefficients(const closures::LinearSpringDashpot& law, double delta, double v_n, double,
+                                        double m_eff) {
+  return {law.normal(delta, v_n, m_eff).force, law.k_t, law.tangential_damping(m_eff)};
+}
+inline ContactCoefficients coefficients(const closures::HertzMindlin& law, double delta, double v_n, double r_eff,
+                                        double m_eff) {
+  return {law.normal(delta, v_n, r_eff, m_eff).force, law.tangential_stiffness(delta, r_eff),
+          law.tangential_damping(delta, r_eff, m_eff)};
+}
+inline double stored_energy(const PairContactLaw& law, double delta, double r_eff) {
+  return law.linear ? law.linear->stored_energy(delta) : law.hertz->stored_energy(delta, r_eff);
+}
+
+template <class Law> const Law& law_of(const PairContactLaw& pair);
+template <> const closures::LinearSpringDashpot& law_of(const PairContactLaw& pair) { return *pair.linear; }
+template <> const closures::HertzMindlin& law_of(const PairContactLaw& pair) { return *pair.hertz; }
+
+std::string seconds_text(double t) {
+  std::ostringstream out;
+  out.precision(4);
+  out << t << " s";
+  return out.str();
+}
+
+// The smallest sphere (radius and mass) of each material present.
+struct Smallest {
+  double radius = std::numeric_limits<double>::infinity();
+  double mass = std::numeric_limits<double>::infinity();
+  bool present = false;
+};
+std::vector<Smallest> smallest_spheres(const DemSettings& settings, const Particles& particles) {
+  std::vector<Smallest> smallest(settings.materials.size());
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    Smallest& s = smallest.at(particles.material[i]);
+    s.radius = std::min(s.radius, particles.radius[i]);
+    s.mass = std::min(s.mass, particles.mass[i]);
+    s.present = true;
+  }
+  return smallest;
+}
+
+}  // namespace
+
+PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Material& b) {
+  PairContactLaw pair;
+  const double restitution = mean(a.restitution, b.restitution);
+  if (law == ContactLaw::linear_spring_dashpot) {
+    const double k_n = harmonic_mean(a.normal_stiffness, b.normal_stiffness);
+    const double k_t = harmonic_mean(a.tangential_stiffness, b.tangential_stiffness);
+    if (!(k_n > 0.0)) throw std::invalid_argument("linear spring-dashpot: every material needs a positive normal stiffness");
+    if (!(k_t >= 0.0)) throw std::invalid_argument("linear spring-dashpot: tangential stiffness must not be negative");
+    pair.linear.emplace(k_n, k_t, restitution);
+  } else {
+    pair.hertz = closures::HertzMindlin::from_materials(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus,
+                                                        b.poisson_ratio, restitution);
+  }
+  pair.friction = mean(a.friction, b.friction);
+  pair.rolling_friction = mean(a.rolling_friction, b.rolling_friction);
+  return pair;
+}
+
+double characteristic_contact_time(const DemSettings& settings, const Particles& particles) {
+  const std::vector<Smallest> smallest = smallest_spheres(settings, particles);
+  const std::size_t materials = settings.materials.size();
+  double time = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < materials; ++a) {
+    if (!smallest[a].present) continue;
+    const Material& ma = settings.materials[a];
+    if (settings.contact_law == ContactLaw::hertz_mindlin)
+      time = std::min(time, closures::rayleigh_time(smallest[a].radius, ma.density, ma.youngs_modulus, ma.poisson_ratio));
+    // Each pair of materials present, and each material against the walls (b = materials), at the
+    // smallest spheres' effective mass and radius (the shortest contacts).
+    for (std::size_t b = a; b <= materials; ++b) {
+      const bool wall = b == materials;
+      if (wall ? settings.walls.empty() : !smallest[b].present) continue;
+      const Material& mb = wall ? settings.wall_material : settings.materials[b];
+      const PairContactLaw law = pair_contact_law(settings.contact_law, ma, mb);
+      const double m_eff = wall ? smallest[a].mass : smallest[a].mass * smallest[b].mass / (smallest[a].mass + smallest[b].mass);
+      const double r_eff = wall ? smallest[a].radius
+                                : smallest[a].radius * smallest[b].radius / (smallest[a].radius + smallest[b].radius);
+      time = std::min(time, law.linear ? law.linear->contact_time(m_eff)
+                                       : law.hertz->contact_time(settings.impact_velocity, r_eff, m_eff));
+    }
+  }
+  return time;
+}
+
+DemEngine::DemEngine(DemSettings settings, Particles particles)
+    : settings_(std::move(settings)),
+      particles_(std::move(particles)),
+      walls_(settings_.walls),
+      list_(settings_.domain,
+            particles_.size() ? *std::max_element(particles_.radius.begin(), particles_.radius.end()) : 0.0,
+            settings_.skin > 0.0 ? settings_.skin
+                                 : 0.6 * (particles_.size() ? *std::max_element(particles_.radius.begin(), particles_.radius.end()) : 1.0)) {
+  const std::size_t materials = settings_.materials.size();
+  if (materials == 0) throw std::invalid_argument("DEM: no materials");
+  for (int m : particles_.material)
+    if (m < 0 || static_cast<std::size_t>(m) >= materials) throw std::invalid_argument("DEM: a sphere names a material that does not exist");
+  for (const PlaneWall& wall : walls_) {
+    if (wall.axis < 0 || wall.axis > 2) throw std::invalid_argument("DEM: a wall's axis must be 0, 1 or 2");
+    if (settings_.domain.periodic[wall.axis]) throw std::invalid_argument("DEM: a wall on a periodic axis");
+  }
+  if (!(settings_.time_step_safety > 0.0 && settings_.time_step_safety <= 1.0))
+    throw std::invalid_argument("DEM: the time-step safety factor must lie in (0, 1]");
+
+  // The pair table, walls last.
+  pair_laws_.reserve((materials + 1) * (materials + 1));
+  for (std::size_t a = 0; a <= materials; ++a)
+    for (std::size_t b = 0; b <= materials; ++b) {
+      const Material& ma = a == materials ? settings_.wall_material : settings_.materials[a];
+      const Material& mb = b == materials ? settings_.wall_material : settings_.materials[b];
+      pair_laws_.push_back(a == materials && b == materials ? PairContactLaw{} : pair_contact_law(settings_.contact_law, ma, mb));
+    }
+
+  const double contact_time = characteristic_contact_time(settings_, particles_);
+  largest_stable_time_step_ = settings_.time_step_safety * contact_time;
+  time_step_ = settings_.time_step > 0.0 ? settings_.time_step : largest_stable_time_step_;
+  if (!std::isfinite(time_step_))
+    throw std::runtime_error("DEM: no contact time to take a time step from (no spheres?); give the time step");
+  if (time_step_ > largest_stable_time_step_ * (1.0 + 1e-12))
+    throw std::runtime_error("DEM time step " + seconds_text(time_step_) + " is above the largest stable step " +
+                             seconds_text(largest_stable_time_step_) + " (" + std::to_string(settings_.time_step_safety) +
+                             " x the " + (settings_.contact_law == ContactLaw::hertz_mindlin ? "Rayleigh/Hertz" : "spring's") +
+                             " contact time " + seconds_text(contact_time) + ")");
+
+  wall_springs_.assign(particles_.size() * walls_.size(), Vector3::Zero());
+  rebuild_neighbour_list(settings_.sort_every > 0);
+  // The first forces: the springs are turned into the current tangent plane but not advanced.
+  const auto start = Clock::now();
+  compute_forces(0.0);
+  statistics_.contact_seconds += seconds_since(start);
+}
+
+bool DemEngine::sort_due() const {
+  return settings_.sort_every > 0 && list_.builds() % settings_.sort_every == 0;
+}
+
+void DemEngine::rebuild_neighbour_list(bool sort) {
+  const auto start = Clock::now();
+  for (Vector3& x : particles_.position) x = settings_.domain.wrap(x);
+  std::vector<std::size_t> new_index_of_old;
+  if (sort && particles_.size() > 0) {
+    const std::vector<std::size_t> order = list_.cell_order(particles_.position, particles_.radius);
+    particles_.permute(order);
+    new_index_of_old.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) new_index_of_old[order[k]] = k;
+    if (!walls_.empty()) {
+      std::vector<Vector3> springs(wall_springs_.size());
+      const std::size_t w = walls_.size();
+      for (std::size_t k = 0; k < order.size(); ++k)
+        for (std::size_t m = 0; m < w; ++m) springs[k * w + m] = wall_springs_[order[k] * w + m];
+      wall_springs_.swap(springs);
+    }
+    ++statistics_.sorts;
+  }
+  list_.build(particles_.position, particles_.radius, new_index_of_old);
+  ++statistics_.list_builds;
+  statistics_.neighbour_seconds += seconds_since(start);
+}
+
+void DemEngine::kick(double half_step) {
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i] += (half_step / p.mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_step / p.inertia[i]) * p.torque[i];
+  }
+}
+
+void DemEngine::step() {
+  const double dt = time_step_;
+  auto start = Clock::now();
+  // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt
+  kick(0.5 * dt);
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
+  for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
+  statistics_.integration_seconds += seconds_since(start);
+
+  start = Clock::now();
+  const bool rebuild = list_.needs_rebuild(p.position);
+  statistics_.neighbour_seconds += seconds_since(start);
+  if (rebuild) rebuild_neighbour_list(sort_due());
+
+  start = Clock::now();
+  compute_forces(dt);
+  statistics_.contact_seconds += seconds_since(start);
+
+  start = Clock::now();
+  // v(t + dt) = v(t + dt/2) + F(t + dt) dt/(2m)
+  kick(0.5 * dt);
+  time_ += dt;
+  ++statistics_.steps;
+  statistics_.integration_seconds += seconds_since(start);
+}
+
+void DemEngine::run(long steps) {
+  for (long s = 0; s < steps; ++s) step();
+}
+
+void DemEngine::compute_forces(double spring_dt) {
+  if (settings_.contact_law == ContactLaw::linear_spring_dashpot)
+    compute_forces_with<closures::LinearSpringDashpot>(spring_dt);
+  else
+    compute_forces_with<closures::HertzMindlin>(spring_dt);
+}
+
+template <class Law>
+void DemEngine::compute_forces_with(double spring_dt) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const Vector3 gravity = settings_.gravity;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i] = p.mass[i] * gravity;
+    p.torque[i].setZero();
+  }
+  const std::size_t stride = settings_.materials.size() + 1;
+  const bool rolling = settings_.rolling_resistance;
+  const double w_min = settings_.rolling_threshold;
+
+  // One contact's force and torques on sphere i (and the opposite force on j, unless j is a wall).
+  struct Contact {
+    Vector3 force;     // on i [N]
+    Vector3 torque_i;  // [N m]
+    Vector3 torque_j;
+  };
+  const auto contact = [&](const PairContactLaw& pair, const Vector3& normal, double delta, const Vector3& v_c,
+                           double lever_i, double lever_j, const Vector3& w_rel, double r_eff, double m_eff,
+                           Vector3& spring) {
+    const Law& law = law_of<Law>(pair);
+    // v_n = v_c . n > 0 while approaching
+    const double v_n = v_c.dot(normal);
+    const ContactCoefficients c = coefficients(law, delta, v_n, r_eff, m_eff);
+    // The normal force pushes i back along -n.
+    Contact out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
+    if (pair.friction > 0.0) {
+      const closures::TangentialContact t =
+          closures::coulomb_tangential(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
+      spring = t.spring;
+      out.force += t.force;
+      // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
+      const Vector3 arm_torque = normal.cross(t.force);
+      out.torque_i = lever_i * arm_torque;
+      out.torque_j = lever_j * arm_torque;
+    }
+    if (rolling) {
+      const Vector3 m_r = closures::rolling_resistance_torque(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
+      out.torque_i += m_r;
+      out.torque_j -= m_r;
+    }
+    return out;
+  };
+
+  const auto& first = list_.first();
+  const auto& second = list_.second();
+  const auto& image = list_.image();
+  auto& springs = list_.springs();
+  long contacts = 0;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    const Vector3 d = p.position[j] + list_.image_shift(image[k]) - p.position[i];
+    const double reach = p.radius[i] + p.radius[j];
+    const double distance_squared = d.squaredNorm();
+    if (distance_squared >= reach * reach) {
+      // Apart: the contact and its history end.
+      springs[k].setZero();
+      continue;
+    }
+    ++contacts;
+    const double distance = std::sqrt(distance_squared);
+    const Vector3 normal = d / distance;
+    const double delta = reach - distance;
+    const double r_i = p.radius[i], r_j = p.radius[j];
+    const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+    // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+    const Vector3 v_c =
+        p.velocity[i] - p.velocity[j] + (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
+    // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j)
+    const double r_eff = r_i * r_j / reach;
+    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const PairContactLaw& pair = pair_laws_[p.material[i] * stride + p.material[j]];
+    const Contact c = contact(pair, normal, delta, v_c, lever_i, lever_j, p.angular_velocity[i] - p.angular_velocity[j],
+                              r_eff, m_eff, springs[k]);
+    p.force[i] += c.force;
+    p.force[j] -= c.force;
+    p.torque[i] += c.torque_i;
+    p.torque[j] += c.torque_j;
+  }
+  contacts_ = contacts;
+
+  // Walls: spheres of infinite radius and mass, R* = r_i, m* = m_i.
+  const std::size_t wall_count = walls_.size();
+  const std::size_t wall_material = stride - 1;
+  for (std::size_t w = 0; w < wall_count; ++w) {
+    const PlaneWall& wall = walls_[w];
+    const int a = wall.axis;
+    // The side the spheres are on: +1 above a low wall, -1 below a high wall.
+    const double side = wall.high_side ? -1.0 : 1.0;
+    Vector3 normal = Vector3::Zero();  // from the sphere to the wall
+    normal[a] = -side;
+    Vector3 wall_velocity = Vector3::Zero();
+    wall_velocity[a] = wall.velocity;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double gap = side * (p.position[i][a] - wall.position);
+      const double r_i = p.radius[i];
+      Vector3& spring = wall_springs_[i * wall_count + w];
+      if (gap >= r_i) {
+        spring.setZero();
+        continue;
+      }
+      const double delta = r_i - gap;
+      const double lever = r_i - 0.5 * delta;
+      const Vector3 v_c = p.velocity[i] - wall_velocity + lever * p.angular_velocity[i].cross(normal);
+      const PairContactLaw& pair = pair_laws_[p.material[i] * stride + wall_material];
+      const Contact c = contact(pair, normal, delta, v_c, lever, 0.0, p.angular_velocity[i], r_i, p.mass[i], spring);
+      p.force[i] += c.force;
+      p.torque[i] += c.torque_i;
+    }
+  }
+}
+
+double DemEngine::translational_kinetic_energy() const {
+  double energy = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+  return energy;
+}
+
+double DemEngine::rotational_kinetic_energy() const {
+  double energy = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (std::isfinite(particles_.inertia[i])) energy += 0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+  return energy;
+}
+
+double DemEngine::normal_elastic_energy() const {
+  const Particles& p = particles_;
+  const std::size_t stride = settings_.materials.size() + 1;
+  double energy = 0.0;
+  for (std::size_t k = 0; k < list_.pair_count(); ++k) {
+    const std::uint32_t i = list_.first()[k], j = list_.second()[k];
+    const double distance = (p.position[j] + list_.image_shift(list_.image()[k]) - p.position[i]).norm();
+    const double delta = p.radius[i] + p.radius[j] - distance;
+    if (delta > 0.0)
+      energy += stored_energy(pair_laws_[p.material[i] * stride + p.material[j]], delta,
+                              p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]));
+  }
+  for (const PlaneWall& wall : walls_)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double delta = p.radius[i] - (wall.high_side ? -1.0 : 1.0) * (p.position[i][wall.axis] - wall.position);
+      if (delta > 0.0) energy += stored_energy(pair_laws_[p.material[i] * stride + stride - 1], delta, p.radius[i]);
+    }
+  return energy;
+}
+
+Vector3 DemEngine::linear_momentum() const {
+  Vector3 momentum = Vector3::Zero();
+  for (std::size_t i = 0; i < particles_.size(); ++i) momentum += particles_.mass[i] * particles_.velocity[i];
+  return momentum;
+}
+
+Vector3 DemEngine::angular_momentum() const {
+  Vector3 momentum = Vector3::Zero();
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    momentum += particles_.mass[i] * particles_.position[i].cross(particles_.velocity[i]);
+    if (std::isfinite(particles_.inertia[i])) momentum += particles_.inertia[i] * particles_.angular_velocity[i];
+  }
+  return momentum;
+}
+
+double DemEngine::coordination_number() const {
+  return particles_.size() ? 2.0 * static_cast<double>(contacts_) / static_cast<double>(particles_.size()) : 0.0;
+}
+
+}  // namespace quicksand::dem

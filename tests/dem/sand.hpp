@@ -1,0 +1,49 @@
+#pragma once
+// The sand of the DEM tests: seed 003's scaled-down stiffness (E = 8 MPa, nu = 0.3), quartz
+// density, 1 mm spheres; the linear law with seed 002's k_n = 1e5 N/m.
+#include <cmath>
+#include <numbers>
+
+#include "quicksand/dem/engine.hpp"
+
+namespace dem_test {
+
+using quicksand::dem::Vector3;
+
+constexpr double young = 8e6;
+constexpr double poisson = 0.3;
+constexpr double density = 2650.0;
+constexpr double diameter = 1e-3;
+constexpr double radius = diameter / 2;
+constexpr double linear_stiffness = 1e5;
+const double sphere_mass = density * std::numbers::pi * diameter * diameter * diameter / 6.0;
+
+inline quicksand::dem::Material sand(double restitution, double friction = 0.0, double rolling = 0.0) {
+  quicksand::dem::Material m;
+  m.density = density;
+  m.youngs_modulus = young;
+  m.poisson_ratio = poisson;
+  m.normal_stiffness = linear_stiffness;
+  m.tangential_stiffness = linear_stiffness;
+  m.friction = friction;
+  m.rolling_friction = rolling;
+  m.restitution = restitution;
+  return m;
+}
+
+// An open box (no periodic axis, no wall, no gravity) with one material.
+inline quicksand::dem::DemSettings open_box(quicksand::dem::ContactLaw law, const quicksand::dem::Material& material) {
+  quicksand::dem::DemSettings s;
+  s.contact_law = law;
+  s.materials = {material};
+  s.wall_material = material;
+  s.domain.origin = Vector3(-0.01, -0.01, -0.01);
+  s.domain.length = Vector3(0.02, 0.02, 0.02);
+  return s;
+}
+
+// E* of two spheres of the test sand, or of a sphere and a wall of it (the wall's infinite radius
+// changes R*, not its compliance): 1/E* = 2 (1 - nu^2)/E.
+constexpr double sand_pair_modulus = young / (2.0 * (1.0 - poisson * poisson));
+
+}  // namespace dem_test
