@@ -1,0 +1,42 @@
+#pragma once
+// Preparing a packing: random insertion without overlap, settling under gravity, and a file to
+// keep the result in.
+#include <cstdint>
+#include <filesystem>
+
+#include "quicksand/dem/domain.hpp"
+#include "quicksand/dem/engine.hpp"
+#include "quicksand/dem/particles.hpp"
+#include "quicksand/dem/size_sampler.hpp"
+
+namespace quicksand::dem {
+
+struct InsertionRegion {
+  Vector3 low, high;  // [m]
+};
+
+// Random sequential insertion: diameters are drawn from `sizes` until the spheres' volume reaches
+// `solids_fraction` of the region's, then placed largest first at random points where they
+// overlap nothing (minimum image on the domain's periodic axes). A sphere lies wholly inside the
+// region, except along a periodic axis that the region spans end to end. Random sequential
+// addition jams near a solids fraction of 0.38 for equal spheres (Feder 1980, J. Theor. Biol.
+// 87, 237); somewhat below, up to `attempts` tries per sphere, it succeeds. Throws
+// std::runtime_error naming the sphere that found no place.
+Particles insert_random(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
+                        int material, double solids_fraction, std::uint64_t seed, int attempts = 10000);
+
+// Step until the kinetic energy (translation and rotation) is below `kinetic_energy` [J], checked
+// every `check_every` steps, or until `max_time` of simulated time has passed. True if settled.
+bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every = 100);
+
+// A packing file: text, one sphere per line, every number as the shortest decimal that reads
+// back to the same double (so a saved packing reloads bit for bit):
+//   # quicksand DEM packing 1
+//   # id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]
+//   <count>
+//   <count lines of the 15 columns>
+void save_packing(const std::filesystem::path& file, const Particles& particles);
+// Throws std::runtime_error naming the file and line of anything it cannot read.
+Particles load_packing(const std::filesystem::path& file);
+
+}  // namespace quicksand::dem

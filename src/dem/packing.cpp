@@ -1,0 +1,189 @@
+#include "quicksand/dem/packing.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace quicksand::dem {
+
+Particles insert_random(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
+                        int material, double solids_fraction, std::uint64_t seed, int attempts) {
+  if (!(solids_fraction > 0.0 && solids_fraction < 1.0)) throw std::invalid_argument("insertion: solids fraction outside (0, 1)");
+  const Vector3 extent = region.high - region.low;
+  if (!(extent.minCoeff() > 0.0)) throw std::invalid_argument("insertion: empty region");
+  Random random(seed);
+
+  // The diameters first, until the target volume is reached; then largest first, which jams later.
+  const double target = solids_fraction * extent.prod();
+  std::vector<double> diameters;
+  for (double volume = 0.0; volume < target;) {
+    const double d = sizes.draw_diameter(random);
+    diameters.push_back(d);
+    volume += std::numbers::pi / 6.0 * d * d * d;
+  }
+  std::sort(diameters.rbegin(), diameters.rend());
+
+  // Along a periodic axis that the region spans, centres go anywhere and distances wrap.
+  std::array<bool, 3> wraps{};
+  for (int a = 0; a < 3; ++a)
+    wraps[a] = domain.periodic[a] && std::abs(extent[a] - domain.length[a]) <= 1e-12 * domain.length[a];
+
+  // A hash of cells one largest diameter wide: a new sphere can only overlap spheres in its own
+  // or the 26 next cells.
+  const double cell = sizes.largest_diameter();
+  std::array<long, 3> cells;
+  for (int a = 0; a < 3; ++a) cells[a] = std::max(1L, static_cast<long>(std::floor(extent[a] / cell)));
+  const auto cell_coordinate = [&](const Vector3& x, int a) {
+    return std::clamp(static_cast<long>(std::floor((x[a] - region.low[a]) / extent[a] * static_cast<double>(cells[a]))), 0L, cells[a] - 1);
+  };
+  std::unordered_map<long, std::vector<std::uint32_t>> grid;
+  const auto key = [&](long i, long j, long k) { return i + cells[0] * (j + cells[1] * k); };
+
+  Particles particles;
+  for (std::size_t n = 0; n < diameters.size(); ++n) {
+    const double r = 0.5 * diameters[n];
+    bool placed = false;
+    for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
+      Vector3 x;
+      for (int a = 0; a < 3; ++a) {
+        const double margin = wraps[a] ? 0.0 : r;
+        if (extent[a] < 2.0 * margin) throw std::runtime_error("insertion: a sphere is wider than the region");
+        x[a] = random.uniform(region.low[a] + margin, region.high[a] - margin);
+      }
+      bool free = true;
+      const long ci = cell_coordinate(x, 0), cj = cell_coordinate(x, 1), ck = cell_coordinate(x, 2);
+      for (long dk = -1; dk <= 1 && free; ++dk)
+        for (long dj = -1; dj <= 1 && free; ++dj)
+          for (long di = -1; di <= 1 && free; ++di) {
+            std::array<long, 3> c{ci + di, cj + dj, ck + dk};
+            bool outside = false;
+            for (int a = 0; a < 3; ++a) {
+              if (c[a] >= 0 && c[a] < cells[a]) continue;
+              if (wraps[a]) c[a] = (c[a] + cells[a]) % cells[a];
+              else outside = true;
+            }
+            // With fewer than three cells along an axis, two offsets name the same cell: a repeat
+            // check is harmless.
+            if (outside) continue;
+            const auto found = grid.find(key(c[0], c[1], c[2]));
+            if (found == grid.end()) continue;
+            for (std::uint32_t other : found->second) {
+              const double reach = r + particles.radius[other];
+              if (domain.minimum_image(x, particles.position[other]).squaredNorm() < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      grid[key(ci, cj, ck)].push_back(static_cast<std::uint32_t>(particles.size()));
+      particles.add_sphere(x, r, density, material);
+      placed = true;
+    }
+    if (!placed)
+      throw std::runtime_error("insertion: sphere " + std::to_string(n + 1) + " of " + std::to_string(diameters.size()) +
+                               " found no free place in " + std::to_string(attempts) +
+                               " tries; ask for a lower solids fraction or a taller region");
+  }
+  return particles;
+}
+
+bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every) {
+  const double end = engine.time() + max_time;
+  while (engine.time() < end) {
+    engine.run(check_every);
+    if (engine.translational_kinetic_energy() + engine.rotational_kinetic_energy() < kinetic_energy) return true;
+  }
+  return false;
+}
+
+namespace {
+
+constexpr const char* packing_header = "# quicksand DEM packing 1";
+
+void write_number(std::string& line, double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  line.append(buffer, result.ptr);
+  line.push_back(' ');
+}
+
+}  // namespace
+
+void save_packing(const std::filesystem::path& file, const Particles& p) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write the packing file " + file.string());
+  out << packing_header << "\n# id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]\n"
+      << p.size() << "\n";
+  std::string line;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    line = std::to_string(p.id[i]) + " " + std::to_string(p.material[i]) + " ";
+    for (double v : {p.radius[i], p.mass[i], p.inertia[i]}) write_number(line, v);
+    for (const Vector3* v : {&p.position[i], &p.velocity[i], &p.angular_velocity[i]})
+      for (int a = 0; a < 3; ++a) write_number(line, (*v)[a]);
+    line.back() = '\n';
+    out << line;
+  }
+  if (!out) throw std::runtime_error("writing the packing file " + file.string() + " failed");
+}
+
+Particles load_packing(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read the packing file " + file.string());
+  std::string line;
+  int line_number = 0;
+  const auto fail = [&](const std::string& problem) {
+    return std::runtime_error(file.string() + ":" + std::to_string(line_number) + ": " + problem);
+  };
+  std::getline(in, line), ++line_number;
+  if (line != packing_header) throw fail("not a quicksand DEM packing (the first line should be \"" + std::string(packing_header) + "\")");
+  std::getline(in, line), ++line_number;
+  std::getline(in, line), ++line_number;
+  std::size_t count = 0;
+  if (std::from_chars(line.data(), line.data() + line.size(), count).ec != std::errc{}) throw fail("expected the sphere count");
+  Particles p;
+  for (std::size_t n = 0; n < count; ++n) {
+    if (!std::getline(in, line)) throw fail("the file ends after " + std::to_string(n) + " of " + std::to_string(count) + " spheres");
+    ++line_number;
+    const char* at = line.data();
+    const char* end = line.data() + line.size();
+    const auto skip = [&] {
+      while (at < end && *at == ' ') ++at;
+    };
+    std::int64_t id = 0;
+    int material = 0;
+    double v[12];
+    skip();
+    auto r = std::from_chars(at, end, id);
+    if (r.ec != std::errc{}) throw fail("expected an id");
+    at = r.ptr, skip();
+    r = std::from_chars(at, end, material);
+    if (r.ec != std::errc{}) throw fail("expected a material index");
+    at = r.ptr;
+    for (int k = 0; k < 12; ++k) {
+      skip();
+      r = std::from_chars(at, end, v[k]);
+      if (r.ec != std::errc{}) throw fail("expected 12 numbers after the id and material");
+      at = r.ptr;
+    }
+    p.id.push_back(id);
+    p.material.push_back(material);
+    p.radius.push_back(v[0]);
+    p.mass.push_back(v[1]);
+    p.inertia.push_back(v[2]);
+    p.position.emplace_back(v[3], v[4], v[5]);
+    p.velocity.emplace_back(v[6], v[7], v[8]);
+    p.angular_velocity.emplace_back(v[9], v[10], v[11]);
+    p.force.push_back(Vector3::Zero());
+    p.torque.push_back(Vector3::Zero());
+  }
+  return p;
+}
+
+}  // namespace quicksand::dem

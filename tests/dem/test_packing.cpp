@@ -1,0 +1,117 @@
+// Preparing a packing: insertion without overlap at the solids fraction asked, settling under
+// gravity onto a floor, and the packing file's exact round trip.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "quicksand/dem/packing.hpp"
+#include "sand.hpp"
+
+using namespace quicksand::dem;
+using namespace dem_test;
+
+namespace {
+
+const SizeSampler sand_sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});
+
+Domain periodic_column() {
+  Domain d;
+  d.origin = Vector3::Zero();
+  d.length = Vector3(6e-3, 6e-3, 20e-3);
+  d.periodic = {true, true, false};
+  return d;
+}
+
+double solids_volume(const Particles& p) {
+  double v = 0.0;
+  for (double r : p.radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return v;
+}
+
+// The part of the spheres' volume between the planes z = low and z = high: for each sphere the
+// integral of pi (r^2 - (z - z0)^2) dz over its chords in the slab.
+double solids_volume_between(const Particles& p, double low, double high) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i], z0 = p.position[i].z();
+    const double a = std::max(low, z0 - r), b = std::min(high, z0 + r);
+    if (b <= a) continue;
+    const auto primitive = [&](double z) { return r * r * z - std::pow(z - z0, 3) / 3.0; };
+    v += std::numbers::pi * (primitive(b) - primitive(a));
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("random insertion: no overlap, the solids fraction asked, reproducible", "[dem][packing]") {
+  const Domain domain = periodic_column();
+  const InsertionRegion region{Vector3(0, 0, 0), Vector3(6e-3, 6e-3, 10e-3)};
+  const Particles p = insert_random(domain, region, sand_sizes, density, 0, 0.3, 5);
+  // The last sphere crosses the target: the fraction is 0.3 plus at most one sphere's share.
+  const double region_volume = 6e-3 * 6e-3 * 10e-3;
+  CHECK(solids_volume(p) / region_volume >= 0.3);
+  CHECK(solids_volume(p) / region_volume < 0.3 + 4.0 / 3.0 * std::numbers::pi * std::pow(0.7e-3, 3) / region_volume);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    CHECK(p.position[i].z() - p.radius[i] >= 0.0);
+    CHECK(p.position[i].z() + p.radius[i] <= 10e-3);
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      REQUIRE(domain.minimum_image(p.position[i], p.position[j]).norm() >= p.radius[i] + p.radius[j]);
+  }
+  const Particles again = insert_random(domain, region, sand_sizes, density, 0, 0.3, 5);
+  CHECK(again.position == p.position);
+  CHECK_THROWS_WITH(insert_random(domain, region, sand_sizes, density, 0, 0.6, 5, 200), Catch::Contains("found no free place"));
+}
+
+TEST_CASE("settling onto a floor under gravity comes to rest; the packing file reads back exactly", "[dem][packing]") {
+  const Domain domain = periodic_column();
+  const Particles inserted =
+      insert_random(domain, InsertionRegion{Vector3(0, 0, 0), Vector3(6e-3, 6e-3, 16e-3)}, sand_sizes, density, 0, 0.3, 2);
+  DemSettings settings;
+  settings.contact_law = ContactLaw::hertz_mindlin;
+  settings.materials = {sand(0.6, 0.5, 0.1)};
+  settings.wall_material = settings.materials[0];
+  settings.rolling_resistance = true;
+  settings.domain = domain;
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  settings.gravity = Vector3(0, 0, -9.81);
+  settings.time_step = 5e-6;
+  DemEngine engine(settings, inserted);
+  // At rest: less kinetic energy than a thousandth of one mean sphere's m g d.
+  const double mean_mass = density * solids_volume(inserted) / static_cast<double>(inserted.size());
+  REQUIRE(settle(engine, 1e-3 * mean_mass * 9.81 * 1e-3, 0.5));
+  const Particles& settled = engine.particles();
+  // The solids fraction inside the bed, 2 mm (two mean diameters) clear of the floor's layering
+  // and of the rough top, lies in the random loose to random close range of spheres,
+  // 0.55-0.64 (Onoda & Liniger 1990, Phys. Rev. Lett. 64, 2727; Scott & Kilgour 1969); a
+  // polydisperse bed may pack a little closer.
+  double top = 0.0;
+  for (std::size_t i = 0; i < settled.size(); ++i) top = std::max(top, settled.position[i].z() + settled.radius[i]);
+  REQUIRE(top > 6e-3);
+  const double fraction = solids_volume_between(settled, 2e-3, top - 2e-3) / (6e-3 * 6e-3 * (top - 4e-3));
+  CAPTURE(fraction, top, engine.time(), engine.coordination_number());
+  CHECK(fraction > 0.55);
+  CHECK(fraction < 0.66);
+  CHECK(engine.coordination_number() > 3.5);
+
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "quicksand_test_packing.txt";
+  save_packing(file, settled);
+  const Particles loaded = load_packing(file);
+  CHECK(loaded.position == settled.position);
+  CHECK(loaded.velocity == settled.velocity);
+  CHECK(loaded.angular_velocity == settled.angular_velocity);
+  CHECK(loaded.radius == settled.radius);
+  CHECK(loaded.mass == settled.mass);
+  CHECK(loaded.inertia == settled.inertia);
+  CHECK(loaded.id == settled.id);
+  CHECK(loaded.material == settled.material);
+  {
+    std::ofstream broken(file);
+    broken << "# quicksand DEM packing 1\n# columns\n2\n0 0 1e-3 1e-6\n";
+  }
+  CHECK_THROWS_WITH(load_packing(file), Catch::Contains(":4: expected 12 numbers"));
+  std::filesystem::remove(file);
+}
