@@ -55,6 +55,15 @@ add_custom_target(benchmark-tfm-jet
   COMMAND ${PROJECT_SOURCE_DIR}/validation/benchmark_tfm_jet/run.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DEPENDS quicksand USES_TERMINAL)
 
+# The DEM benchmark: particle-steps per second on LIGGGHTS's settled-bed scene
+# (cmake --build build --target benchmark-dem).
+add_executable(quicksand_dem_benchmark validation/benchmark_dem/benchmark_dem.cpp)
+target_link_libraries(quicksand_dem_benchmark PRIVATE quicksand_core)
+target_compile_options(quicksand_dem_benchmark PRIVATE ${QUICKSAND_WARNINGS})
+add_custom_target(benchmark-dem
+  COMMAND ${PROJECT_SOURCE_DIR}/validation/benchmark_dem/run.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DEPENDS quicksand_dem_benchmark USES_TERMINAL)
+
 if(QUICKSAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -12,21 +12,12 @@
 
 namespace quicksand::dem {
 
-Particles insert_random(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
-                        int material, double solids_fraction, std::uint64_t seed, int attempts) {
-  if (!(solids_fraction > 0.0 && solids_fraction < 1.0)) throw std::invalid_argument("insertion: solids fraction outside (0, 1)");
-  const Vector3 extent = region.high - region.low;
-  if (!(extent.minCoeff() > 0.0)) throw std::invalid_argument("insertion: empty region");
-  Random random(seed);
+namespace {
 
-  // The diameters first, until the target volume is reached; then largest first, which jams later.
-  const double target = solids_fraction * extent.prod();
-  std::vector<double> diameters;
-  for (double volume = 0.0; volume < target;) {
-    const double d = sizes.draw_diameter(random);
-    diameters.push_back(d);
-    volume += std::numbers::pi / 6.0 * d * d * d;
-  }
+// Place the spheres of `diameters`, largest first (a random sequential packing jams later so).
+Particles place_randomly(const Domain& domain, const InsertionRegion& region, std::vector<double> diameters,
+                         double largest_diameter, double density, int material, Random& random, int attempts) {
+  const Vector3 extent = region.high - region.low;
   std::sort(diameters.rbegin(), diameters.rend());
 
   // Along a periodic axis that the region spans, centres go anywhere and distances wrap.
@@ -36,7 +27,7 @@ Particles insert_random(const Domain& domain, const InsertionRegion& region, con
 
   // A hash of cells one largest diameter wide: a new sphere can only overlap spheres in its own
   // or the 26 next cells.
-  const double cell = sizes.largest_diameter();
+  const double cell = largest_diameter;
   std::array<long, 3> cells;
   for (int a = 0; a < 3; ++a) cells[a] = std::max(1L, static_cast<long>(std::floor(extent[a] / cell)));
   const auto cell_coordinate = [&](const Vector3& x, int a) {
@@ -92,6 +83,35 @@ Particles insert_random(const Domain& domain, const InsertionRegion& region, con
                                " tries; ask for a lower solids fraction or a taller region");
   }
   return particles;
+}
+
+}  // namespace
+
+Particles insert_random(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
+                        int material, double solids_fraction, std::uint64_t seed, int attempts) {
+  if (!(solids_fraction > 0.0 && solids_fraction < 1.0)) throw std::invalid_argument("insertion: solids fraction outside (0, 1)");
+  const Vector3 extent = region.high - region.low;
+  if (!(extent.minCoeff() > 0.0)) throw std::invalid_argument("insertion: empty region");
+  Random random(seed);
+  // The diameters first, until the target volume is reached.
+  const double target = solids_fraction * extent.prod();
+  std::vector<double> diameters;
+  for (double volume = 0.0; volume < target;) {
+    const double d = sizes.draw_diameter(random);
+    diameters.push_back(d);
+    volume += std::numbers::pi / 6.0 * d * d * d;
+  }
+  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), density, material, random, attempts);
+}
+
+Particles insert_random_count(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
+                              int material, std::size_t count, std::uint64_t seed, int attempts) {
+  const Vector3 extent = region.high - region.low;
+  if (!(extent.minCoeff() > 0.0)) throw std::invalid_argument("insertion: empty region");
+  Random random(seed);
+  std::vector<double> diameters(count);
+  for (double& d : diameters) d = sizes.draw_diameter(random);
+  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), density, material, random, attempts);
 }
 
 bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every) {

@@ -24,6 +24,9 @@ struct InsertionRegion {
 // std::runtime_error naming the sphere that found no place.
 Particles insert_random(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
                         int material, double solids_fraction, std::uint64_t seed, int attempts = 10000);
+// The same with exactly `count` spheres, whatever fraction of the region they fill.
+Particles insert_random_count(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
+                              int material, std::size_t count, std::uint64_t seed, int attempts = 10000);
 
 // Step until the kinetic energy (translation and rotation) is below `kinetic_energy` [J], checked
 // every `check_every` steps, or until `max_time` of simulated time has passed. True if settled.

@@ -1,0 +1,175 @@
+// The DEM benchmark: particle-steps per second on LIGGGHTS's reference scene, a settled bed of
+// 10,000 spheres (diameters uniform in 0.6-1.4 mm, 2650 kg/m3) in a 16 x 16 mm box periodic in
+// x and y, on a floor, under gravity:
+//   (a) Hertz-Mindlin, E = 8 MPa, nu = 0.3, mu = 0.5, e = 0.6, constant-torque rolling mu_r = 0.1,
+//       dt = 2e-6 s;
+//   (b) linear spring-dashpot, k_n = k_t = 1e5 N/m, the same mu, e, mu_r, dt = 2e-7 s.
+// The settled beds are made here (insertion and settling, not timed) and kept in the cache folder.
+//
+//   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "quicksand/dem/engine.hpp"
+#include "quicksand/dem/packing.hpp"
+
+using namespace quicksand::dem;
+
+namespace {
+
+constexpr double side = 16e-3;
+constexpr double gravity = 9.81;
+constexpr double density = 2650.0;
+
+Material benchmark_sand(ContactLaw law, double linear_stiffness = 1e5) {
+  Material m;
+  m.density = density;
+  m.youngs_modulus = 8e6;
+  m.poisson_ratio = 0.3;
+  m.normal_stiffness = law == ContactLaw::linear_spring_dashpot ? linear_stiffness : 0.0;
+  m.tangential_stiffness = m.normal_stiffness;
+  m.friction = 0.5;
+  m.rolling_friction = 0.1;
+  m.restitution = 0.6;
+  return m;
+}
+
+DemSettings benchmark_settings(ContactLaw law, double dt, double linear_stiffness = 1e5) {
+  DemSettings s;
+  s.contact_law = law;
+  s.materials = {benchmark_sand(law, linear_stiffness)};
+  s.wall_material = s.materials[0];
+  s.rolling_resistance = true;
+  s.domain.origin = Vector3::Zero();
+  s.domain.length = Vector3(side, side, 0.1);
+  s.domain.periodic = {true, true, false};
+  s.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  s.gravity = Vector3(0, 0, -gravity);
+  s.time_step = dt;
+  return s;
+}
+
+double wall_seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double mean_sphere_mass(const Particles& p) {
+  double m = 0.0;
+  for (double x : p.mass) m += x;
+  return m / static_cast<double>(p.size());
+}
+
+// At rest: the kinetic energy below 1e-4 of one mean sphere's m g d per sphere.
+double rest_energy(const Particles& p) { return 1e-4 * mean_sphere_mass(p) * gravity * 1e-3 * static_cast<double>(p.size()); }
+
+// Insert at solids fraction 0.3 in a column tall enough, settle with Hertz at 5e-6 s.
+Particles settled_hertz_bed(std::size_t spheres) {
+  const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});
+  const DemSettings settings = benchmark_settings(ContactLaw::hertz_mindlin, 5e-6);
+  // Mean sphere volume pi/6 <d^3>, <d^3> = (1.4^4 - 0.6^4)/(4 x 0.8) mm3 = 1.16 mm3.
+  const double height = static_cast<double>(spheres) * 3.14159 / 6.0 * 1.16e-9 / (0.3 * side * side);
+  const auto start = std::chrono::steady_clock::now();
+  Particles inserted = insert_random_count(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(side, side, height)}, sizes,
+                                           density, 0, spheres, 2026);
+  std::printf("inserted %zu spheres in a %.1f mm column (%.1f s)\n", inserted.size(), height * 1e3, wall_seconds(start));
+  DemEngine engine(settings, std::move(inserted));
+  const bool rested = settle(engine, rest_energy(engine.particles()), 1.0, 1000);
+  std::printf("settled (Hertz, dt 5e-6 s): %s after %.3f s simulated, %.1f s wall, coordination %.2f\n",
+              rested ? "at rest" : "NOT at rest", engine.time(), wall_seconds(start), engine.coordination_number());
+  return engine.particles();
+}
+
+// The Hertz bed's overlaps (~microns) would be huge for k_n = 1e5 N/m: stiffen the springs step by
+// step from 100 N/m (near Hertz's secant stiffness at those overlaps), letting the bed relax at each.
+Particles settled_linear_bed(const Particles& hertz_bed) {
+  const auto start = std::chrono::steady_clock::now();
+  Particles bed = hertz_bed;
+  for (double k = 100.0;; k = std::min(1e5, 2.0 * k)) {
+    const DemSettings trial = benchmark_settings(ContactLaw::linear_spring_dashpot, 0.0, k);
+    const double dt = std::min(5e-6, 0.2 * characteristic_contact_time(trial, bed));
+    DemEngine engine(benchmark_settings(ContactLaw::linear_spring_dashpot, dt, k), std::move(bed));
+    const bool rested = settle(engine, rest_energy(engine.particles()), 0.02, 500);
+    std::printf("  k_n = %8.0f N/m, dt %.2e s: %s after %.4f s\n", k, dt, rested ? "at rest" : "not at rest", engine.time());
+    bed = engine.particles();
+    if (k >= 1e5) break;
+  }
+  std::printf("stiffened to the linear law in %.1f s wall\n", wall_seconds(start));
+  return bed;
+}
+
+Particles cached(const std::filesystem::path& file, const std::function<Particles()>& make) {
+  if (std::filesystem::exists(file)) {
+    std::printf("packing from %s\n", file.c_str());
+    return load_packing(file);
+  }
+  Particles p = make();
+  std::filesystem::create_directories(file.parent_path());
+  save_packing(file, p);
+  return p;
+}
+
+void measure(const std::string& name, DemSettings settings, const Particles& bed, long steps, double liggghts) {
+  DemEngine engine(std::move(settings), bed);
+  engine.run(200);  // the first list builds and cache warm-up, not timed
+  const DemStatistics before = engine.statistics();
+  double coordination = 0.0;
+  int samples = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long done = 0; done < steps; done += 100) {
+    engine.run(100);
+    coordination += engine.coordination_number();
+    ++samples;
+  }
+  const double wall = wall_seconds(start);
+  const DemStatistics& after = engine.statistics();
+  const double n = static_cast<double>(engine.particles().size());
+  const double rate = n * static_cast<double>(after.steps - before.steps) / wall;
+  const double neighbour = after.neighbour_seconds - before.neighbour_seconds;
+  const double contacts = after.contact_seconds - before.contact_seconds;
+  const double integration = after.integration_seconds - before.integration_seconds;
+  const double accounted = neighbour + contacts + integration;
+  std::printf("\n== %s, dt %.1e s, %ld steps, 1 thread\n", name.c_str(), engine.time_step(), after.steps - before.steps);
+  std::printf("particle-steps/s      %.3e   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n", rate, liggghts, rate / liggghts);
+  std::printf("time split            neighbour search %.1f%%, contacts %.1f%%, integration %.1f%%, other %.1f%%\n",
+              100 * neighbour / wall, 100 * contacts / wall, 100 * integration / wall, 100 * (wall - accounted) / wall);
+  std::printf("coordination number   %.2f (mean of %d samples; sphere-sphere contacts only)\n", coordination / samples, samples);
+  std::printf("neighbour-list builds %ld (%ld sorts by cell), %zu pairs listed, %.2f per sphere\n", after.list_builds - before.list_builds,
+              after.sorts - before.sorts, engine.neighbour_list().pair_count(),
+              static_cast<double>(engine.neighbour_list().pair_count()) / n);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::filesystem::path cache = "build/benchmark_dem";
+  long steps_hertz = 5000, steps_linear = 5000;
+  std::size_t spheres = 10000;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const auto value = [&]() -> std::string {
+      if (a + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++a];
+    };
+    if (arg == "--cache") cache = value();
+    else if (arg == "--steps-hertz") steps_hertz = std::stol(value());
+    else if (arg == "--steps-linear") steps_linear = std::stol(value());
+    else if (arg == "--spheres") spheres = std::stoul(value());
+    else {
+      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N]\n";
+      return 2;
+    }
+  }
+  const std::string tag = std::to_string(spheres);
+  const Particles hertz_bed = cached(cache / ("hertz_bed_" + tag + ".txt"), [&] { return settled_hertz_bed(spheres); });
+  const Particles linear_bed = cached(cache / ("linear_bed_" + tag + ".txt"), [&] { return settled_linear_bed(hertz_bed); });
+  measure("(a) Hertz-Mindlin, rolling resistance", benchmark_settings(ContactLaw::hertz_mindlin, 2e-6), hertz_bed, steps_hertz, 4.4e6);
+  measure("(b) linear spring-dashpot, rolling resistance", benchmark_settings(ContactLaw::linear_spring_dashpot, 2e-7), linear_bed,
+          steps_linear, 5.4e6);
+  std::printf("\nthreads: the engine is serial; 2-thread and 2-rank runs are not there yet\n");
+  return 0;
+}
