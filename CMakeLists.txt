@@ -45,6 +45,10 @@ target_link_libraries(quicksand_core PUBLIC quicksand_closures PkgConfig::PETSC 
                       PkgConfig::TOMLPP MPI::MPI_CXX MPI::MPI_C)
 target_compile_definitions(quicksand_core PUBLIC QUICKSAND_VERSION="${PROJECT_VERSION}")
 target_compile_options(quicksand_core PRIVATE ${QUICKSAND_WARNINGS})
+# The DEM's contact loop takes several square roots per contact: without errno to set (nothing
+# reads it), each is one instruction instead of an instruction, a test and a rarely taken call.
+# The results are bit for bit the same.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_executable(quicksand src/main.cpp)
 target_link_libraries(quicksand PRIVATE quicksand_core)

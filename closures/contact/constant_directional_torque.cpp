@@ -10,15 +10,14 @@
 #include <cmath>
 
 #include "quicksand/closures/contact.hpp"
+#include "quicksand/closures/contact_kernels.hpp"
 
 namespace quicksand::closures {
 
 Eigen::Vector3d rolling_resistance_torque(const Eigen::Vector3d& w_rel, double mu_r, double r_eff,
                                           double normal_force, double w_min) {
-  const double rate = w_rel.norm();
-  if (rate <= w_min || rate == 0.0) return Eigen::Vector3d::Zero();
-  // M_r = -mu_r R* F_n w_rel / |w_rel|
-  return -mu_r * r_eff * normal_force / rate * w_rel;
+  // The equation, written once, is in the inline kernel the DEM's contact loop calls.
+  return rolling_resistance_torque_kernel(w_rel, mu_r, r_eff, normal_force, w_min);
 }
 
 Outputs evaluate_rolling_resistance(const ArgumentValues& in, const ParameterValues&) {

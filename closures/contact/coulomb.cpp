@@ -15,6 +15,7 @@
 #include <string>
 
 #include "quicksand/closures/contact.hpp"
+#include "quicksand/closures/contact_kernels.hpp"
 #include "quicksand/closures/registry.hpp"
 
 namespace quicksand::closures {
@@ -22,35 +23,8 @@ namespace quicksand::closures {
 TangentialContact coulomb_tangential(const Eigen::Vector3d& spring, const Eigen::Vector3d& normal,
                                      const Eigen::Vector3d& v_t, double k_t, double c_t, double mu,
                                      double normal_force, double dt) {
-  // Rotate the history into the current tangent plane: xi <- (xi - (xi.n) n) |xi| / |xi - (xi.n) n|
-  Eigen::Vector3d xi = spring - spring.dot(normal) * normal;
-  const double length_before = spring.norm();
-  const double length_projected = xi.norm();
-  if (length_projected > 1e-12 * length_before)
-    xi *= length_before / length_projected;
-  else
-    xi.setZero();
-
-  // Only the tangential part of the relative velocity loads the spring.
-  const Eigen::Vector3d tangential_velocity = v_t - v_t.dot(normal) * normal;
-  // xi <- xi + v_t dt
-  xi += tangential_velocity * dt;
-
-  // F_t = -k_t xi - c_t v_t
-  Eigen::Vector3d force = -k_t * xi - c_t * tangential_velocity;
-  // |F_t| <= mu F_n
-  const double limit = mu * (normal_force > 0.0 ? normal_force : 0.0);
-  const double magnitude = force.norm();
-  if (magnitude <= limit) return {force, xi, false};
-
-  force *= limit / magnitude;
-  // Sliding: rescale the spring so that k_t |xi| = mu F_n.
-  const double spring_length = xi.norm();
-  if (k_t > 0.0 && spring_length > 0.0)
-    xi *= limit / (k_t * spring_length);
-  else
-    xi.setZero();
-  return {force, xi, true};
+  // The equations, written once, are in the inline kernel the DEM's contact loop calls.
+  return coulomb_tangential_kernel(spring, normal, v_t, k_t, c_t, mu, normal_force, dt);
 }
 
 Outputs evaluate_coulomb_tangential(const ArgumentValues& in, const ParameterValues&) {

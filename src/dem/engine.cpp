@@ -7,6 +7,8 @@
 // for elastic ones). A sphere's angular velocity needs no Euler equations: I is isotropic.
 #include "quicksand/dem/engine.hpp"
 
+#include "quicksand/closures/contact_kernels.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,28 +26,13 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 double mean(double a, double b) { return 0.5 * (a + b); }
 double harmonic_mean(double a, double b) { return a > 0.0 && b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
 
-// The normal force and the tangential spring's coefficients of one contact, from the closures.
-struct ContactCoefficients {
-  double normal_force;  // F_n [N]
-  double k_t;           // [N/m]
-  double c_t;           // [kg/s]
-};
-inline ContactCoefficients coefficients(const closures::LinearSpringDashpot& law, double delta, double v_n, double,
-                                        double m_eff) {
-  return {law.normal(delta, v_n, m_eff).force, law.k_t, law.tangential_damping(m_eff)};
-}
-inline ContactCoefficients coefficients(const closures::HertzMindlin& law, double delta, double v_n, double r_eff,
-                                        double m_eff) {
-  return {law.normal(delta, v_n, r_eff, m_eff).force, law.tangential_stiffness(delta, r_eff),
-          law.tangential_damping(delta, r_eff, m_eff)};
-}
 inline double stored_energy(const PairContactLaw& law, double delta, double r_eff) {
   return law.linear ? law.linear->stored_energy(delta) : law.hertz->stored_energy(delta, r_eff);
 }
 
 template <class Law> const Law& law_of(const PairContactLaw& pair);
-template <> const closures::LinearSpringDashpot& law_of(const PairContactLaw& pair) { return *pair.linear; }
-template <> const closures::HertzMindlin& law_of(const PairContactLaw& pair) { return *pair.hertz; }
+template <> const closures::LinearSpringDashpotKernel& law_of(const PairContactLaw& pair) { return *pair.linear_kernel; }
+template <> const closures::HertzMindlinKernel& law_of(const PairContactLaw& pair) { return *pair.hertz_kernel; }
 
 std::string seconds_text(double t) {
   std::ostringstream out;
@@ -71,6 +58,42 @@ std::vector<Smallest> smallest_spheres(const DemSettings& settings, const Partic
   return smallest;
 }
 
+// One contact's force on sphere i and the torques on i and j (j may be a wall), from the
+// closures' kernels; the tangential spring is updated in place.
+struct ContactResponse {
+  Vector3 force;     // on i [N]; j receives -force
+  Vector3 torque_i;  // [N m]
+  Vector3 torque_j;
+};
+template <class Law>
+QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairContactLaw& pair, const Vector3& normal, double delta,
+                                                          const Vector3& v_c, double lever_i, double lever_j,
+                                                          const Vector3& w_rel, double r_eff, double m_eff, Vector3& spring,
+                                                          double spring_dt, bool rolling, double w_min) {
+  const Law& law = law_of<Law>(pair);
+  // v_n = v_c . n > 0 while approaching
+  const double v_n = v_c.dot(normal);
+  const closures::ContactCoefficients c = law(delta, v_n, r_eff, m_eff);
+  // The normal force pushes i back along -n.
+  ContactResponse out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
+  if (pair.friction > 0.0) {
+    const closures::TangentialContact t =
+        closures::coulomb_tangential_kernel(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
+    spring = t.spring;
+    out.force += t.force;
+    // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
+    const Vector3 arm_torque = normal.cross(t.force);
+    out.torque_i = lever_i * arm_torque;
+    out.torque_j = lever_j * arm_torque;
+  }
+  if (rolling) {
+    const Vector3 m_r = closures::rolling_resistance_torque_kernel(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
+    out.torque_i += m_r;
+    out.torque_j -= m_r;
+  }
+  return out;
+}
+
 }  // namespace
 
 PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Material& b) {
@@ -82,9 +105,11 @@ PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Materia
     if (!(k_n > 0.0)) throw std::invalid_argument("linear spring-dashpot: every material needs a positive normal stiffness");
     if (!(k_t >= 0.0)) throw std::invalid_argument("linear spring-dashpot: tangential stiffness must not be negative");
     pair.linear.emplace(k_n, k_t, restitution);
+    pair.linear_kernel.emplace(*pair.linear);
   } else {
     pair.hertz = closures::HertzMindlin::from_materials(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus,
                                                         b.poisson_ratio, restitution);
+    pair.hertz_kernel.emplace(*pair.hertz);
   }
   pair.friction = mean(a.friction, b.friction);
   pair.rolling_friction = mean(a.rolling_friction, b.rolling_friction);
@@ -187,6 +212,13 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
     ++statistics_.sorts;
   }
   list_.build(particles_.position, particles_.radius, new_index_of_old);
+  pair_radius_mass_.resize(list_.pair_count());
+  for (std::size_t k = 0; k < list_.pair_count(); ++k) {
+    const std::uint32_t i = list_.first()[k], j = list_.second()[k];
+    const Particles& p = particles_;
+    // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j)
+    pair_radius_mass_[k] = {p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
+  }
   ++statistics_.list_builds;
   statistics_.neighbour_seconds += seconds_since(start);
 }
@@ -232,9 +264,9 @@ void DemEngine::run(long steps) {
 
 void DemEngine::compute_forces(double spring_dt) {
   if (settings_.contact_law == ContactLaw::linear_spring_dashpot)
-    compute_forces_with<closures::LinearSpringDashpot>(spring_dt);
+    compute_forces_with<closures::LinearSpringDashpotKernel>(spring_dt);
   else
-    compute_forces_with<closures::HertzMindlin>(spring_dt);
+    compute_forces_with<closures::HertzMindlinKernel>(spring_dt);
 }
 
 template <class Law>
@@ -249,39 +281,6 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const std::size_t stride = settings_.materials.size() + 1;
   const bool rolling = settings_.rolling_resistance;
   const double w_min = settings_.rolling_threshold;
-
-  // One contact's force and torques on sphere i (and the opposite force on j, unless j is a wall).
-  struct Contact {
-    Vector3 force;     // on i [N]
-    Vector3 torque_i;  // [N m]
-    Vector3 torque_j;
-  };
-  const auto contact = [&](const PairContactLaw& pair, const Vector3& normal, double delta, const Vector3& v_c,
-                           double lever_i, double lever_j, const Vector3& w_rel, double r_eff, double m_eff,
-                           Vector3& spring) {
-    const Law& law = law_of<Law>(pair);
-    // v_n = v_c . n > 0 while approaching
-    const double v_n = v_c.dot(normal);
-    const ContactCoefficients c = coefficients(law, delta, v_n, r_eff, m_eff);
-    // The normal force pushes i back along -n.
-    Contact out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
-    if (pair.friction > 0.0) {
-      const closures::TangentialContact t =
-          closures::coulomb_tangential(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
-      spring = t.spring;
-      out.force += t.force;
-      // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
-      const Vector3 arm_torque = normal.cross(t.force);
-      out.torque_i = lever_i * arm_torque;
-      out.torque_j = lever_j * arm_torque;
-    }
-    if (rolling) {
-      const Vector3 m_r = closures::rolling_resistance_torque(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
-      out.torque_i += m_r;
-      out.torque_j -= m_r;
-    }
-    return out;
-  };
 
   const auto& first = list_.first();
   const auto& second = list_.second();
@@ -300,19 +299,18 @@ void DemEngine::compute_forces_with(double spring_dt) {
     }
     ++contacts;
     const double distance = std::sqrt(distance_squared);
-    const Vector3 normal = d / distance;
+    const Vector3 normal = (1.0 / distance) * d;
     const double delta = reach - distance;
     const double r_i = p.radius[i], r_j = p.radius[j];
     const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
     // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
     const Vector3 v_c =
         p.velocity[i] - p.velocity[j] + (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
-    // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j)
-    const double r_eff = r_i * r_j / reach;
-    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const auto [r_eff, m_eff] = pair_radius_mass_[k];
     const PairContactLaw& pair = pair_laws_[p.material[i] * stride + p.material[j]];
-    const Contact c = contact(pair, normal, delta, v_c, lever_i, lever_j, p.angular_velocity[i] - p.angular_velocity[j],
-                              r_eff, m_eff, springs[k]);
+    const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever_i, lever_j,
+                                                    p.angular_velocity[i] - p.angular_velocity[j], r_eff, m_eff, springs[k],
+                                                    spring_dt, rolling, w_min);
     p.force[i] += c.force;
     p.force[j] -= c.force;
     p.torque[i] += c.torque_i;
@@ -344,7 +342,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
       const double lever = r_i - 0.5 * delta;
       const Vector3 v_c = p.velocity[i] - wall_velocity + lever * p.angular_velocity[i].cross(normal);
       const PairContactLaw& pair = pair_laws_[p.material[i] * stride + wall_material];
-      const Contact c = contact(pair, normal, delta, v_c, lever, 0.0, p.angular_velocity[i], r_i, p.mass[i], spring);
+      const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, p.angular_velocity[i], r_i,
+                                                      p.mass[i], spring, spring_dt, rolling, w_min);
       p.force[i] += c.force;
       p.torque[i] += c.torque_i;
     }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "quicksand/closures/contact.hpp"
+#include "quicksand/closures/contact_kernels.hpp"
 #include "quicksand/closures/registry.hpp"
 
 using namespace quicksand::closures;
@@ -347,4 +348,29 @@ TEST_CASE("rayleigh time: pi r sqrt(rho/G)/(0.1631 nu + 0.8766)", "[contact]") {
   // Linear in the radius.
   CHECK(rayleigh_time(6e-4, density, young, poisson) == Approx(2.0 * rayleigh_time(3e-4, density, young, poisson)).epsilon(1e-14));
   CHECK_THROWS_AS(rayleigh_time(0.0, density, young, poisson), std::invalid_argument);
+}
+
+TEST_CASE("contact kernels: the inner loop's inline forms give what the closures give", "[contact]") {
+  // Random overlaps, approach speeds (either sign), radii and masses over the DEM's range.
+  std::uint64_t state = 12345;
+  const auto uniform = [&](double low, double high) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return low + (high - low) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  const HertzMindlin hertz = HertzMindlin::from_materials(young, poisson, 7e10, 0.25, 0.6);
+  const LinearSpringDashpot linear{1e5, 4e4, 0.3};
+  const HertzMindlinKernel hertz_kernel(hertz);
+  const LinearSpringDashpotKernel linear_kernel(linear);
+  for (int n = 0; n < 1000; ++n) {
+    const double delta = uniform(-1e-6, 2e-5), v_n = uniform(-1.0, 1.0), r = uniform(1e-4, 1e-3), m = uniform(1e-7, 1e-5);
+    const ContactCoefficients h = hertz_kernel(delta, v_n, r, m);
+    const NormalContact hn = hertz.normal(delta, v_n, r, m);
+    CHECK(h.normal_force == Approx(hn.force).epsilon(1e-13).margin(1e-300));
+    CHECK(h.k_t == Approx(hertz.tangential_stiffness(delta, r)).epsilon(1e-13));
+    if (delta > 0.0) CHECK(h.c_t == Approx(hertz.tangential_damping(delta, r, m)).epsilon(1e-13));
+    const ContactCoefficients l = linear_kernel(delta, v_n, r, m);
+    CHECK(l.normal_force == Approx(linear.normal(delta, v_n, m).force).epsilon(1e-13).margin(1e-300));
+    CHECK(l.k_t == linear.k_t);
+    if (delta > 0.0) CHECK(l.c_t == Approx(linear.tangential_damping(m)).epsilon(1e-13));
+  }
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "quicksand/closures/contact.hpp"
+#include "quicksand/closures/contact_kernels.hpp"
 #include "quicksand/dem/domain.hpp"
 #include "quicksand/dem/neighbour_list.hpp"
 #include "quicksand/dem/particles.hpp"
@@ -73,6 +74,9 @@ struct DemSettings {
 struct PairContactLaw {
   std::optional<closures::LinearSpringDashpot> linear;
   std::optional<closures::HertzMindlin> hertz;
+  // The same laws as the contact loop evaluates them.
+  std::optional<closures::LinearSpringDashpotKernel> linear_kernel;
+  std::optional<closures::HertzMindlinKernel> hertz_kernel;
   double friction = 0;          // mu [-]
   double rolling_friction = 0;  // mu_r [-]
 };
@@ -139,6 +143,8 @@ class DemEngine {
   std::vector<PlaneWall> walls_;
   NeighbourList list_;
   std::vector<PairContactLaw> pair_laws_;    // (materials + 1)^2, the last index the wall
+  // R* and m* of each listed pair, set at each list build (the contact loop then divides less).
+  std::vector<std::array<double, 2>> pair_radius_mass_;
   std::vector<Vector3> wall_springs_;  // sphere i, wall w at i * walls + w
   double time_ = 0;
   double time_step_ = 0;
