@@ -45,6 +45,10 @@ target_link_libraries(quicksand_core PUBLIC quicksand_closures PkgConfig::PETSC 
                       PkgConfig::TOMLPP MPI::MPI_CXX MPI::MPI_C)
 target_compile_definitions(quicksand_core PUBLIC QUICKSAND_VERSION="${PROJECT_VERSION}")
 target_compile_options(quicksand_core PRIVATE ${QUICKSAND_WARNINGS})
+# The DEM's contact loop takes several square roots per contact: without errno to set (nothing
+# reads it), each is one instruction instead of an instruction, a test and a rarely taken call.
+# The results are bit for bit the same.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_executable(quicksand src/main.cpp)
 target_link_libraries(quicksand PRIVATE quicksand_core)
@@ -54,6 +58,15 @@ target_compile_options(quicksand PRIVATE ${QUICKSAND_WARNINGS})
 add_custom_target(benchmark-tfm-jet
   COMMAND ${PROJECT_SOURCE_DIR}/validation/benchmark_tfm_jet/run.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DEPENDS quicksand USES_TERMINAL)
+
+# The DEM benchmark: particle-steps per second on LIGGGHTS's settled-bed scene
+# (cmake --build build --target benchmark-dem).
+add_executable(quicksand_dem_benchmark validation/benchmark_dem/benchmark_dem.cpp)
+target_link_libraries(quicksand_dem_benchmark PRIVATE quicksand_core)
+target_compile_options(quicksand_dem_benchmark PRIVATE ${QUICKSAND_WARNINGS})
+add_custom_target(benchmark-dem
+  COMMAND ${PROJECT_SOURCE_DIR}/validation/benchmark_dem/run.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DEPENDS quicksand_dem_benchmark USES_TERMINAL)
 
 if(QUICKSAND_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "quicksand/closures/contact.hpp"
+#include "quicksand/closures/contact_kernels.hpp"
 #include "quicksand/closures/registry.hpp"
 
 using namespace quicksand::closures;
@@ -319,5 +320,57 @@ TEST_CASE("contact laws through the registry", "[contact]") {
     REQUIRE(M.values.size() == 3);
     CHECK(M.values[2] == Approx(-0.1 * r_eff * 0.5).epsilon(1e-14));
     CHECK(M.values[0] == 0.0);
+  }
+}
+
+TEST_CASE("contact laws: the normal spring's stored energy is the work of its force", "[contact]") {
+  // Trapezoidal integral of the undamped force from 0 to delta, against the closed forms.
+  const double delta = 2e-6;
+  const auto work = [&](const std::function<double(double)>& force) {
+    const int n = 20000;
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += 0.5 * (force(delta * k / n) + force(delta * (k + 1) / n)) * delta / n;
+    return sum;
+  };
+  const LinearSpringDashpot linear{linear_stiffness, linear_stiffness, 0.6};
+  CHECK(linear.stored_energy(delta) == Approx(work([&](double d) { return linear.normal(d, 0.0, m_eff).force; })).epsilon(1e-8));
+  CHECK(linear.stored_energy(delta) == Approx(0.5 * linear_stiffness * delta * delta).epsilon(1e-14));
+  const HertzMindlin hertz = HertzMindlin::from_materials(young, poisson, young, poisson, 0.6);
+  CHECK(hertz.stored_energy(delta, r_eff) == Approx(work([&](double d) { return hertz.normal(d, 0.0, r_eff, m_eff).force; })).epsilon(1e-6));
+  CHECK(linear.stored_energy(-1e-6) == 0.0);
+  CHECK(hertz.stored_energy(0.0, r_eff) == 0.0);
+}
+
+TEST_CASE("rayleigh time: pi r sqrt(rho/G)/(0.1631 nu + 0.8766)", "[contact]") {
+  // By hand for the test sand, r = 0.3 mm: G = 8e6/2.6 = 3.0769e6 Pa, sqrt(2650/G) = 2.93470e-2 s/m,
+  // 0.1631 x 0.3 + 0.8766 = 0.92553: T_R = pi 3e-4 x 2.93470e-2 / 0.92553 = 2.98845e-5 s.
+  CHECK(rayleigh_time(3e-4, density, young, poisson) == Approx(2.98845e-5).epsilon(1e-5));
+  // Linear in the radius.
+  CHECK(rayleigh_time(6e-4, density, young, poisson) == Approx(2.0 * rayleigh_time(3e-4, density, young, poisson)).epsilon(1e-14));
+  CHECK_THROWS_AS(rayleigh_time(0.0, density, young, poisson), std::invalid_argument);
+}
+
+TEST_CASE("contact kernels: the inner loop's inline forms give what the closures give", "[contact]") {
+  // Random overlaps, approach speeds (either sign), radii and masses over the DEM's range.
+  std::uint64_t state = 12345;
+  const auto uniform = [&](double low, double high) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return low + (high - low) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  const HertzMindlin hertz = HertzMindlin::from_materials(young, poisson, 7e10, 0.25, 0.6);
+  const LinearSpringDashpot linear{1e5, 4e4, 0.3};
+  const HertzMindlinKernel hertz_kernel(hertz);
+  const LinearSpringDashpotKernel linear_kernel(linear);
+  for (int n = 0; n < 1000; ++n) {
+    const double delta = uniform(-1e-6, 2e-5), v_n = uniform(-1.0, 1.0), r = uniform(1e-4, 1e-3), m = uniform(1e-7, 1e-5);
+    const ContactCoefficients h = hertz_kernel(delta, v_n, r, m);
+    const NormalContact hn = hertz.normal(delta, v_n, r, m);
+    CHECK(h.normal_force == Approx(hn.force).epsilon(1e-13).margin(1e-300));
+    CHECK(h.k_t == Approx(hertz.tangential_stiffness(delta, r)).epsilon(1e-13));
+    if (delta > 0.0) CHECK(h.c_t == Approx(hertz.tangential_damping(delta, r, m)).epsilon(1e-13));
+    const ContactCoefficients l = linear_kernel(delta, v_n, r, m);
+    CHECK(l.normal_force == Approx(linear.normal(delta, v_n, m).force).epsilon(1e-13).margin(1e-300));
+    CHECK(l.k_t == linear.k_t);
+    if (delta > 0.0) CHECK(l.c_t == Approx(linear.tangential_damping(m)).epsilon(1e-13));
   }
 }
