@@ -84,9 +84,11 @@ double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles
   return beta * volume / eps_s;
 }
 
+void ParticleFluid::locate(const Spheres& spheres) { shares_.update(layout_, spheres, scene_.dem.void_fraction); }
+
 void ParticleFluid::deposit(const ParticleView& particles) {
   const std::size_t cells = layout_.cell_count(), n = particles.size();
-  shares_.update(layout_, particles.spheres, scene_.dem.void_fraction);
+  locate(particles.spheres);
   // The solid fraction first: the drag law reads each particle's fluid fraction.
   // Scratch kept between deposits (it grows to the particle count once).
   std::vector<double>& per_particle = particle_scratch_;

@@ -278,6 +278,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
     p.force[i] = p.mass[i] * gravity;
     p.torque[i].setZero();
   }
+  if (external_force_) external_force_(p, p.force);
   const std::size_t stride = settings_.materials.size() + 1;
   const bool rolling = settings_.rolling_resistance;
   const double w_min = settings_.rolling_threshold;

@@ -32,6 +32,9 @@ using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_phases, 1>;
 // fills a face (switching such faces to a fixed velocity makes the outer iteration cycle).
 constexpr double least_fraction = 1e-6;
 
+// A continuity imbalance this small relative to the mass flowing through the cells is round-off.
+constexpr double round_off_imbalance = 1e-12;
+
 // The average over a face's control volume, half of each cell (widths w0 and w1): what the
 // volume integrals of the transient, gravity, drag and buoyancy terms need, and what keeps a
 // packed bed on a graded grid in exact balance with the start-up state.
@@ -770,6 +773,12 @@ OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old,
     if (reason >= 0 || !reusing) break;
   }
   QS_CHECK(KSPSetTolerances(pressure_ksp_, rtol, abstol, dtol, max_iterations));
+  if (reason < 0 && report.continuity_residual < round_off_imbalance) {
+    // Nothing was left to correct but round-off (a fluid at rest, say), and CG on a right-hand
+    // side of noise broke down (in a closed box, as an indefinite preconditioner): p' = 0.
+    QS_CHECK(VecSet(pressure_correction_, 0.0));
+    reason = KSP_CONVERGED_ATOL;
+  }
   if (reason < 0)
     throw NumericalFailure("the pressure correction diverged (KSP reason " + std::to_string(static_cast<int>(reason)) + ")");
   QS_CHECK(KSPGetIterationNumber(pressure_ksp_, &report.pressure_iterations));

@@ -56,8 +56,11 @@ class ParticleFluid {
   // Advance the fluid by dt past the last deposit. A step that does not converge leaves the
   // fluid at t_n (the deposit stays).
   FluidStepReport advance(double dt);
+  // Find the particles' cells again (the shares are by particle index: after the DEM reorders
+  // its arrays, and before `forces`). The cells' fields stay those of the last deposit.
+  void locate(const Spheres& spheres);
   // The fluid's force on each particle [N]: drag at the particle's current velocity, and the
-  // pressure gradient's -V grad p. Uses the shares of the last deposit.
+  // pressure gradient's -V grad p. Uses the shares of the last deposit or locate.
   void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) const;
 
   const StaggeredGrid& grid() const { return grid_; }

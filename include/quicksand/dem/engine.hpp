@@ -12,6 +12,7 @@
 // and the angular momentum of a free cluster is kept to round-off). v_n = v_c . n > 0 approaching.
 // A wall is a sphere of infinite radius and mass, at rest or moving along its normal.
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -104,6 +105,12 @@ class DemEngine {
   // largest stable step. Builds the neighbour list and evaluates the first forces.
   DemEngine(DemSettings settings, Particles particles);
 
+  // A force from outside the DEM (the fluid's, in CFD-DEM), added to every sphere's at each force
+  // evaluation: it sees the spheres at the new positions with the half-step velocities, and adds
+  // into `force`. None by default.
+  using ExternalForce = std::function<void(const Particles& particles, std::vector<Vector3>& force)>;
+  void set_external_force(ExternalForce force) { external_force_ = std::move(force); }
+
   // One velocity Verlet step: half kick, drift, (rebuild), forces, half kick.
   void step();
   void run(long steps);
@@ -151,6 +158,7 @@ class DemEngine {
   double largest_stable_time_step_ = 0;
   long contacts_ = 0;
   DemStatistics statistics_;
+  ExternalForce external_force_;
 };
 
 }  // namespace quicksand::dem

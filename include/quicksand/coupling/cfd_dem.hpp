@@ -1,0 +1,35 @@
+#pragma once
+// One CFD-DEM run's coupled state: the DEM engine and the fluid it moves through
+// (docs/design.md section 4). A coupled step is
+//   the particles at t_n deposited into the cells (fraction, drag coefficient, mean velocity);
+//   the fluid advanced by dt_fluid with that solid phase, the drag implicit;
+//   then dt_fluid / dt_dem DEM steps with the fluid held, each particle's drag re-evaluated at its
+//   current velocity at every DEM step (an explicit drag on the fluid's time step would be
+//   unstable for fine grains; on the DEM's it is not).
+#include "quicksand/coupling/particle_fluid.hpp"
+#include "quicksand/dem/engine.hpp"
+
+namespace quicksand::coupling {
+
+class CfdDem {
+ public:
+  CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles);
+
+  // One fluid step of `dem_steps` DEM steps (dt_fluid = dem_steps * the DEM's step). A fluid step
+  // that does not converge is reported and nothing moves.
+  FluidStepReport advance(long dem_steps);
+
+  const ParticleFluid& fluid() const { return fluid_; }
+  const dem::DemEngine& dem() const { return dem_; }
+  double time() const { return dem_.time(); }
+  // The particles as the fluid sees them (views of the DEM's arrays).
+  ParticleView particle_view() const;
+
+ private:
+  ParticleFluid fluid_;
+  dem::DemEngine dem_;
+  std::vector<Eigen::Vector3d> fluid_force_;  // per particle, scratch of each DEM step [N]
+  long sorts_located_ = 0;  // the DEM's sort count when the fluid last located the particles
+};
+
+}  // namespace quicksand::coupling

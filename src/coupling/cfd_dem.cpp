@@ -1,0 +1,34 @@
+#include "quicksand/coupling/cfd_dem.hpp"
+
+namespace quicksand::coupling {
+
+CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles)
+    : fluid_(comm, scene), dem_(std::move(settings), std::move(particles)) {
+  dem_.set_external_force([this](const dem::Particles& p, std::vector<dem::Vector3>& force) {
+    // The fluid's shares of the particles are by index: after a neighbour-list sort has
+    // reordered the arrays, the particles are located again.
+    if (dem_.statistics().sorts != sorts_located_) {
+      fluid_.locate({p.position, p.radius});
+      sorts_located_ = dem_.statistics().sorts;
+    }
+    fluid_force_.resize(p.size());
+    fluid_.forces({{p.position, p.radius}, p.velocity}, fluid_force_);
+    for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
+  });
+}
+
+ParticleView CfdDem::particle_view() const {
+  const dem::Particles& p = dem_.particles();
+  return {{p.position, p.radius}, p.velocity};
+}
+
+FluidStepReport CfdDem::advance(long dem_steps) {
+  fluid_.deposit(particle_view());
+  sorts_located_ = dem_.statistics().sorts;
+  const FluidStepReport report = fluid_.advance(static_cast<double>(dem_steps) * dem_.time_step());
+  if (!report.converged) return report;
+  dem_.run(dem_steps);
+  return report;
+}
+
+}  // namespace quicksand::coupling
