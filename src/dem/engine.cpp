@@ -225,9 +225,15 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
 
 void DemEngine::kick(double half_step) {
   Particles& p = particles_;
+  Vector3* velocity = p.velocity.data();
+  Vector3* angular_velocity = p.angular_velocity.data();
+  const Vector3* force = p.force.data();
+  const Vector3* torque = p.torque.data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    p.velocity[i] += (half_step / p.mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half_step / p.inertia[i]) * p.torque[i];
+    velocity[i] += (half_step / mass[i]) * force[i];
+    angular_velocity[i] += (half_step / inertia[i]) * torque[i];
   }
 }
 
@@ -282,39 +288,59 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const bool rolling = settings_.rolling_resistance;
   const double w_min = settings_.rolling_threshold;
 
-  const auto& first = list_.first();
-  const auto& second = list_.second();
-  const auto& image = list_.image();
-  auto& springs = list_.springs();
+  // Row by row of the half list: sphere i's state stays in registers and its force and torque
+  // are summed locally, written once per row.
+  const auto& row_start = list_.row_start();
+  const std::uint32_t* second = list_.second().data();
+  const std::uint8_t* image = list_.image().data();
+  Vector3* springs = list_.springs().data();
+  const std::array<double, 2>* radius_mass = pair_radius_mass_.data();
+  // Raw pointers: the compiler cannot see that a force written does not move a vector's storage,
+  // and would reload every array's address after each write.
+  const Vector3* position = p.position.data();
+  const Vector3* velocity = p.velocity.data();
+  const Vector3* angular_velocity = p.angular_velocity.data();
+  const double* radius = p.radius.data();
+  const int* material = p.material.data();
+  Vector3* force = p.force.data();
+  Vector3* torque = p.torque.data();
   long contacts = 0;
-  for (std::size_t k = 0; k < first.size(); ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const Vector3 d = p.position[j] + list_.image_shift(image[k]) - p.position[i];
-    const double reach = p.radius[i] + p.radius[j];
-    const double distance_squared = d.squaredNorm();
-    if (distance_squared >= reach * reach) {
-      // Apart: the contact and its history end.
-      springs[k].setZero();
-      continue;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t row_end = row_start[i + 1];
+    if (row_start[i] == row_end) continue;
+    const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
+    const double r_i = radius[i];
+    const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
+    Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
+    for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
+      const std::uint32_t j = second[k];
+      const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
+      const double r_j = radius[j];
+      const double reach = r_i + r_j;
+      const double distance_squared = d.squaredNorm();
+      if (distance_squared >= reach * reach) {
+        // Apart: the contact and its history end.
+        springs[k].setZero();
+        continue;
+      }
+      ++contacts;
+      const double distance = std::sqrt(distance_squared);
+      const Vector3 normal = (1.0 / distance) * d;
+      const double delta = reach - distance;
+      const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+      const Vector3 w_j = angular_velocity[j];
+      // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+      const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
+      const auto [r_eff, m_eff] = radius_mass[k];
+      const ContactResponse c = contact_response<Law>(laws_i[material[j]], normal, delta, v_c, lever_i, lever_j, w_i - w_j,
+                                                      r_eff, m_eff, springs[k], spring_dt, rolling, w_min);
+      force_i += c.force;
+      torque_i += c.torque_i;
+      force[j] -= c.force;
+      torque[j] += c.torque_j;
     }
-    ++contacts;
-    const double distance = std::sqrt(distance_squared);
-    const Vector3 normal = (1.0 / distance) * d;
-    const double delta = reach - distance;
-    const double r_i = p.radius[i], r_j = p.radius[j];
-    const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
-    // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
-    const Vector3 v_c =
-        p.velocity[i] - p.velocity[j] + (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
-    const auto [r_eff, m_eff] = pair_radius_mass_[k];
-    const PairContactLaw& pair = pair_laws_[p.material[i] * stride + p.material[j]];
-    const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever_i, lever_j,
-                                                    p.angular_velocity[i] - p.angular_velocity[j], r_eff, m_eff, springs[k],
-                                                    spring_dt, rolling, w_min);
-    p.force[i] += c.force;
-    p.force[j] -= c.force;
-    p.torque[i] += c.torque_i;
-    p.torque[j] += c.torque_j;
+    force[i] += force_i;
+    torque[i] += torque_i;
   }
   contacts_ = contacts;
 
@@ -330,22 +356,25 @@ void DemEngine::compute_forces_with(double spring_dt) {
     normal[a] = -side;
     Vector3 wall_velocity = Vector3::Zero();
     wall_velocity[a] = wall.velocity;
+    const double wall_position = wall.position;
+    Vector3* wall_springs = wall_springs_.data();
+    const double* mass = p.mass.data();
     for (std::size_t i = 0; i < n; ++i) {
-      const double gap = side * (p.position[i][a] - wall.position);
-      const double r_i = p.radius[i];
-      Vector3& spring = wall_springs_[i * wall_count + w];
+      const double gap = side * (position[i][a] - wall_position);
+      const double r_i = radius[i];
       if (gap >= r_i) {
-        spring.setZero();
+        wall_springs[i * wall_count + w].setZero();
         continue;
       }
       const double delta = r_i - gap;
       const double lever = r_i - 0.5 * delta;
-      const Vector3 v_c = p.velocity[i] - wall_velocity + lever * p.angular_velocity[i].cross(normal);
-      const PairContactLaw& pair = pair_laws_[p.material[i] * stride + wall_material];
-      const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, p.angular_velocity[i], r_i,
-                                                      p.mass[i], spring, spring_dt, rolling, w_min);
-      p.force[i] += c.force;
-      p.torque[i] += c.torque_i;
+      const Vector3 w_i = angular_velocity[i];
+      const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
+      const PairContactLaw& pair = pair_laws_[material[i] * stride + wall_material];
+      const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
+                                                      wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
+      force[i] += c.force;
+      torque[i] += c.torque_i;
     }
   }
 }

@@ -138,6 +138,7 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
 
   first_.clear();
   second_.clear();
+  row_start_.assign(n + 1, 0);
   image_.clear();
   springs_.clear();
   std::vector<std::pair<std::uint32_t, std::uint8_t>> row;
@@ -145,6 +146,7 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
     const std::array<int, 3> c = grid.coordinates(positions[i]);
     const Vector3& x_i = positions[i];
     const std::size_t row_begin = first_.size();
+    row_start_[i] = static_cast<std::uint32_t>(row_begin);
     for (int oz = -1; oz <= 1; ++oz)
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
@@ -201,6 +203,7 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
       springs_.push_back(spring);
     }
   }
+  row_start_[n] = static_cast<std::uint32_t>(first_.size());
   positions_at_build_ = positions;
   ++builds_;
 }

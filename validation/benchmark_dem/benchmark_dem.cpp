@@ -6,8 +6,9 @@
 //   (b) linear spring-dashpot, k_n = k_t = 1e5 N/m, the same mu, e, mu_r, dt = 2e-7 s.
 // The settled beds are made here (insertion and settling, not timed) and kept in the cache folder.
 //
-//   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N]
+//   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -113,34 +114,60 @@ Particles cached(const std::filesystem::path& file, const std::function<Particle
   return p;
 }
 
-void measure(const std::string& name, DemSettings settings, const Particles& bed, long steps, double liggghts) {
-  DemEngine engine(std::move(settings), bed);
-  engine.run(200);  // the first list builds and cache warm-up, not timed
-  const DemStatistics before = engine.statistics();
-  double coordination = 0.0;
-  int samples = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (long done = 0; done < steps; done += 100) {
-    engine.run(100);
-    coordination += engine.coordination_number();
-    ++samples;
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Time `steps` steps `repeats` times from the same bed; report the fastest (the run least
+// disturbed by whatever else the machine does), with wall and CPU rates.
+void measure(const std::string& name, const DemSettings& settings, const Particles& bed, long steps, int repeats, double liggghts) {
+  double best_wall = 1e300;
+  std::string report;
+  const auto print = [&report](const char* format, auto... values) {
+    char line[512];
+    std::snprintf(line, sizeof line, format, values...);
+    report += line;
+  };
+  for (int r = 0; r < repeats; ++r) {
+    DemEngine engine(settings, bed);
+    engine.run(200);  // the first list builds and cache warm-up, not timed
+    const DemStatistics before = engine.statistics();
+    double coordination = 0.0;
+    int samples = 0;
+    const double cpu_start = cpu_seconds();
+    const auto start = std::chrono::steady_clock::now();
+    for (long done = 0; done < steps; done += 100) {
+      engine.run(100);
+      coordination += engine.coordination_number();
+      ++samples;
+    }
+    const double wall = wall_seconds(start);
+    const double cpu = cpu_seconds() - cpu_start;
+    if (wall >= best_wall) continue;
+    best_wall = wall;
+    report.clear();
+    const DemStatistics& after = engine.statistics();
+    const double n = static_cast<double>(engine.particles().size());
+    const double particle_steps = n * static_cast<double>(after.steps - before.steps);
+    const double neighbour = after.neighbour_seconds - before.neighbour_seconds;
+    const double contacts = after.contact_seconds - before.contact_seconds;
+    const double integration = after.integration_seconds - before.integration_seconds;
+    const double accounted = neighbour + contacts + integration;
+    print("\n== %s, dt %.1e s, %ld steps, 1 thread (fastest of %d)\n", name.c_str(), engine.time_step(),
+                after.steps - before.steps, repeats);
+    print("particle-steps/s      %.3e wall, %.3e CPU   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n", particle_steps / wall,
+                particle_steps / cpu, liggghts, particle_steps / wall / liggghts);
+    print("time split            neighbour search %.1f%%, contacts %.1f%%, integration %.1f%%, other %.1f%%\n",
+                100 * neighbour / wall, 100 * contacts / wall, 100 * integration / wall, 100 * (wall - accounted) / wall);
+    print("coordination number   %.2f (mean of %d samples; sphere-sphere contacts only)\n", coordination / samples, samples);
+    print("neighbour list        %ld builds (%ld sorts by cell), %zu pairs listed, %.2f per sphere, skin %.2f mm\n",
+                after.list_builds - before.list_builds, after.sorts - before.sorts, engine.neighbour_list().pair_count(),
+                static_cast<double>(engine.neighbour_list().pair_count()) / n, engine.neighbour_list().skin() * 1e3);
   }
-  const double wall = wall_seconds(start);
-  const DemStatistics& after = engine.statistics();
-  const double n = static_cast<double>(engine.particles().size());
-  const double rate = n * static_cast<double>(after.steps - before.steps) / wall;
-  const double neighbour = after.neighbour_seconds - before.neighbour_seconds;
-  const double contacts = after.contact_seconds - before.contact_seconds;
-  const double integration = after.integration_seconds - before.integration_seconds;
-  const double accounted = neighbour + contacts + integration;
-  std::printf("\n== %s, dt %.1e s, %ld steps, 1 thread\n", name.c_str(), engine.time_step(), after.steps - before.steps);
-  std::printf("particle-steps/s      %.3e   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n", rate, liggghts, rate / liggghts);
-  std::printf("time split            neighbour search %.1f%%, contacts %.1f%%, integration %.1f%%, other %.1f%%\n",
-              100 * neighbour / wall, 100 * contacts / wall, 100 * integration / wall, 100 * (wall - accounted) / wall);
-  std::printf("coordination number   %.2f (mean of %d samples; sphere-sphere contacts only)\n", coordination / samples, samples);
-  std::printf("neighbour-list builds %ld (%ld sorts by cell), %zu pairs listed, %.2f per sphere\n", after.list_builds - before.list_builds,
-              after.sorts - before.sorts, engine.neighbour_list().pair_count(),
-              static_cast<double>(engine.neighbour_list().pair_count()) / n);
+  std::fputs(report.c_str(), stdout);
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -148,6 +175,7 @@ void measure(const std::string& name, DemSettings settings, const Particles& bed
 int main(int argc, char** argv) {
   std::filesystem::path cache = "build/benchmark_dem";
   long steps_hertz = 5000, steps_linear = 5000;
+  int repeats = 3;
   std::size_t spheres = 10000;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -159,17 +187,31 @@ int main(int argc, char** argv) {
     else if (arg == "--steps-hertz") steps_hertz = std::stol(value());
     else if (arg == "--steps-linear") steps_linear = std::stol(value());
     else if (arg == "--spheres") spheres = std::stoul(value());
+    else if (arg == "--repeats") repeats = std::stoi(value());
     else {
-      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N]\n";
+      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]\n";
       return 2;
     }
   }
   const std::string tag = std::to_string(spheres);
   const Particles hertz_bed = cached(cache / ("hertz_bed_" + tag + ".txt"), [&] { return settled_hertz_bed(spheres); });
   const Particles linear_bed = cached(cache / ("linear_bed_" + tag + ".txt"), [&] { return settled_linear_bed(hertz_bed); });
-  measure("(a) Hertz-Mindlin, rolling resistance", benchmark_settings(ContactLaw::hertz_mindlin, 2e-6), hertz_bed, steps_hertz, 4.4e6);
+  measure("(a) Hertz-Mindlin, rolling resistance", benchmark_settings(ContactLaw::hertz_mindlin, 2e-6), hertz_bed, steps_hertz,
+          repeats, 4.4e6);
   measure("(b) linear spring-dashpot, rolling resistance", benchmark_settings(ContactLaw::linear_spring_dashpot, 2e-7), linear_bed,
-          steps_linear, 5.4e6);
+          steps_linear, repeats, 5.4e6);
+  // What sorting by cell buys: the same Hertz run with the spheres left in their insertion order
+  // (random in space: largest first).
+  DemSettings unsorted = benchmark_settings(ContactLaw::hertz_mindlin, 2e-6);
+  unsorted.sort_every = 0;
+  Particles shuffled = hertz_bed;
+  {
+    // The cached bed was saved sorted: put it back into id order, the order of insertion.
+    std::vector<std::size_t> by_id(shuffled.size());
+    for (std::size_t i = 0; i < shuffled.size(); ++i) by_id[static_cast<std::size_t>(shuffled.id[i])] = i;
+    shuffled.permute(by_id);
+  }
+  measure("(a) without sorting by cell, spheres in insertion order", unsorted, shuffled, steps_hertz / 2, repeats, 4.4e6);
   std::printf("\nthreads: the engine is serial; 2-thread and 2-rank runs are not there yet\n");
   return 0;
 }

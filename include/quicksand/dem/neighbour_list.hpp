@@ -41,6 +41,8 @@ class NeighbourList {
   // The listed pairs: i = first[k] < j = second[k]; the nearest image of j is at
   // positions[j] + image_shift(image[k]) (fixed between rebuilds, since wrapping waits for one).
   const std::vector<std::uint32_t>& first() const { return first_; }
+  // Sphere i's pairs are k = row_start[i] .. row_start[i + 1] - 1 (first[k] = i), partners ascending.
+  const std::vector<std::uint32_t>& row_start() const { return row_start_; }
   const std::vector<std::uint32_t>& second() const { return second_; }
   const std::vector<std::uint8_t>& image() const { return image_; }
   const Vector3& image_shift(std::uint8_t code) const { return shifts_[code]; }
@@ -61,7 +63,7 @@ class NeighbourList {
   double cutoff_;  // 2 r_max + skin
   double skin_;
   std::array<Vector3, 27> shifts_;
-  std::vector<std::uint32_t> first_, second_;
+  std::vector<std::uint32_t> first_, second_, row_start_;
   std::vector<std::uint8_t> image_;
   std::vector<Vector3> springs_;
   std::vector<Vector3> positions_at_build_;
