@@ -44,6 +44,11 @@ target_include_directories(quicksand_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(quicksand_core PUBLIC quicksand_closures PkgConfig::PETSC PkgConfig::HDF5
                       PkgConfig::TOMLPP MPI::MPI_CXX MPI::MPI_C)
 target_compile_definitions(quicksand_core PUBLIC QUICKSAND_VERSION="${PROJECT_VERSION}")
+# OpenMP threads for the DEM's contact loop (DemSettings::threads; serial unless asked).
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(quicksand_core PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_options(quicksand_core PRIVATE ${QUICKSAND_WARNINGS})
 # The DEM's contact loop takes several square roots per contact: without errno to set (nothing
 # reads it), each is one instruction instead of an instruction, a test and a rarely taken call.

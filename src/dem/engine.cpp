@@ -11,6 +11,12 @@
 
 #include <algorithm>
 #include <chrono>
+#ifdef _OPENMP
+#include <omp.h>
+#define QUICKSAND_OMP(directive) _Pragma(#directive)
+#else
+#define QUICKSAND_OMP(directive)
+#endif
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -158,6 +164,10 @@ DemEngine::DemEngine(DemSettings settings, Particles particles)
     if (wall.axis < 0 || wall.axis > 2) throw std::invalid_argument("DEM: a wall's axis must be 0, 1 or 2");
     if (settings_.domain.periodic[wall.axis]) throw std::invalid_argument("DEM: a wall on a periodic axis");
   }
+  if (settings_.threads < 1) throw std::invalid_argument("DEM: at least one thread");
+#ifndef _OPENMP
+  if (settings_.threads > 1) throw std::invalid_argument("DEM: built without OpenMP, one thread only");
+#endif
   if (!(settings_.time_step_safety > 0.0 && settings_.time_step_safety <= 1.0))
     throw std::invalid_argument("DEM: the time-step safety factor must lie in (0, 1]");
 
@@ -231,7 +241,9 @@ void DemEngine::kick(double half_step) {
   const Vector3* torque = p.torque.data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t n = p.size();
+  QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
+  for (std::size_t i = 0; i < n; ++i) {
     velocity[i] += (half_step / mass[i]) * force[i];
     angular_velocity[i] += (half_step / inertia[i]) * torque[i];
   }
@@ -243,7 +255,13 @@ void DemEngine::step() {
   // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt
   kick(0.5 * dt);
   Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
+  {
+    Vector3* position = p.position.data();
+    const Vector3* velocity = p.velocity.data();
+    const std::size_t n = p.size();
+    QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
+    for (std::size_t i = 0; i < n; ++i) position[i] += dt * velocity[i];
+  }
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
   statistics_.integration_seconds += seconds_since(start);
 
@@ -280,16 +298,15 @@ void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const Vector3 gravity = settings_.gravity;
-  for (std::size_t i = 0; i < n; ++i) {
-    p.force[i] = p.mass[i] * gravity;
-    p.torque[i].setZero();
-  }
   const std::size_t stride = settings_.materials.size() + 1;
   const bool rolling = settings_.rolling_resistance;
   const double w_min = settings_.rolling_threshold;
+  const int threads = settings_.threads;
+  if (threads > 1 && (thread_forces_.size() != static_cast<std::size_t>(threads - 1) || thread_forces_.front().size() != n)) {
+    thread_forces_.assign(threads - 1, std::vector<Vector3>(n));
+    thread_torques_.assign(threads - 1, std::vector<Vector3>(n));
+  }
 
-  // Row by row of the half list: sphere i's state stays in registers and its force and torque
-  // are summed locally, written once per row.
   const auto& row_start = list_.row_start();
   const std::uint32_t* second = list_.second().data();
   const std::uint8_t* image = list_.image().data();
@@ -301,82 +318,116 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const Vector3* velocity = p.velocity.data();
   const Vector3* angular_velocity = p.angular_velocity.data();
   const double* radius = p.radius.data();
+  const double* mass = p.mass.data();
   const int* material = p.material.data();
   Vector3* force = p.force.data();
   Vector3* torque = p.torque.data();
   long contacts = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t row_end = row_start[i + 1];
-    if (row_start[i] == row_end) continue;
-    const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
-    const double r_i = radius[i];
-    const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
-    Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
-    for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
-      const std::uint32_t j = second[k];
-      const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
-      const double r_j = radius[j];
-      const double reach = r_i + r_j;
-      const double distance_squared = d.squaredNorm();
-      if (distance_squared >= reach * reach) {
-        // Apart: the contact and its history end.
-        springs[k].setZero();
-        continue;
-      }
-      ++contacts;
-      const double distance = std::sqrt(distance_squared);
-      const Vector3 normal = (1.0 / distance) * d;
-      const double delta = reach - distance;
-      const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
-      const Vector3 w_j = angular_velocity[j];
-      // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
-      const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
-      const auto [r_eff, m_eff] = radius_mass[k];
-      const ContactResponse c = contact_response<Law>(laws_i[material[j]], normal, delta, v_c, lever_i, lever_j, w_i - w_j,
-                                                      r_eff, m_eff, springs[k], spring_dt, rolling, w_min);
-      force_i += c.force;
-      torque_i += c.torque_i;
-      force[j] -= c.force;
-      torque[j] += c.torque_j;
+
+  QUICKSAND_OMP(omp parallel num_threads(threads) if (threads > 1) reduction(+ : contacts))
+  {
+#ifdef _OPENMP
+    const int thread = omp_get_thread_num();
+#else
+    const int thread = 0;
+#endif
+    // Thread 0 adds into the spheres' own arrays, the others into theirs, summed in below.
+    Vector3* force_out = thread == 0 ? force : thread_forces_[thread - 1].data();
+    Vector3* torque_out = thread == 0 ? torque : thread_torques_[thread - 1].data();
+    if (thread > 0)
+      for (std::size_t i = 0; i < n; ++i) force_out[i].setZero(), torque_out[i].setZero();
+    QUICKSAND_OMP(omp for schedule(static))
+    for (std::size_t i = 0; i < n; ++i) {
+      force[i] = mass[i] * gravity;
+      torque[i].setZero();
     }
-    force[i] += force_i;
-    torque[i] += torque_i;
+
+    // Row by row of the half list: sphere i's state stays in registers and its force and torque
+    // are summed locally, written once per row. A thread takes a block of rows; the pair's
+    // spring belongs to its row, so only that thread touches it.
+    QUICKSAND_OMP(omp for schedule(static))
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t row_end = row_start[i + 1];
+      if (row_start[i] == row_end) continue;
+      const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
+      const double r_i = radius[i];
+      const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
+      Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
+      for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
+        const std::uint32_t j = second[k];
+        const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
+        const double r_j = radius[j];
+        const double reach = r_i + r_j;
+        const double distance_squared = d.squaredNorm();
+        if (distance_squared >= reach * reach) {
+          // Apart: the contact and its history end.
+          springs[k].setZero();
+          continue;
+        }
+        ++contacts;
+        const double distance = std::sqrt(distance_squared);
+        const Vector3 normal = (1.0 / distance) * d;
+        const double delta = reach - distance;
+        const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+        const Vector3 w_j = angular_velocity[j];
+        // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+        const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
+        const auto [r_eff, m_eff] = radius_mass[k];
+        const ContactResponse c = contact_response<Law>(laws_i[material[j]], normal, delta, v_c, lever_i, lever_j, w_i - w_j,
+                                                        r_eff, m_eff, springs[k], spring_dt, rolling, w_min);
+        force_i += c.force;
+        torque_i += c.torque_i;
+        force_out[j] -= c.force;
+        torque_out[j] += c.torque_j;
+      }
+      force_out[i] += force_i;
+      torque_out[i] += torque_i;
+    }
+
+    if (threads > 1) {
+      QUICKSAND_OMP(omp for schedule(static))
+      for (std::size_t i = 0; i < n; ++i)
+        for (int t = 0; t < threads - 1; ++t) {
+          force[i] += thread_forces_[t][i];
+          torque[i] += thread_torques_[t][i];
+        }
+    }
+
+    // Walls: spheres of infinite radius and mass, R* = r_i, m* = m_i.
+    const std::size_t wall_count = walls_.size();
+    const std::size_t wall_material = stride - 1;
+    Vector3* wall_springs = wall_springs_.data();
+    for (std::size_t w = 0; w < wall_count; ++w) {
+      const PlaneWall& wall = walls_[w];
+      const int a = wall.axis;
+      // The side the spheres are on: +1 above a low wall, -1 below a high wall.
+      const double side = wall.high_side ? -1.0 : 1.0;
+      Vector3 normal = Vector3::Zero();  // from the sphere to the wall
+      normal[a] = -side;
+      Vector3 wall_velocity = Vector3::Zero();
+      wall_velocity[a] = wall.velocity;
+      const double wall_position = wall.position;
+      QUICKSAND_OMP(omp for schedule(static))
+      for (std::size_t i = 0; i < n; ++i) {
+        const double gap = side * (position[i][a] - wall_position);
+        const double r_i = radius[i];
+        if (gap >= r_i) {
+          wall_springs[i * wall_count + w].setZero();
+          continue;
+        }
+        const double delta = r_i - gap;
+        const double lever = r_i - 0.5 * delta;
+        const Vector3 w_i = angular_velocity[i];
+        const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
+        const PairContactLaw& pair = pair_laws_[material[i] * stride + wall_material];
+        const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
+                                                        wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
+        force[i] += c.force;
+        torque[i] += c.torque_i;
+      }
+    }
   }
   contacts_ = contacts;
-
-  // Walls: spheres of infinite radius and mass, R* = r_i, m* = m_i.
-  const std::size_t wall_count = walls_.size();
-  const std::size_t wall_material = stride - 1;
-  for (std::size_t w = 0; w < wall_count; ++w) {
-    const PlaneWall& wall = walls_[w];
-    const int a = wall.axis;
-    // The side the spheres are on: +1 above a low wall, -1 below a high wall.
-    const double side = wall.high_side ? -1.0 : 1.0;
-    Vector3 normal = Vector3::Zero();  // from the sphere to the wall
-    normal[a] = -side;
-    Vector3 wall_velocity = Vector3::Zero();
-    wall_velocity[a] = wall.velocity;
-    const double wall_position = wall.position;
-    Vector3* wall_springs = wall_springs_.data();
-    const double* mass = p.mass.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double gap = side * (position[i][a] - wall_position);
-      const double r_i = radius[i];
-      if (gap >= r_i) {
-        wall_springs[i * wall_count + w].setZero();
-        continue;
-      }
-      const double delta = r_i - gap;
-      const double lever = r_i - 0.5 * delta;
-      const Vector3 w_i = angular_velocity[i];
-      const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
-      const PairContactLaw& pair = pair_laws_[material[i] * stride + wall_material];
-      const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
-                                                      wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
-      force[i] += c.force;
-      torque[i] += c.torque_i;
-    }
-  }
 }
 
 double DemEngine::translational_kinetic_energy() const {

@@ -7,14 +7,19 @@
 // The settled beds are made here (insertion and settling, not timed) and kept in the cache folder.
 //
 //   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]
+//                           [--threads 1,2]
 #include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "quicksand/dem/engine.hpp"
 #include "quicksand/dem/packing.hpp"
@@ -65,8 +70,10 @@ double mean_sphere_mass(const Particles& p) {
   return m / static_cast<double>(p.size());
 }
 
-// At rest: the kinetic energy below 1e-4 of one mean sphere's m g d per sphere.
-double rest_energy(const Particles& p) { return 1e-4 * mean_sphere_mass(p) * gravity * 1e-3 * static_cast<double>(p.size()); }
+// At rest: the kinetic energy below `fraction` of one mean sphere's m g d per sphere.
+double rest_energy(const Particles& p, double fraction = 1e-4) {
+  return fraction * mean_sphere_mass(p) * gravity * 1e-3 * static_cast<double>(p.size());
+}
 
 // Insert at solids fraction 0.3 in a column tall enough, settle with Hertz at 5e-6 s.
 Particles settled_hertz_bed(std::size_t spheres) {
@@ -94,8 +101,12 @@ Particles settled_linear_bed(const Particles& hertz_bed) {
     const DemSettings trial = benchmark_settings(ContactLaw::linear_spring_dashpot, 0.0, k);
     const double dt = std::min(5e-6, 0.2 * characteristic_contact_time(trial, bed));
     DemEngine engine(benchmark_settings(ContactLaw::linear_spring_dashpot, dt, k), std::move(bed));
-    const bool rested = settle(engine, rest_energy(engine.particles()), 0.02, 500);
-    std::printf("  k_n = %8.0f N/m, dt %.2e s: %s after %.4f s\n", k, dt, rested ? "at rest" : "not at rest", engine.time());
+    // The last, stiff stage must be still: its overlaps under the bed's weight are nanometres, and a
+    // sphere vibrating at 1e-3 m/s (1e-4 m g d) would open and close its contacts.
+    const bool last = k >= 1e5;
+    const bool rested = settle(engine, rest_energy(engine.particles(), last ? 1e-9 : 1e-4), last ? 0.03 : 0.02, 500);
+    std::printf("  k_n = %8.0f N/m, dt %.2e s: %s after %.4f s, coordination %.2f\n", k, dt, rested ? "at rest" : "not at rest",
+                engine.time(), engine.coordination_number());
     bed = engine.particles();
     if (k >= 1e5) break;
   }
@@ -122,7 +133,9 @@ double cpu_seconds() {
 
 // Time `steps` steps `repeats` times from the same bed; report the fastest (the run least
 // disturbed by whatever else the machine does), with wall and CPU rates.
-void measure(const std::string& name, const DemSettings& settings, const Particles& bed, long steps, int repeats, double liggghts) {
+void measure(const std::string& name, DemSettings settings, const Particles& bed, long steps, int repeats, double liggghts,
+             int threads) {
+  settings.threads = threads;
   double best_wall = 1e300;
   std::string report;
   const auto print = [&report](const char* format, auto... values) {
@@ -155,10 +168,10 @@ void measure(const std::string& name, const DemSettings& settings, const Particl
     const double contacts = after.contact_seconds - before.contact_seconds;
     const double integration = after.integration_seconds - before.integration_seconds;
     const double accounted = neighbour + contacts + integration;
-    print("\n== %s, dt %.1e s, %ld steps, 1 thread (fastest of %d)\n", name.c_str(), engine.time_step(),
-                after.steps - before.steps, repeats);
-    print("particle-steps/s      %.3e wall, %.3e CPU   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n", particle_steps / wall,
-                particle_steps / cpu, liggghts, particle_steps / wall / liggghts);
+    print("\n== %s, dt %.1e s, %ld steps, %d thread%s (fastest of %d)\n", name.c_str(), engine.time_step(),
+                after.steps - before.steps, threads, threads > 1 ? "s" : "", repeats);
+    print("particle-steps/s      %.3e wall, %.3e per CPU second   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n",
+          particle_steps / wall, particle_steps / cpu, liggghts, particle_steps / wall / liggghts);
     print("time split            neighbour search %.1f%%, contacts %.1f%%, integration %.1f%%, other %.1f%%\n",
                 100 * neighbour / wall, 100 * contacts / wall, 100 * integration / wall, 100 * (wall - accounted) / wall);
     print("coordination number   %.2f (mean of %d samples; sphere-sphere contacts only)\n", coordination / samples, samples);
@@ -175,7 +188,8 @@ void measure(const std::string& name, const DemSettings& settings, const Particl
 int main(int argc, char** argv) {
   std::filesystem::path cache = "build/benchmark_dem";
   long steps_hertz = 5000, steps_linear = 5000;
-  int repeats = 3;
+  int repeats = 2;
+  std::vector<int> thread_counts{1, 2};
   std::size_t spheres = 10000;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -188,18 +202,32 @@ int main(int argc, char** argv) {
     else if (arg == "--steps-linear") steps_linear = std::stol(value());
     else if (arg == "--spheres") spheres = std::stoul(value());
     else if (arg == "--repeats") repeats = std::stoi(value());
+    else if (arg == "--threads") {
+      thread_counts.clear();
+      std::stringstream list(value());
+      for (std::string item; std::getline(list, item, ',');) thread_counts.push_back(std::stoi(item));
+    }
     else {
-      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]\n";
+      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N] [--threads 1,2]\n";
       return 2;
     }
   }
   const std::string tag = std::to_string(spheres);
   const Particles hertz_bed = cached(cache / ("hertz_bed_" + tag + ".txt"), [&] { return settled_hertz_bed(spheres); });
   const Particles linear_bed = cached(cache / ("linear_bed_" + tag + ".txt"), [&] { return settled_linear_bed(hertz_bed); });
-  measure("(a) Hertz-Mindlin, rolling resistance", benchmark_settings(ContactLaw::hertz_mindlin, 2e-6), hertz_bed, steps_hertz,
-          repeats, 4.4e6);
-  measure("(b) linear spring-dashpot, rolling resistance", benchmark_settings(ContactLaw::linear_spring_dashpot, 2e-7), linear_bed,
-          steps_linear, repeats, 5.4e6);
+  std::printf("machine: %u hardware threads; load average when the timing started: ", std::thread::hardware_concurrency());
+  {
+    std::ifstream load("/proc/loadavg");
+    std::string first;
+    load >> first;
+    std::printf("%s\n", first.c_str());
+  }
+  for (int threads : thread_counts) {
+    measure("(a) Hertz-Mindlin, rolling resistance", benchmark_settings(ContactLaw::hertz_mindlin, 2e-6), hertz_bed, steps_hertz,
+            repeats, 4.4e6, threads);
+    measure("(b) linear spring-dashpot, rolling resistance", benchmark_settings(ContactLaw::linear_spring_dashpot, 2e-7),
+            linear_bed, steps_linear, repeats, 5.4e6, threads);
+  }
   // What sorting by cell buys: the same Hertz run with the spheres left in their insertion order
   // (random in space: largest first).
   DemSettings unsorted = benchmark_settings(ContactLaw::hertz_mindlin, 2e-6);
@@ -211,7 +239,6 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < shuffled.size(); ++i) by_id[static_cast<std::size_t>(shuffled.id[i])] = i;
     shuffled.permute(by_id);
   }
-  measure("(a) without sorting by cell, spheres in insertion order", unsorted, shuffled, steps_hertz / 2, repeats, 4.4e6);
-  std::printf("\nthreads: the engine is serial; 2-thread and 2-rank runs are not there yet\n");
+  measure("(a) without sorting by cell, spheres in insertion order", unsorted, shuffled, steps_hertz / 2, repeats, 4.4e6, 1);
   return 0;
 }

@@ -68,6 +68,9 @@ struct DemSettings {
   // Sort the spheres by cell at every n-th neighbour-list build (0: never): neighbours then lie
   // near each other in memory.
   int sort_every = 10;
+  // Threads for the contact loop and the integration (OpenMP; 1: serial). Two threads sum a
+  // sphere's contact forces in another order than one: the motion agrees to round-off.
+  int threads = 1;
 };
 
 // The law of one pair of materials (a sphere's and another's, or a wall's), set up once.
@@ -146,6 +149,8 @@ class DemEngine {
   // R* and m* of each listed pair, set at each list build (the contact loop then divides less).
   std::vector<std::array<double, 2>> pair_radius_mass_;
   std::vector<Vector3> wall_springs_;  // sphere i, wall w at i * walls + w
+  // The forces and torques threads 1, 2, ... add up before they are summed into the spheres'.
+  std::vector<std::vector<Vector3>> thread_forces_, thread_torques_;
   double time_ = 0;
   double time_step_ = 0;
   double largest_stable_time_step_ = 0;
