@@ -182,7 +182,7 @@ TEST_CASE("a wall's tangential history follows its sphere through a reordering",
   CHECK((rebuilt.particles().force[moved] - force).norm() <= 1e-12 * force.norm());
 }
 
-TEST_CASE("periodic positions wrap at a rebuild; a moving wall pushes", "[dem][boundaries]") {
+TEST_CASE("periodic positions wrap at a rebuild, and a moving wall pushes", "[dem][boundaries]") {
   DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(0.6));
   settings.domain.origin = Vector3::Zero();
   settings.domain.length = Vector3(5e-3, 5e-3, 5e-3);

@@ -66,7 +66,7 @@ TEST_CASE("random insertion: no overlap, the solids fraction asked, reproducible
   CHECK_THROWS_WITH(insert_random(domain, region, sand_sizes, density, 0, 0.6, 5, 200), Catch::Contains("found no free place"));
 }
 
-TEST_CASE("settling onto a floor under gravity comes to rest; the packing file reads back exactly", "[dem][packing]") {
+TEST_CASE("settling onto a floor under gravity comes to rest, and the packing file reads back exactly", "[dem][packing]") {
   const Domain domain = periodic_column();
   const Particles inserted =
       insert_random(domain, InsertionRegion{Vector3(0, 0, 0), Vector3(6e-3, 6e-3, 16e-3)}, sand_sizes, density, 0, 0.3, 2);
