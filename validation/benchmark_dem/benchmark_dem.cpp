@@ -7,7 +7,7 @@
 // The settled beds are made here (insertion and settling, not timed) and kept in the cache folder.
 //
 //   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]
-//                           [--threads 1,2]
+//                           [--threads 1,2] [--skin FRACTION_OF_THE_LARGEST_DIAMETER]
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -31,6 +31,8 @@ namespace {
 constexpr double side = 16e-3;
 constexpr double gravity = 9.81;
 constexpr double density = 2650.0;
+// Neighbour-list skin as a fraction of the largest diameter (1.4 mm); 0.3 is the scene default.
+double skin_fraction = 0.3;
 
 Material benchmark_sand(ContactLaw law, double linear_stiffness = 1e5) {
   Material m;
@@ -57,6 +59,7 @@ DemSettings benchmark_settings(ContactLaw law, double dt, double linear_stiffnes
   s.walls = {PlaneWall{2, false, 0.0, 0.0}};
   s.gravity = Vector3(0, 0, -gravity);
   s.time_step = dt;
+  s.skin = skin_fraction * 1.4e-3;
   return s;
 }
 
@@ -202,13 +205,14 @@ int main(int argc, char** argv) {
     else if (arg == "--steps-linear") steps_linear = std::stol(value());
     else if (arg == "--spheres") spheres = std::stoul(value());
     else if (arg == "--repeats") repeats = std::stoi(value());
+    else if (arg == "--skin") skin_fraction = std::stod(value());
     else if (arg == "--threads") {
       thread_counts.clear();
       std::stringstream list(value());
       for (std::string item; std::getline(list, item, ',');) thread_counts.push_back(std::stoi(item));
     }
     else {
-      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N] [--threads 1,2]\n";
+      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N] [--threads 1,2] [--skin 0.3]\n";
       return 2;
     }
   }
