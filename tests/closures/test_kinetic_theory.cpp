@@ -98,7 +98,7 @@ TEST_CASE("kinetic theory by hand: pressures, dissipation, and the two K3 forms"
   CHECK(syamlal.mu_s != Approx(printed_06).epsilon(1e-3));
 }
 
-TEST_CASE("no solids stress in an empty cell; the dilute limits", "[kinetic-theory][limits]") {
+TEST_CASE("no solids stress in an empty cell, and the dilute limits", "[kinetic-theory][limits]") {
   KineticTheoryState empty = k1;
   empty.eps_s = 0.0;
   empty.g0 = 1.0;

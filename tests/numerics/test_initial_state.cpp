@@ -286,7 +286,7 @@ TEST_CASE("a bed below clear water below another bed: each bed starts with no lo
   for (int j = 25; j < 30; ++j) CHECK(state.eps_f[state.index(0, j, 0)] == 1.0);
 }
 
-TEST_CASE("later regions override earlier ones; cells outside every region are clear fluid", "[initial-state]") {
+TEST_CASE("later regions override earlier ones, and cells outside every region are clear fluid", "[initial-state]") {
   SceneText text;
   text.domain = "dimension = 2\nlength = [0.04, 0.04]\n";
   text.mesh = "[mesh.x]\nzones = [{ length = 0.04, cells = 4 }]\n[mesh.y]\nzones = [{ length = 0.04, cells = 4 }]\n";
@@ -306,7 +306,7 @@ TEST_CASE("later regions override earlier ones; cells outside every region are c
   CHECK(state.mass_change == 0.0);
 }
 
-TEST_CASE("as-filled and friction = none keep the fractions; p_s follows the fill", "[initial-state]") {
+TEST_CASE("as-filled and friction = none keep the fractions, and p_s follows the fill", "[initial-state]") {
   SceneText text;
   text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.3, cells = 30 }]\n";
   SECTION("as-filled loose: p_s = 0") {

@@ -62,7 +62,7 @@ TEST_CASE("dt starts at the scene's value and grows by 1/0.9 after quick steps, 
   }
 }
 
-TEST_CASE("a failed step is retried from the same time at half the dt; below dt_min the run stops", "[time-step]") {
+TEST_CASE("a failed step is retried from the same time at half the dt, and below dt_min the run stops", "[time-step]") {
   TimeStepController clock(TimeControl{1.0, 1e-3, 1e-4, 1e-2, true}, 50);
   clock.accept(20);
   REQUIRE(clock.time() == 1e-3);
