@@ -35,6 +35,8 @@ void print_patches(const scene::Scene& s) {
                 << (p.pressure_reference == scene::PressureReference::excess ? "excess over the initial hydrostatic pressure there"
                                                                                : "gauge, as given")
                 << ")";
+    if (p.type == scene::PatchType::pressure_inflow)
+      std::cout << (p.total_pressure ? ", total pressure (the patch's static pressure p - rho_f u^2 / 2)" : ", static pressure");
     if (p.type == scene::PatchType::velocity_inflow) std::cout << ", inflow " << p.velocity << " m/s";
     long faces = 1;
     double covered = 1;

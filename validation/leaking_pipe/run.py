@@ -35,9 +35,12 @@ def scene_text(pressure_kpa, directory, coarse, pressure_kind):
     text = open(COARSE_SCENE if coarse else SCENE).read()
     text = re.sub(r"pressure = 27\.0e3 ", f"pressure = {pressure_kpa * 1e3:.1f} ", text)
     if pressure_kind:
-        # the slot patch's pressure_kind (the only pressure inflow in the scene)
-        text = re.sub(r'\npressure_kind = "[a-z]+"[^\n]*', "", text)
-        text = re.sub(r"(\npressure = [0-9.e+-]+ [^\n]*upstream pressure[^\n]*)", rf'\1\npressure_kind = "{pressure_kind}"', text)
+        # the slot patch's pressure_kind (the only pressure inflow in the scene): set in place, or
+        # added after its pressure
+        if re.search(r'\npressure_kind = "[a-z]+"', text):
+            text = re.sub(r'\npressure_kind = "[a-z]+"', f'\npressure_kind = "{pressure_kind}"', text)
+        else:
+            text = re.sub(r"(\npressure = [0-9.e+-]+ [^\n]*upstream pressure[^\n]*)", rf'\1\npressure_kind = "{pressure_kind}"', text)
     text = re.sub(r'directory = ".*"', f'directory = "{directory}"', text)
     return text
 
