@@ -6,6 +6,7 @@
 
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/coupling/particle_fluid.hpp"
+#include "quicksand/dem/packing.hpp"
 #include "quicksand/scene/scene.hpp"
 
 using namespace quicksand;
@@ -129,4 +130,44 @@ TEST_CASE("CFD-DEM fluid through a fixed lattice of particles: the pressure grad
       CHECK(force[middle].z() == Approx(drag + volume * (beta * U / (eps_f * eps_f) + rho_f * g)).epsilon(1e-5));
       CHECK(std::abs(force[middle].x()) < 1e-9 * force[middle].z());
     }
+}
+
+TEST_CASE("CFD-DEM fluid through a random packing: the pressure drop is the two-fluid model's at the bed's mean fraction", "[coupling][cfd-dem]") {
+  // The same column, its bed now 0.5 mm spheres inserted at random (no overlap) to a solids
+  // fraction of 0.3 between 4 and 20 mm (cells of 8 diameters). The two-fluid model of this
+  // scene, a uniform bed at that fraction, has the drag law's gradient beta U / eps_f^2 (its
+  // fixed-bed test checks that to 1e-8). The particles' cells hold fractions that scatter about
+  // the mean (0.29 to 0.31 here), and the drag is convex in the fraction, so the bed's excess
+  // pressure drop is a little above the uniform bed's: 0.8% (centroid) and 1.2% (divided) here;
+  // with 1 mm spheres (cells of 4 diameters, fractions 0.26 to 0.34) it is 3.7 to 4.7%. The
+  // 2% agreement asked of the two engines holds where the cells hold enough particles.
+  const double d = 0.5e-3, U = 2.0e-3, rho_f = 1000.0, mu_f = 1.0e-3, g = 9.81, fraction = 0.3;
+  for (const char* method : {"centroid", "divided"}) {
+    CAPTURE(method);
+    const scene::Scene s = scene::parse_scene(column_scene("syamlal-obrien", method), "column.toml");
+    dem::Domain domain;
+    domain.origin = dem::Vector3::Zero();
+    domain.length = dem::Vector3(0.008, 0.008, 0.024);
+    domain.periodic = {true, true, false};
+    const dem::Particles bed = dem::insert_random(domain, {dem::Vector3(0, 0, 4e-3), dem::Vector3(8e-3, 8e-3, 20e-3)},
+                                                  dem::SizeSampler::single(d), 2650.0, 0, fraction, 7);
+    const std::vector<Eigen::Vector3d> at_rest(bed.size(), Eigen::Vector3d::Zero());
+    const coupling::ParticleView view{{bed.position, bed.radius}, at_rest};
+    coupling::ParticleFluid fluid(PETSC_COMM_WORLD, s);
+    double mean_fraction = 0;
+    for (int step = 0; step < 40; ++step) {
+      fluid.deposit(view);
+      REQUIRE(fluid.advance(0.05).converged);
+    }
+    for (std::size_t c = 4; c < 20; ++c) mean_fraction += fluid.solid_fraction()[c] / 16.0;
+    // From the centre of the bed's first layer to that of its last, both wholly in the bed.
+    const double drop = 0.25 * ((fluid.pressure(4) + fluid.pressure(5) + fluid.pressure(6) + fluid.pressure(7)) -
+                                (fluid.pressure(16) + fluid.pressure(17) + fluid.pressure(18) + fluid.pressure(19))) / 12e-3;
+    const double eps_f = 1.0 - mean_fraction;
+    const double beta = closures::make_drag("syamlal-obrien")->beta({eps_f, mean_fraction, U / eps_f, d, rho_f, mu_f});
+    const double two_fluid = beta * U / (eps_f * eps_f) + rho_f * g;
+    CAPTURE(mean_fraction, drop, two_fluid);
+    CHECK(mean_fraction == Approx(fraction).epsilon(0.01));
+    CHECK(drop - rho_f * g == Approx(two_fluid - rho_f * g).epsilon(0.02));
+  }
 }
