@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "quicksand/coupling/particle_cells.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -94,6 +95,13 @@ int check_command(const std::vector<std::string>& arguments) {
     for (const auto& line : physics.describe()) std::cout << line << "\n";
     print_mesh(s);
     print_patches(s);
+    if (s.model == scene::Model::cfd_dem) {
+      const coupling::CellSizeCheck cells = coupling::check_cell_size(s);
+      std::cout << "fluid cells: the smallest " << cells.smallest_cell << " m, " << cells.ratio() << " of the largest particle diameter ("
+                << cells.largest_diameter << " m)\n";
+      const std::string warning = cells.warning(file);
+      if (!warning.empty()) std::cerr << warning << "\n";
+    }
     std::cout << "scene OK\n";
     return 0;
   } catch (const InputError& error) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace quicksand::coupling {
@@ -130,6 +132,29 @@ double ParticleCells::gather(std::size_t particle, std::span<const double> per_c
   double value = 0;
   for (std::size_t e = first_[particle]; e < first_[particle + 1]; ++e) value += share_[e] * per_cell[cell_[e]];
   return value;
+}
+
+CellSizeCheck check_cell_size(const scene::Scene& scene) {
+  CellSizeCheck check;
+  check.smallest_cell = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < scene.domain.dimension; ++a) {
+    const auto& nodes = scene.mesh.axes[static_cast<std::size_t>(a)].nodes;
+    for (std::size_t i = 0; i + 1 < nodes.size(); ++i) check.smallest_cell = std::min(check.smallest_cell, nodes[i + 1] - nodes[i]);
+  }
+  for (const auto& solid : scene.solids)
+    check.largest_diameter =
+        std::max(check.largest_diameter, solid.size_distribution ? solid.size_distribution->sieve_diameters.back() : solid.diameter);
+  return check;
+}
+
+std::string CellSizeCheck::warning(const std::string& file) const {
+  if (ratio() >= least_ratio) return {};
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "warning: %s: the smallest fluid cell (%.3g m) is %.2f of the largest particle diameter (%.3g m); unresolved "
+                "CFD-DEM wants cells of at least %.0f-4 diameters, or a cell's solid fraction jumps as single particles cross its faces",
+                file.c_str(), smallest_cell, ratio(), largest_diameter, least_ratio);
+  return text;
 }
 
 }  // namespace quicksand::coupling

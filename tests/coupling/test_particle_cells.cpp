@@ -130,3 +130,51 @@ TEST_CASE("gathering from cells is the transpose of depositing to them", "[coupl
   for (std::size_t c = 0; c < f.size(); ++c) by_cells += f[c] * deposited[c];
   CHECK(by_particles == Approx(by_cells).epsilon(1e-13));
 }
+
+TEST_CASE("fluid cells narrower than two particle diameters get a warning that names the ratio", "[coupling]") {
+  auto scene_with = [](const std::string& cells) {
+    return scene::parse_scene(R"(
+model = "cfd-dem"
+[domain]
+dimension = 3
+length = [0.012, 0.012, 0.024]
+periodic = ["x", "y"]
+[mesh]
+cells = )" + cells + R"(
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[solids.size_distribution]
+sieve_diameters = [0.6e-3, 1.0e-3, 1.8e-3]
+mass_fractions = [0.5, 0.5]
+[solids.dem]
+youngs_modulus = 8.0e6
+poisson_ratio = 0.3
+friction_coefficient = 0.5
+[closures]
+drag = "di-felice"
+contact = "hertz-mindlin"
+eps_star = 0.4
+[time]
+end = 1.0
+dt = 1.0e-3
+)",
+                              "cells.toml");
+  };
+  // 4 mm cells and a top sieve of 1.8 mm: 2.22 diameters, within the rule.
+  const coupling::CellSizeCheck wide = coupling::check_cell_size(scene_with("[3, 3, 6]"));
+  CHECK(wide.smallest_cell == Approx(4e-3));
+  CHECK(wide.largest_diameter == 1.8e-3);
+  CHECK(wide.ratio() == Approx(4.0 / 1.8));
+  CHECK(wide.warning("cells.toml").empty());
+  // 3 mm cells along z: 1.67 diameters, warned of, the file and the figures named.
+  const coupling::CellSizeCheck narrow = coupling::check_cell_size(scene_with("[3, 3, 8]"));
+  CHECK(narrow.ratio() == Approx(3.0 / 1.8));
+  const std::string warning = narrow.warning("cells.toml");
+  CHECK_THAT(warning, Catch::Contains("cells.toml") && Catch::Contains("1.67") && Catch::Contains("0.0018"));
+}

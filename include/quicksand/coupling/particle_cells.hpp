@@ -15,6 +15,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -77,5 +78,18 @@ class ParticleCells {
   std::vector<std::size_t> first_, cell_;
   std::vector<double> share_;
 };
+
+// Fluid cells against particles: unresolved CFD-DEM averages over cells that hold several
+// particles, and the papers keep cells at least 2-4 particle diameters wide (below that, a
+// cell's fraction swings as single particles cross its faces).
+struct CellSizeCheck {
+  double smallest_cell = 0;     // the narrowest cell width over the axes that have cells [m]
+  double largest_diameter = 0;  // over the solid phases (the top sieve of a size distribution) [m]
+  double ratio() const { return smallest_cell / largest_diameter; }
+  static constexpr double least_ratio = 2.0;
+  // The warning for a scene whose ratio is below least_ratio; empty otherwise.
+  std::string warning(const std::string& file) const;
+};
+CellSizeCheck check_cell_size(const scene::Scene& scene);
 
 }  // namespace quicksand::coupling
