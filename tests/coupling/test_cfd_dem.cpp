@@ -12,6 +12,8 @@
 #include "quicksand/dem/packing.hpp"
 #include "quicksand/scene/scene.hpp"
 
+#include "column_scene.hpp"
+
 using namespace quicksand;
 
 TEST_CASE("one sphere settling in still fluid reaches its drag law's terminal velocity", "[coupling][cfd-dem]") {
@@ -23,59 +25,16 @@ TEST_CASE("one sphere settling in still fluid reaches its drag law's terminal ve
   const double d = 1e-3, rho_s = 2650.0, rho_f = 1000.0, mu_f = 0.05, g = 9.81;
   for (const char* law : {"di-felice", "syamlal-obrien"}) {
     CAPTURE(law);
-    const scene::Scene s = scene::parse_scene(std::string(R"(
-model = "cfd-dem"
-[domain]
-dimension = 3
-length = [0.016, 0.016, 0.016]
-periodic = ["x", "y"]
-[mesh]
-cells = [4, 4, 4]
-[fluid]
-density = 1000.0
-viscosity = 0.05
-[[solids]]
-diameter = 1.0e-3
-density = 2650.0
-restitution = 0.6
-friction_angle = 30.0
-[solids.dem]
-youngs_modulus = 8.0e6
-poisson_ratio = 0.3
-friction_coefficient = 0.5
-[closures]
-drag = ")") + law + R"("
-contact = "hertz-mindlin"
-eps_star = 0.4
-[walls]
-fluid = "free-slip"
-solids = "free-slip"
-[time]
-end = 1.0
-dt = 1.0e-3
-[numerics]
-tolerance = 1.0e-8
-linear_tolerance = 1.0e-10
-max_outer_iterations = 100
-[dem]
-void_fraction = "centroid"
-)",
-                                              "settling.toml");
-    dem::DemSettings settings;
-    settings.contact_law = dem::ContactLaw::hertz_mindlin;
-    dem::Material sand;
-    sand.density = rho_s;
-    sand.youngs_modulus = 8e6;
-    sand.poisson_ratio = 0.3;
-    sand.friction = 0.5;
-    sand.restitution = 0.6;
-    settings.materials = {sand};
-    settings.wall_material = sand;
-    settings.domain.origin = dem::Vector3::Zero();
-    settings.domain.length = dem::Vector3(0.016, 0.016, 0.016);
-    settings.domain.periodic = {true, true, false};
-    settings.walls = {dem::PlaneWall{2, false, 0.0, 0.0}, dem::PlaneWall{2, true, 0.016, 0.0}};
-    settings.gravity = dem::Vector3(0.0, 0.0, -g);
+    coupling_test::Column box;  // closed: walls top and bottom
+    box.width = 0.016;
+    box.height = 0.016;
+    box.diameter = d;
+    box.viscosity = mu_f;
+    box.drag = law;
+    box.void_fraction = "centroid";
+    box.tolerance = 1e-8;
+    const scene::Scene s = scene::parse_scene(coupling_test::column_scene(box), "settling.toml");
+    const dem::DemSettings settings = dem::dem_settings(s);  // walls top and bottom, periodic across, gravity
     dem::Particles particles;
     // In the middle of cell (0, 0, 2), well clear of its faces as it falls 1.4 mm.
     particles.add_sphere(dem::Vector3(0.002, 0.002, 0.0115), 0.5 * d, rho_s, 0);
@@ -108,57 +67,18 @@ void_fraction = "centroid"
 
 namespace {
 
-// A periodic 8 x 8 mm column of 4 mm cells, 32 mm high, with a bed of 1.5 mm quartz spheres on
-// its floor; water enters through the floor at the superficial velocity U (the floor holds the
-// sand: the DEM's walls are the box's sides) and leaves at the top.
+// The column of column_scene.hpp, 32 mm high, with a bed of 1.5 mm quartz spheres on its floor;
+// water enters through the floor at the superficial velocity U (the floor holds the sand: the
+// DEM's walls are the box's sides) and leaves at the top.
 std::string seepage_column(double U) {
-  return R"(
-model = "cfd-dem"
-[domain]
-dimension = 3
-length = [0.008, 0.008, 0.032]
-periodic = ["x", "y"]
-[mesh]
-cells = [2, 2, 8]
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[[solids]]
-diameter = 1.5e-3
-density = 2650.0
-restitution = 0.3
-friction_angle = 30.0
-[solids.dem]
-youngs_modulus = 8.0e6
-poisson_ratio = 0.3
-friction_coefficient = 0.5
-[closures]
-drag = "di-felice"
-contact = "hertz-mindlin"
-eps_star = 0.4
-[walls]
-fluid = "free-slip"
-solids = "free-slip"
-[[boundaries]]
-name = "inlet"
-type = "velocity-inflow"
-side = "z-"
-velocity = )" + std::to_string(U) + R"(
-[[boundaries]]
-name = "outlet"
-type = "pressure-outflow"
-side = "z+"
-pressure = 0.0
-pressure_reference = "gauge"
-[time]
-end = 1.0
-dt = 1.0e-3
-[numerics]
-tolerance = 1.0e-6
-linear_tolerance = 1.0e-8
-[dem]
-void_fraction = "divided"
-)";
+  coupling_test::Column column;
+  column.height = 0.032;
+  column.diameter = 1.5e-3;
+  column.restitution = 0.3;
+  column.inflow = U;
+  column.tolerance = 1e-6;
+  column.linear_tolerance = 1e-8;
+  return coupling_test::column_scene(column);
 }
 
 }  // namespace

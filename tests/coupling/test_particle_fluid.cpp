@@ -9,61 +9,20 @@
 #include "quicksand/dem/packing.hpp"
 #include "quicksand/scene/scene.hpp"
 
+#include "column_scene.hpp"
+
 using namespace quicksand;
 
 namespace {
 
-// A periodic 8 x 8 mm column of 4 mm cells, 24 mm high, water entering at U through the bottom
-// and leaving at the top; the particles held still.
+// The column of column_scene.hpp, 24 mm high, water entering at U = 2 mm/s through the floor;
+// the particles held still.
 std::string column_scene(const std::string& drag, const std::string& void_fraction) {
-  return R"(
-model = "cfd-dem"
-[domain]
-dimension = 3
-length = [0.008, 0.008, 0.024]
-periodic = ["x", "y"]
-[mesh]
-cells = [2, 2, 6]
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[[solids]]
-diameter = 1.9e-3
-density = 2650.0
-restitution = 0.6
-friction_angle = 30.0
-[solids.dem]
-youngs_modulus = 8.0e6
-poisson_ratio = 0.3
-friction_coefficient = 0.5
-[closures]
-drag = ")" + drag + R"("
-contact = "hertz-mindlin"
-eps_star = 0.4
-[walls]
-fluid = "free-slip"
-solids = "free-slip"
-[[boundaries]]
-name = "inlet"
-type = "velocity-inflow"
-side = "z-"
-velocity = 2.0e-3
-[[boundaries]]
-name = "outlet"
-type = "pressure-outflow"
-side = "z+"
-pressure = 0.0
-pressure_reference = "gauge"
-[time]
-end = 1.0
-dt = 0.05
-[numerics]
-tolerance = 1.0e-9
-linear_tolerance = 1.0e-10
-max_outer_iterations = 200
-[dem]
-void_fraction = ")" + void_fraction + R"("
-)";
+  coupling_test::Column column;
+  column.drag = drag;
+  column.void_fraction = void_fraction;
+  column.inflow = 2.0e-3;
+  return coupling_test::column_scene(column);
 }
 
 struct Lattice {

@@ -14,6 +14,9 @@ namespace quicksand::coupling {
 class CfdDem {
  public:
   CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles);
+  // The engine's external force refers to this object: it stays where it was made.
+  CfdDem(const CfdDem&) = delete;
+  CfdDem& operator=(const CfdDem&) = delete;
 
   // One fluid step of `dem_steps` DEM steps (dt_fluid = dem_steps * the DEM's step). A fluid step
   // that does not converge is reported and nothing moves.
