@@ -147,8 +147,8 @@ void ParticleFluid::write_deposit() {
       const GridIndex g = point_of(c);
       eps(g, 1) = solids_[c];
       eps(g, 0) = 1.0 - solids_[c];
-      viscosity(g, 0) = eps(g, 0) * mu_f;
-      second_viscosity(g, 0) = -2.0 / 3.0 * eps(g, 0) * mu_f;
+      viscosity(g, 0) = fluid_viscosity(eps(g, 0), mu_f);
+      second_viscosity(g, 0) = fluid_second_viscosity(eps(g, 0), mu_f);
       beta(g, 1) = drag_[c];
     }
   }
@@ -156,15 +156,14 @@ void ParticleFluid::write_deposit() {
   // their drag (a face between a particle cell and an empty one takes the particles' velocity).
   for (int a = 0; a < 3; ++a) {
     FieldView u(grid_.phase_dm(), state_.velocity[a], false, true);
+    // From a cell's natural index to its neighbour's along a.
+    const std::size_t stride = a == 0 ? 1 : a == 1 ? layout_.cells(0) : layout_.cells(0) * layout_.cells(1);
     for (std::size_t c = 0; c < cells; ++c) {
       const GridIndex g = point_of(c);
-      GridIndex next = shifted(g, a, 1);
-      std::size_t c_next;
-      if (next[a] > grid_.last_cell(a)) {
+      std::size_t c_next = c + stride;
+      if (g[a] == grid_.last_cell(a)) {
         if (!grid_.periodic(a)) continue;  // the face of the box: the boundary conditions hold it
-        c_next = c - (layout_.cells(a) - 1) * (a == 0 ? 1 : a == 1 ? layout_.cells(0) : layout_.cells(0) * layout_.cells(1));
-      } else {
-        c_next = c + (a == 0 ? 1 : a == 1 ? layout_.cells(0) : layout_.cells(0) * layout_.cells(1));
+        c_next = c - (layout_.cells(a) - 1) * stride;
       }
       const double k0 = drag_[c], k1 = drag_[c_next];
       const double v0 = solid_velocity_[static_cast<std::size_t>(a) * cells + c], v1 = solid_velocity_[static_cast<std::size_t>(a) * cells + c_next];
@@ -262,11 +261,6 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vecto
 }
 
 double ParticleFluid::pressure(std::size_t cell) const { return pressure_[cell]; }
-
-std::array<double, 3> ParticleFluid::pressure_gradient(std::size_t cell) const {
-  const std::size_t cells = layout_.cell_count();
-  return {pressure_gradient_[cell], pressure_gradient_[cells + cell], pressure_gradient_[2 * cells + cell]};
-}
 
 std::array<double, 3> ParticleFluid::fluid_velocity(std::size_t cell) const {
   const std::size_t cells = layout_.cell_count();

@@ -333,7 +333,6 @@ void FlowSolver::assemble_momentum(int a, double dt) {
                                              settings_.gravity[2] * settings_.gravity[2]);
   Block diagonal(phases, phases);
   for_each_owned(grid_, [&](const GridIndex& g) {
-    diagonal.setIdentity();
     Column b_vector = Column::Zero(phases);
     Column d_rhs = Column::Zero(phases);
     bool solved = grid_.is_cell(g) && (g[a] < grid_.last_cell(a) || grid_.periodic(a));  // an interior face

@@ -179,8 +179,8 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   for_each_owned(grid_, [&](const GridIndex& g) {
     const PetscInt P = eps.position(g);
     const double eps_f = eps.at(P, 0);
-    viscosity(g, 0) = eps_f * mu_f;
-    second_viscosity(g, 0) = -2.0 / 3.0 * eps_f * mu_f;  // a Newtonian fluid's (Stokes' hypothesis: no bulk viscosity)
+    viscosity(g, 0) = fluid_viscosity(eps_f, mu_f);
+    second_viscosity(g, 0) = fluid_second_viscosity(eps_f, mu_f);
     theta(g, 0) = 0.0;
     double eps_s_total = 0;
     for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps.at(P, m), 0.0);

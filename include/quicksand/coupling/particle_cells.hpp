@@ -65,7 +65,6 @@ class ParticleCells {
   // The share-weighted mean of a cell field over particle i's cells.
   double gather(std::size_t particle, std::span<const double> per_cell) const;
 
-  std::size_t particles() const { return first_.empty() ? 0 : first_.size() - 1; }
   // Particle i's cells and shares: entries first_[i] .. first_[i+1]-1.
   std::span<const std::size_t> cells_of(std::size_t particle) const {
     return {cell_.data() + first_[particle], first_[particle + 1] - first_[particle]};

@@ -72,7 +72,6 @@ class ParticleFluid {
   long capped_cells() const { return capped_cells_; }  // cells of the last deposit held at least_fluid_fraction
   // Fluid pressure and velocity at a cell centre (natural index) of the current state.
   double pressure(std::size_t cell) const;
-  std::array<double, 3> pressure_gradient(std::size_t cell) const;
   std::array<double, 3> fluid_velocity(std::size_t cell) const;
 
  private:

@@ -24,6 +24,11 @@ struct FlowState {
   void copy_from(const FlowState& other);
 };
 
+// The fluid's effective viscosities in a cell of fluid fraction eps_f: eps_f mu_f, and the second
+// viscosity by Stokes' hypothesis (no bulk viscosity), -2/3 eps_f mu_f.
+inline double fluid_viscosity(double eps_f, double mu_f) { return eps_f * mu_f; }
+inline double fluid_second_viscosity(double eps_f, double mu_f) { return -2.0 / 3.0 * eps_f * mu_f; }
+
 // Cell-centred coefficients from the closures at the current iterate.
 struct FlowCoefficients {
   explicit FlowCoefficients(const StaggeredGrid& grid);

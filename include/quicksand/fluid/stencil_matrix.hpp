@@ -50,8 +50,6 @@ class StencilMatrix {
     int block_size_;
   };
 
-  int block_size() const { return block_size_; }
-
  private:
   struct Entry {
     int off_diagonal = -1;  // 0: the rank's diagonal block, 1: its off-diagonal block, -1: absent
