@@ -287,13 +287,26 @@ void DemEngine::run(long steps) {
 }
 
 void DemEngine::compute_forces(double spring_dt) {
-  if (settings_.contact_law == ContactLaw::linear_spring_dashpot)
-    compute_forces_with<closures::LinearSpringDashpotKernel>(spring_dt);
-  else
-    compute_forces_with<closures::HertzMindlinKernel>(spring_dt);
+  const bool linear = settings_.contact_law == ContactLaw::linear_spring_dashpot;
+  if (measure_next_) {
+    // The measuring pass: the same forces, plus the walls' and the stress moments.
+    wall_forces_.assign(walls_.size(), Vector3::Zero());
+    stress_moments_.assign(particles_.size(), Eigen::Matrix3d::Zero());
+    if (linear)
+      compute_forces_with<closures::LinearSpringDashpotKernel, true>(spring_dt);
+    else
+      compute_forces_with<closures::HertzMindlinKernel, true>(spring_dt);
+    measure_next_ = false;
+    // The forces of the step being taken: at time_ + dt (the step's time is advanced after them).
+    measured_time_ = time_ + spring_dt;
+  } else if (linear) {
+    compute_forces_with<closures::LinearSpringDashpotKernel, false>(spring_dt);
+  } else {
+    compute_forces_with<closures::HertzMindlinKernel, false>(spring_dt);
+  }
 }
 
-template <class Law>
+template <class Law, bool Measure>
 void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
@@ -301,7 +314,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const std::size_t stride = settings_.materials.size() + 1;
   const bool rolling = settings_.rolling_resistance;
   const double w_min = settings_.rolling_threshold;
-  const int threads = settings_.threads;
+  // A measurement sums into per-sphere and per-wall totals on one thread.
+  const int threads = Measure ? 1 : settings_.threads;
   if (threads > 1 && (thread_forces_.size() != static_cast<std::size_t>(threads - 1) || thread_forces_.front().size() != n)) {
     thread_forces_.assign(threads - 1, std::vector<Vector3>(n));
     thread_torques_.assign(threads - 1, std::vector<Vector3>(n));
@@ -379,6 +393,12 @@ void DemEngine::compute_forces_with(double spring_dt) {
         torque_i += c.torque_i;
         force_out[j] -= c.force;
         torque_out[j] += c.torque_j;
+        if constexpr (Measure) {
+          // The contact point lies l_i n from i and -l_j n from j, where -force acts.
+          const Eigen::Matrix3d moment = normal * c.force.transpose();
+          stress_moments_[i] += lever_i * moment;
+          stress_moments_[j] += lever_j * moment;
+        }
       }
       force_out[i] += force_i;
       torque_out[i] += torque_i;
@@ -424,6 +444,10 @@ void DemEngine::compute_forces_with(double spring_dt) {
                                                         wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
         force[i] += c.force;
         torque[i] += c.torque_i;
+        if constexpr (Measure) {
+          wall_forces_[w] -= c.force;
+          stress_moments_[i] += lever * normal * c.force.transpose();
+        }
       }
     }
   }

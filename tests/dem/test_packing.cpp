@@ -66,7 +66,8 @@ TEST_CASE("random insertion: no overlap, the solids fraction asked, reproducible
   CHECK_THROWS_WITH(insert_random(domain, region, sand_sizes, density, 0, 0.6, 5, 200), Catch::Contains("found no free place"));
 }
 
-TEST_CASE("settling onto a floor under gravity comes to rest, and the packing file reads back exactly", "[dem][packing]") {
+TEST_CASE("settling onto a floor under gravity comes to rest, the floor carries the weight, and the packing file reads back exactly",
+          "[dem][packing]") {
   const Domain domain = periodic_column();
   const Particles inserted =
       insert_random(domain, InsertionRegion{Vector3(0, 0, 0), Vector3(6e-3, 6e-3, 16e-3)}, sand_sizes, density, 0, 0.3, 2);
@@ -97,6 +98,36 @@ TEST_CASE("settling onto a floor under gravity comes to rest, and the packing fi
   CHECK(fraction < 0.66);
   CHECK(engine.coordination_number() > 3.5);
 
+  // Measured contact forces. Sphere i's balance is F_i = m_i g + sum_c f_c, F_i = m_i a_i the total
+  // force of the step, so over the bed (the internal contacts cancelling pair by pair) the
+  // spheres push the floor with M g - sum_i F_i. Taking the same balances against the positions,
+  // the internal contacts' moments pair up into branch vectors and
+  //   sum_i W_i,zz = sum_floor contacts z_c f_c,z - sum_i z_i (F_i,z - m_i g_z)
+  // (the periodic x and y do not enter zz). The floor's contact points lie halfway through their
+  // overlaps, z_c = -delta_i/2 with delta_i = r_i - z_i, so the first sum is at most
+  // max(delta)/2 |F_floor|. Both hold whatever is left of the settling's motion; the bed at rest
+  // makes sum F_i small against the weight.
+  engine.measure_next_forces();
+  engine.step();
+  REQUIRE(engine.measured());
+  CHECK(engine.measured_time() == Approx(engine.time()).epsilon(1e-12));
+  double weight = 0.0, net_force_z = 0.0, expected_zz = 0.0, stress_zz = 0.0, floor_overlap = 0.0;
+  for (std::size_t i = 0; i < settled.size(); ++i) {
+    const double m = settled.mass[i], z = settled.position[i].z(), f_z = settled.force[i].z();
+    weight += m * 9.81;
+    net_force_z += f_z;
+    expected_zz -= z * (f_z + m * 9.81);
+    stress_zz += engine.stress_moments()[i](2, 2);
+    floor_overlap = std::max(floor_overlap, settled.radius[i] - z);
+  }
+  REQUIRE(engine.wall_forces().size() == 1);
+  CAPTURE(engine.wall_forces()[0].transpose(), weight, net_force_z, stress_zz, expected_zz);
+  CHECK(engine.wall_forces()[0].z() == Approx(-weight - net_force_z).epsilon(1e-9));
+  CAPTURE(floor_overlap);
+  REQUIRE(floor_overlap > 0.0);
+  CHECK(std::abs(stress_zz - expected_zz) <= 0.5 * floor_overlap * std::abs(engine.wall_forces()[0].z()) * (1.0 + 1e-9));
+  CHECK(std::abs(net_force_z) < 0.01 * weight);
+  CHECK(stress_zz < 0.0);  // compressed
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "quicksand_test_packing.txt";
   save_packing(file, settled);
   const Particles loaded = load_packing(file);

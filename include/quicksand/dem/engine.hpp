@@ -142,8 +142,22 @@ class DemEngine {
   double coordination_number() const;
   long contact_count() const { return contacts_; }
 
+  // Contact measurements, taken at one force evaluation when asked for (they cost a pass the
+  // contact loop does not otherwise make, and run on one thread): after measure_next_forces(),
+  // the next step's forces also sum
+  //   wall_forces()[w]     the spheres' force on wall w [N] (minus the walls' contact forces on them)
+  //   stress_moments()[i]  W_i = sum over sphere i's contacts c of (x_c - x_i) (x) f_c [N m], f_c the
+  //                        contact's force on i, x_c its contact point (sphere and wall contacts)
+  // The mean stress of the spheres in a volume V is sum_i W_i / V (Christoffersen, Mehrabadi &
+  // Nemat-Nasser 1981, J. Appl. Mech. 48, 339), tension positive: a packed bed's has a negative trace.
+  void measure_next_forces() { measure_next_ = true; }
+  bool measured() const { return measured_time_ >= 0.0; }
+  double measured_time() const { return measured_time_; }  // [s]; < 0 before any measurement
+  const std::vector<Vector3>& wall_forces() const { return wall_forces_; }
+  const std::vector<Eigen::Matrix3d>& stress_moments() const { return stress_moments_; }
+
  private:
-  template <class Law> void compute_forces_with(double spring_dt);
+  template <class Law, bool Measure> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
   void kick(double half_step);
   bool sort_due() const;
@@ -164,6 +178,10 @@ class DemEngine {
   long contacts_ = 0;
   DemStatistics statistics_;
   ExternalForce external_force_;
+  bool measure_next_ = false;
+  double measured_time_ = -1.0;
+  std::vector<Vector3> wall_forces_;
+  std::vector<Eigen::Matrix3d> stress_moments_;  // by sphere index at the measurement
 };
 
 }  // namespace quicksand::dem
