@@ -37,6 +37,7 @@ quicksand_test_folder(solver quicksand_core PETSC)
 quicksand_test_folder(run quicksand_core)
 quicksand_test_folder(coupling quicksand_core PETSC)
 quicksand_test_folder(dem quicksand_core)
+quicksand_test_folder(protocol quicksand_core)
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"

@@ -1,4 +1,4 @@
-// `quicksand run SCENE.toml [--model tfm] [--end T] [--overwrite] [--quiet] [-- PETSc options...]`:
+// `quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite] [--quiet] [-- PETSc options...]`:
 // run a scene and write its outputs. Exit codes: 0 done; 2 bad input (the scene, the command
 // line, an output directory holding an earlier run), before any step; 3 the run gave up (the
 // time step fell below dt_min), its last good state written.
@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "quicksand/coupling/run_cfd_dem.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/petsc.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -18,9 +19,7 @@ namespace {
 
 constexpr int gave_up_exit_code = 3;
 constexpr const char* usage_text =
-    "usage: quicksand run SCENE.toml [--model tfm] [--end T] [--overwrite] [--quiet] [-- PETSc options...]\n";
-constexpr const char* no_cfd_dem =
-    "quicksand run: the CFD-DEM engine is not built yet; run the scene as a two-fluid model with --model tfm\n";
+    "usage: quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite] [--quiet] [-- PETSc options...]\n";
 
 std::optional<double> parse_time(const std::string& text) {
   double value = 0;
@@ -34,7 +33,7 @@ std::optional<double> parse_time(const std::string& text) {
 int run_command(const std::vector<std::string>& arguments) {
   std::string file;
   std::optional<scene::Model> model;
-  tfm::RunOptions options;
+  RunOptions options;
   std::vector<std::string> petsc_arguments{"quicksand"};
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& argument = arguments[i];
@@ -47,10 +46,6 @@ int run_command(const std::vector<std::string>& arguments) {
         std::cerr << "quicksand run: --model takes \"tfm\" or \"cfd-dem\"\n";
         return input_error_exit_code;
       }
-      if (*model == scene::Model::cfd_dem) {
-        std::cerr << no_cfd_dem;
-        return input_error_exit_code;
-      }
       ++i;
     } else if (argument == "--end") {
       if (i + 1 == arguments.size() || !(options.end_time = parse_time(arguments[i + 1]))) {
@@ -58,6 +53,17 @@ int run_command(const std::vector<std::string>& arguments) {
                   << (i + 1 < arguments.size() ? " (got \"" + arguments[i + 1] + "\")" : std::string()) << "\n";
         return input_error_exit_code;
       }
+      ++i;
+    } else if (argument == "--threads") {
+      int threads = 0;
+      const std::string value = i + 1 < arguments.size() ? arguments[i + 1] : std::string();
+      const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), threads);
+      if (value.empty() || error != std::errc{} || end != value.data() + value.size() || threads < 1 || threads > 256) {
+        std::cerr << "quicksand run: --threads takes the DEM's thread count, a whole number from 1 to 256"
+                  << (value.empty() ? std::string() : " (got \"" + value + "\")") << "\n";
+        return input_error_exit_code;
+      }
+      options.threads = threads;
       ++i;
     } else if (argument == "--overwrite") {
       options.overwrite = true;
@@ -95,8 +101,9 @@ int run_command(const std::vector<std::string>& arguments) {
   try {
     const scene::Scene s = scene::load_scene(file, model);
     if (s.model == scene::Model::cfd_dem) {
-      report(std::cerr, std::string(no_cfd_dem) + "(" + file + " says model = \"cfd-dem\")\n");
-      return input_error_exit_code;
+      const coupling::CfdDemSummary summary = coupling::run_cfd_dem(s, options);
+      report(std::cout, "summary: " + summary.text() + "\n");
+      return 0;
     }
     const tfm::RunSummary summary = tfm::run_two_fluid(s, options);
     report(std::cout, "summary: " + summary.text() + "\n");
@@ -104,6 +111,10 @@ int run_command(const std::vector<std::string>& arguments) {
   } catch (const InputError& error) {
     report(std::cerr, std::string(error.what()) + "\n");
     return input_error_exit_code;
+  } catch (const coupling::CfdDemGaveUp& failure) {
+    report(std::cout, "summary: " + failure.summary.text() + "\n");
+    report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");
+    return gave_up_exit_code;
   } catch (const tfm::RunGaveUp& failure) {
     report(std::cout, "summary: " + failure.summary.text() + "\n");
     report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");

@@ -22,12 +22,18 @@ ParticleView CfdDem::particle_view() const {
   return {{p.position, p.radius}, p.velocity};
 }
 
-FluidStepReport CfdDem::advance(long dem_steps) {
+FluidStepReport CfdDem::advance(long dem_steps, bool measure) {
   fluid_.deposit(particle_view());
   sorts_located_ = dem_.statistics().sorts;
   const FluidStepReport report = fluid_.advance(static_cast<double>(dem_steps) * dem_.time_step());
   if (!report.converged) return report;
-  dem_.run(dem_steps);
+  if (measure && dem_steps > 0) {
+    dem_.run(dem_steps - 1);
+    dem_.measure_next_forces();
+    dem_.step();
+  } else {
+    dem_.run(dem_steps);
+  }
   return report;
 }
 

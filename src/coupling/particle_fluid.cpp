@@ -59,9 +59,15 @@ ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
     QS_CHECK(VecSet(v, 0.0));
   // The fluid at rest with its hydrostatic pressure, as the two-fluid model starts.
   const tfm::InitialState start = tfm::initial_state(scene);
+  QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
+  QS_CHECK(VecSet(hydrostatic_, 0.0));
   {
     FieldView p(grid_.cell_dm(), state_.pressure, false, true);
-    for (std::size_t c = 0; c < cells; ++c) p(point_of(c)) = start.pressure[c];
+    FieldView hydrostatic(grid_.cell_dm(), hydrostatic_, false, true);
+    for (std::size_t c = 0; c < cells; ++c) {
+      p(point_of(c)) = start.pressure[c];
+      hydrostatic(point_of(c)) = start.hydrostatic_pressure[c];
+    }
   }
   write_deposit();
   old_.copy_from(state_);
@@ -82,6 +88,13 @@ double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles
   const double eps_s = 1.0 - eps_f;
   const double beta = drag_law_->beta({eps_f, eps_s, slip, 2.0 * r, scene_.fluid.density, scene_.fluid.viscosity});
   return beta * volume / eps_s;
+}
+
+void ParticleFluid::set_patch_pressure(int patch, double pressure) {
+  scene::Patch changed = scene_.patches.at(static_cast<std::size_t>(patch));
+  changed.pressure = pressure;
+  flow_.set_patch_pressure(patch, tfm::pressure_datum(scene_, changed));
+  flow_.apply_boundary_values(state_);
 }
 
 void ParticleFluid::locate(const Spheres& spheres) { shares_.update(layout_, spheres, scene_.dem.void_fraction); }

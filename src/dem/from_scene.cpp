@@ -1,7 +1,14 @@
 #include "quicksand/dem/from_scene.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
+#include <system_error>
+
+#include "quicksand/dem/packing.hpp"
+#include "quicksand/errors.hpp"
 
 namespace quicksand::dem {
 namespace {
@@ -56,6 +63,161 @@ DemSettings dem_settings(const scene::Scene& scene) {
   s.time_step_safety = scene.dem.time_step_safety;
   s.skin = scene.dem.skin * largest_diameter;
   return s;
+}
+
+}  // namespace quicksand::dem
+
+namespace quicksand::dem {
+namespace {
+
+double sphere_volume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+
+std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+// Makes the packing of scene_packing's comment.
+ScenePacking make_packing(const scene::Scene& scene) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::string file = scene.file.string();
+  const scene::SolidPhase& phase = scene.solids.front();
+  DemSettings settings = dem_settings(scene);
+  const double domain_top = settings.domain.origin.z() + settings.domain.length.z();
+
+  // Each region's spheres, inserted above its bottom; the boxes must not overlap.
+  Particles particles;
+  std::vector<InsertionRegion> boxes;
+  double insertion_top = domain_top;
+  const SizeSampler sizes = size_sampler(phase);
+  for (std::size_t r = 0; r < scene.initial.regions.size(); ++r) {
+    const scene::InitialRegion& region = scene.initial.regions[r];
+    const double eps_s = region.eps_s.empty() ? 0.0 : region.eps_s.front();
+    if (eps_s <= 0.0) continue;
+    InsertionRegion box;
+    for (int a = 0; a < 3; ++a) {
+      box.low[a] = region.box.min[static_cast<std::size_t>(a)];
+      box.high[a] = region.box.max[static_cast<std::size_t>(a)];
+    }
+    box.high.z() = box.low.z() + (box.high.z() - box.low.z()) * eps_s / scene.dem.packing.insertion_fraction;
+    for (const InsertionRegion& other : boxes)
+      if ((box.low.array() < other.high.array()).all() && (other.low.array() < box.high.array()).all())
+        throw InputError({file}, "initial.regions[" + std::to_string(r) + "]", "\"" + region.name + "\"",
+                         "its insertion box (its cross-section, " + number_text(box.high.z() - box.low.z()) +
+                             " m tall at dem.packing.insertion_fraction) overlaps an earlier region's",
+                         "regions with solids far enough apart, one above the other, or a single region");
+    boxes.push_back(box);
+    insertion_top = std::max(insertion_top, box.high.z());
+  }
+  if (boxes.empty())
+    throw InputError({file}, "initial.regions", "", "no region holds solids: a CFD-DEM run has no particles to start from",
+                     "an [[initial.regions]] entry with eps_s > 0");
+  // The settling box: the scene's, as tall as the insertion needs.
+  Domain box = settings.domain;
+  box.length.z() = insertion_top - box.origin.z();
+  for (PlaneWall& wall : settings.walls)
+    if (wall.axis == 2 && wall.high_side) wall.position = insertion_top;
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const double fraction = scene.dem.packing.insertion_fraction;
+    Particles inserted;
+    try {
+      inserted = insert_random(box, boxes[b], sizes, phase.density, 0, fraction, scene.dem.packing.seed + b);
+    } catch (const std::runtime_error& error) {
+      throw InputError({file}, "dem.packing.insertion_fraction", number_text(fraction), error.what(),
+                       "a looser insertion (random insertion jams near 0.38; 0.3 is safe)");
+    }
+    for (std::size_t i = 0; i < inserted.size(); ++i)
+      particles.add_sphere(inserted.position[i], inserted.radius[i], phase.density, 0);
+  }
+
+  // Settling in still water: buoyant gravity, the packing friction.
+  const double buoyancy = 1.0 - scene.fluid.density / phase.density;
+  settings.gravity *= buoyancy;
+  settings.domain = box;
+  if (scene.dem.packing.friction >= 0.0) {
+    for (Material& m : settings.materials) m.friction = scene.dem.packing.friction;
+    settings.wall_material.friction = scene.dem.packing.friction;
+  }
+  double rest_energy = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    rest_energy += particles.mass[i] * settings.gravity.norm() * 2.0 * particles.radius[i];
+  rest_energy *= scene.dem.packing.rest_energy;
+  ScenePacking result;
+  try {
+    DemEngine engine(settings, std::move(particles));
+    const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time);
+    result.settle_time = engine.time();
+    result.settle_steps = engine.statistics().steps;
+    if (!settled)
+      throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
+                       "the inserted bed did not come to rest in that time (kinetic energy " +
+                           number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
+                           " J, asked below " + number_text(rest_energy) + " J)",
+                       "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
+    result.particles = engine.particles();
+  } catch (const std::runtime_error& error) {
+    if (dynamic_cast<const InputError*>(&error) != nullptr) throw;
+    throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
+  }
+  Particles& p = result.particles;
+  double highest = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position[i] = settings.domain.wrap(p.position[i]);
+    p.velocity[i].setZero();
+    p.angular_velocity[i].setZero();
+    p.force[i].setZero();
+    p.torque[i].setZero();
+    highest = std::max(highest, p.position[i].z() + p.radius[i]);
+  }
+  if (highest > domain_top)
+    throw InputError({file}, "initial.regions", "", "the settled bed reaches z = " + number_text(highest) +
+                         " m, above the domain's top at " + number_text(domain_top) + " m",
+                     "a taller domain, or less solids in the regions");
+  result.settle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace
+
+ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file) {
+  if (scene.solids.size() != 1)
+    throw InputError({scene.file.string()}, "solids", std::to_string(scene.solids.size()) + " phases",
+                     "a CFD-DEM run deposits its particles as one solid phase", "one [[solids]] entry (with its size distribution)");
+  const scene::Vector& g = scene.domain.gravity;
+  if (!(g[0] == 0.0 && g[1] == 0.0 && g[2] < 0.0))
+    throw InputError({scene.file.string()}, "domain.gravity", "", "a CFD-DEM packing settles along -z", "gravity [0, 0, -g]");
+  std::error_code error;
+  if (std::filesystem::exists(file, error)) {
+    ScenePacking result;
+    try {
+      result.particles = load_packing(file);
+    } catch (const std::runtime_error& e) {
+      throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a packing file quicksand wrote");
+    }
+    result.loaded = true;
+    const Particles& p = result.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      bool inside = p.material[i] == 0;
+      for (int a = 0; a < 3; ++a) {
+        const double low = scene.domain.origin[static_cast<std::size_t>(a)], high = low + scene.domain.length[static_cast<std::size_t>(a)];
+        inside = inside && p.position[i][a] >= low && p.position[i][a] <= high;
+      }
+      if (!inside)
+        throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"",
+                         "sphere " + std::to_string(p.id[i]) + " lies outside this scene's domain or names another material",
+                         "the packing of this scene (delete the file to make it again)");
+    }
+    return result;
+  }
+  ScenePacking result = make_packing(scene);
+  std::filesystem::create_directories(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(), error);
+  try {
+    save_packing(file, result.particles);
+  } catch (const std::runtime_error& e) {
+    throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a path this user may write");
+  }
+  return result;
 }
 
 }  // namespace quicksand::dem

@@ -516,7 +516,81 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.dem.substeps = static_cast<int>(de.integer_or("substeps", 0, 0, 100000));
   scene.dem.wall = phases > 0 ? scene.solids.front().dem : DemMaterial{};
   if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"));
+  {
+    auto packing_table = de.table_if("packing");
+    TableReader pk = packing_table ? *packing_table : TableReader(empty, "dem.packing", file);
+    DemPacking& packing = scene.dem.packing;
+    packing.file = pk.text_or("file", "");
+    packing.seed = static_cast<unsigned long>(pk.integer_or("seed", 1, 0, 2147483647));
+    packing.insertion_fraction = pk.number_or("insertion_fraction", 0.3, Range{0.0, 0.35, true, false, "-"});
+    packing.friction = pk.number_or("friction", -1.0, Range{-1.0, 10.0, false, false, "-, < 0 for the materials' own"});
+    packing.rest_energy = pk.number_or("rest_energy", 1e-4, positive("-"));
+    packing.max_time = pk.number_or("max_time", 2.0, positive("s"));
+    pk.finish();
+  }
+  for (auto& region : de.tables("measurement_regions")) {
+    MeasurementRegion r;
+    r.name = region.text("name");
+    r.box.min = read_point(region, "min", d, true);
+    r.box.max = read_point(region, "max", d, true);
+    for (int a = 0; a < d.dimension; ++a)
+      if (r.box.max[a] <= r.box.min[a])
+        region.fail("max", "", std::string("the box is empty along ") + axis_names[a], "max > min on every axis");
+    region.finish();
+    for (const auto& other : scene.dem.measurement_regions)
+      if (other.name == r.name) region.fail("name", "\"" + r.name + "\"", "two measurement regions share a name", "distinct names");
+    scene.dem.measurement_regions.push_back(r);
+  }
+  scene.dem.monitor_every = de.number_or("monitor_every", 1e-3, positive("s"));
   de.finish();
+
+  // The stepped-pressure protocol.
+  if (auto protocol_table = top.table_if("protocol")) {
+    TableReader& pr = *protocol_table;
+    SteppedPressure& protocol = scene.protocol;
+    protocol.enabled = true;
+    pr.choice("kind", {"stepped-pressure"});
+    protocol.patch = pr.text("patch");
+    std::vector<std::string> pressure_patches;
+    for (std::size_t i = 0; i < scene.patches.size(); ++i) {
+      const Patch& p = scene.patches[i];
+      if (p.type != PatchType::pressure_inflow && p.type != PatchType::pressure_outflow) continue;
+      pressure_patches.push_back(p.name);
+      if (p.name == protocol.patch) protocol.patch_index = static_cast<int>(i);
+    }
+    if (protocol.patch_index < 0) {
+      std::string allowed;
+      for (const auto& name : pressure_patches) allowed += (allowed.empty() ? "\"" : ", \"") + name + "\"";
+      throw InputError(pr.where("patch"), pr.key_path("patch"), "\"" + protocol.patch + "\"", "no pressure patch of that name",
+                       allowed.empty() ? "the name of a pressure-inflow or pressure-outflow boundary (there are none)" : allowed,
+                       nearest_name(protocol.patch, pressure_patches));
+    }
+    if (scene.patches[static_cast<std::size_t>(protocol.patch_index)].pressure_reference != PressureReference::excess)
+      pr.fail("patch", "\"" + protocol.patch + "\"",
+              "the protocol's gradient is the excess pressure across the bed, and this patch's pressure is a gauge pressure",
+              "a patch with pressure_reference = \"excess\"");
+    protocol.pressures = pr.numbers("pressures", 0, any_number("Pa"));
+    if (protocol.pressures.empty()) pr.fail("pressures", "[]", "no pressure steps", "one or more pressures [Pa], ascending");
+    for (std::size_t i = 1; i < protocol.pressures.size(); ++i)
+      if (!(protocol.pressures[i] > protocol.pressures[i - 1]))
+        pr.fail("pressures", value_list(protocol.pressures), "the pressures do not ascend", "each step's pressure above the last");
+    protocol.hold_min = pr.number_or("hold_min", 0.1, positive("s"));
+    protocol.hold_max = pr.number_or("hold_max", 10.0 * protocol.hold_min, positive("s"));
+    if (protocol.hold_max < protocol.hold_min)
+      pr.fail("hold_max", format_number(protocol.hold_max), "shorter than hold_min = " + format_number(protocol.hold_min), "hold_max >= hold_min");
+    // Seed 003 held each step until the fastest particle was below 6e-6 m/s.
+    protocol.settled_speed = pr.number_or("settled_speed", 6e-6, positive("m/s"));
+    protocol.steady_discharge = pr.number_or("steady_discharge", 0.01, positive("-"));
+    protocol.failure_heave = pr.number_or("failure_heave", 0.1, positive("-, of the initial bed height"));
+    pr.finish();
+    const double end = protocol.hold_max * static_cast<double>(protocol.pressures.size());
+    if (scene.time.end < protocol.hold_min * static_cast<double>(protocol.pressures.size()))
+      top.fail("time", "end = " + format_number(scene.time.end),
+               "too short for the protocol's " + std::to_string(protocol.pressures.size()) + " steps of at least hold_min = " +
+                   format_number(protocol.hold_min) + " s",
+               "time.end of at least " + format_number(protocol.hold_min * static_cast<double>(protocol.pressures.size())) +
+                   " s (up to " + format_number(end) + " s if every step holds hold_max)");
+  }
 
   // What the chosen engine needs of the materials.
   if (scene.model == Model::cfd_dem) {

@@ -262,8 +262,33 @@ std::string to_toml(const Scene& s) {
     w.key("skin", s.dem.skin);
     w.text("void_fraction", to_string(s.dem.void_fraction));
     w.key("substeps", s.dem.substeps);
+    w.key("monitor_every", s.dem.monitor_every);
     w.section("dem.wall");
     material(w, s.dem.wall);
+    w.section("dem.packing");
+    w.text("file", s.dem.packing.file.string());
+    w.key("seed", std::to_string(s.dem.packing.seed));
+    w.key("insertion_fraction", s.dem.packing.insertion_fraction);
+    w.key("friction", s.dem.packing.friction);
+    w.key("rest_energy", s.dem.packing.rest_energy);
+    w.key("max_time", s.dem.packing.max_time);
+    for (const auto& r : s.dem.measurement_regions) {
+      w.entry("dem.measurement_regions");
+      w.text("name", r.name);
+      w.key("min", numbers(r.box.min.data(), n));
+      w.key("max", numbers(r.box.max.data(), n));
+    }
+  }
+  if (s.protocol.enabled) {
+    w.section("protocol");
+    w.text("kind", "stepped-pressure");
+    w.text("patch", s.protocol.patch);
+    w.key("pressures", numbers(s.protocol.pressures));
+    w.key("hold_min", s.protocol.hold_min);
+    w.key("hold_max", s.protocol.hold_max);
+    w.key("settled_speed", s.protocol.settled_speed);
+    w.key("steady_discharge", s.protocol.steady_discharge);
+    w.key("failure_heave", s.protocol.failure_heave);
   }
   return w.str();
 }

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <regex>
-#include <system_error>
 
 #include "quicksand/errors.hpp"
-#include "run_output.hpp"
+#include "quicksand/fluid/field_view.hpp"
+#include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/io/run_output.hpp"
 
 namespace quicksand::tfm {
 namespace {
@@ -24,51 +24,74 @@ std::string number(const char* format, double value) {
   return text;
 }
 
-// Refuses (on every rank alike) an output directory that holds an earlier run's .xmf, unless
-// `overwrite`; then removes that run's field series, which a shorter new run would not replace.
-// Collective; decided on rank 0, which is the one that writes.
-void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm, int rank) {
-  namespace fs = std::filesystem;
-  const fs::path& directory = scene.output.directory;
-  // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned.
-  int verdict = 0;
-  std::string detail;
-  if (rank == 0) {
-    std::error_code error;
-    if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
-      verdict = 2;
-    } else if (fs::is_directory(directory, error)) {
-      std::vector<fs::path> xmf;
-      for (const auto& entry : fs::directory_iterator(directory, error))
-        if (entry.path().extension() == ".xmf") xmf.push_back(entry.path());
-      if (!xmf.empty() && !overwrite) {
-        verdict = 1;
-        detail = xmf.front().filename().string();
-      } else if (overwrite) {
-        static const std::regex series(R"(fields(\.xmf|_[0-9]{6,}\.h5(\.part)?))");
-        for (const auto& entry : fs::directory_iterator(directory, error))
-          if (std::regex_match(entry.path().filename().string(), series) && !fs::remove(entry.path(), error)) {
-            verdict = 3;
-            detail = entry.path().string() + ": " + error.message();
-          }
+// The two-fluid model as the outputs read it.
+class TwoFluidFields final : public io::FlowFields {
+ public:
+  explicit TwoFluidFields(TwoFluidModel& model) : model_(model) {}
+  const StaggeredGrid& grid() const override { return model_.grid(); }
+  const FlowState& state() const override { return model_.state(); }
+  Vec hydrostatic_pressure() const override { return model_.hydrostatic_pressure(); }
+  void update_coefficients() override { model_.update_coefficients(); }
+  Vec solids_pressure() const override { return model_.coefficients().solids_pressure; }
+  Vec drag() const override { return model_.coefficients().drag; }
+  Vec granular_temperature() const override { return model_.granular_temperature(); }
+
+ private:
+  TwoFluidModel& model_;
+};
+
+// The bed as the protocol sees it: height and porosity from the solids' centroid (the same
+// reading CFD-DEM makes of its particles), the fastest solids velocity on a face between two
+// cells that both hold solids (a face above a bed's surface carries no solids, and its solids
+// velocity means nothing), and the discharge through the patch.
+struct BedState {
+  double height = 0, porosity = 0, fastest_speed = 0, discharge = 0;
+};
+BedState bed_state(const TwoFluidModel& model, const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
+  const StaggeredGrid& grid = model.grid();
+  const int dimension = grid.dimension(), vertical = dimension - 1, phases = grid.phases();
+  std::array<double, 3> local{0.0, 0.0, 0.0};  // solids volume, its moment, fastest speed
+  QS_CHECK(DMGlobalToLocal(grid.phase_dm(), model.state().fractions, INSERT_VALUES, local_fractions));
+  {
+    FieldView eps(grid.phase_dm(), local_fractions, true);
+    std::array<std::optional<FieldView>, 3> u;
+    for (int a = 0; a < dimension; ++a) u[static_cast<std::size_t>(a)].emplace(grid.phase_dm(), model.state().velocity[a], false);
+    for_each_owned(grid, [&](const GridIndex& c) {
+      if (!grid.is_cell(c)) return;
+      double solids = 0.0;
+      for (int m = 1; m < phases; ++m) solids += eps(c, m);
+      const double volume = solids * grid.volume(c);
+      local[0] += volume;
+      local[1] += volume * grid.centre(vertical, c[vertical]);
+      for (int m = 1; m < phases; ++m) {
+        if (eps(c, m) < 1e-3) continue;
+        for (int a = 0; a < dimension; ++a) {
+          // The cell's high face along a, where the next cell holds this solid too.
+          const GridIndex next = shifted(c, a, 1);
+          if (!grid.is_cell(next) && !grid.periodic(a)) continue;
+          if (eps(next, m) < 1e-3) continue;
+          local[2] = std::max(local[2], std::abs((*u[static_cast<std::size_t>(a)])(c, m)));
+        }
       }
-    }
+    });
   }
-  QS_CHECK(MPI_Bcast(&verdict, 1, MPI_INT, 0, comm));
-  if (verdict == 0) return;
-  int length = static_cast<int>(detail.size());
-  QS_CHECK(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
-  detail.resize(static_cast<std::size_t>(length));
-  QS_CHECK(MPI_Bcast(detail.data(), length, MPI_CHAR, 0, comm));
-  const std::string value = "\"" + directory.string() + "\"";
-  if (verdict == 1)
-    throw InputError({scene.file.string()}, "output.directory", value,
-                     "holds the outputs of an earlier run (" + detail + "); refusing to write over them",
-                     "a new directory, one without .xmf files, or `quicksand run --overwrite` to replace them");
-  if (verdict == 2)
-    throw InputError({scene.file.string()}, "output.directory", value, "exists and is not a directory", "a directory");
-  throw InputError({scene.file.string()}, "output.directory", value,
-                   "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
+  std::array<double, 2> sums{};
+  QS_CHECK(MPI_Allreduce(local.data(), sums.data(), 2, MPI_DOUBLE, MPI_SUM, grid.comm()));
+  double fastest = 0.0;
+  QS_CHECK(MPI_Allreduce(&local[2], &fastest, 1, MPI_DOUBLE, MPI_MAX, grid.comm()));
+  double area = 1.0;
+  for (int a = 0; a < dimension; ++a)
+    if (a != vertical) area *= scene.domain.length[static_cast<std::size_t>(a)];
+  BedState bed;
+  bed.height = sums[0] > 0.0 ? protocol::bed_height(scene.domain.origin[static_cast<std::size_t>(vertical)], sums[1] / sums[0]) : 0.0;
+  bed.porosity = bed.height > 0.0 ? protocol::bed_porosity(sums[0], area, bed.height) : 1.0;
+  bed.fastest_speed = fastest;
+  const std::array<double, 3> rates = io::patch_flow_rates(fields, local_fractions, patch);
+  double volume_flow = 0.0;
+  QS_CHECK(MPI_Allreduce(&rates[1], &volume_flow, 1, MPI_DOUBLE, MPI_SUM, grid.comm()));
+  const scene::Patch& p = scene.patches.at(static_cast<std::size_t>(patch));
+  bed.discharge = volume_flow / ((p.range_a[1] - p.range_a[0]) * (p.range_b[1] - p.range_b[0]));
+  return bed;
 }
 
 RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredGrid& grid, long cells, long linear_iterations,
@@ -96,7 +119,7 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
   return r;
 }
 
-void print_header(const scene::Scene& scene, const scene::TimeControl& time, const RunOutput& output, int ranks) {
+void print_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks) {
   std::string mesh;
   for (int a = 0; a < scene.domain.dimension; ++a) mesh += (a ? " x " : "") + std::to_string(scene.mesh.axes[a].cells());
   std::cout << "quicksand run: " << (scene.title.empty() ? scene.file.string() : scene.title) << "\n"
@@ -122,7 +145,8 @@ std::string RunSummary::text() const {
          number("%.2g", max_dt) + " s), t = " + number("%g", start_time) + " -> " + number("%g", end_time) + " s, wall " +
          number("%.3g", wall_seconds) + " s (set-up " + number("%.2g", setup_seconds) + " s), " +
          number("%.3g", microseconds_per_cell_step) + " us per cell per step, " + number("%.3g", wall_per_simulated_second) +
-         " wall s per simulated s, " + std::to_string(ranks) + (ranks == 1 ? " rank" : " ranks");
+         " wall s per simulated s, " + std::to_string(ranks) + (ranks == 1 ? " rank" : " ranks") +
+         (protocol.empty() ? "" : ", protocol: " + protocol);
 }
 
 
@@ -141,10 +165,11 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       throw InputError({"command line"}, "--end", number("%g", end), "the run starts at t = 0", "a time > 0 (s)");
     time.end = end;
   }
-  prepare_output_directory(scene, options.overwrite, comm, rank);
+  io::prepare_output_directory(scene, options.overwrite, comm);
 
-  TwoFluidModel model(comm, scene);
-  RunOutput output(model, scene);
+  TwoFluidModel two_fluid(comm, scene);
+  TwoFluidFields model(two_fluid);
+  io::RunOutput output(model, scene);
   // Grow the step after any step that converged in half the allowed outer iterations: on the
   // benchmark jet this lets dt reach dt_max (mean 7.8e-4 s against 2.3e-4 s with a third) for
   // 19.5 instead of 16.5 iterations a step, a third of the wall time per simulated second.
@@ -154,6 +179,23 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   const std::size_t field_schedule = clock.add_output_schedule(scene.output.fields_every);
   std::vector<std::size_t> probe_schedules;
   for (const auto& probe : scene.output.probes) probe_schedules.push_back(clock.add_output_schedule(probe.every));
+  // The stepped-pressure protocol: the first step's pressure from the start.
+  std::optional<protocol::SteppedPressure> steps;
+  std::optional<protocol::ProtocolWriter> protocol_writer;
+  OwnedVec local_fractions;
+  double initial_height = 0.0;
+  const int vertical = scene.domain.dimension - 1;
+  if (scene.protocol.enabled) {
+    QS_CHECK(DMCreateLocalVector(two_fluid.grid().phase_dm(), local_fractions.out()));
+    steps.emplace(scene.protocol, 0.0);
+    two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
+    initial_height = bed_state(two_fluid, model, local_fractions, scene, scene.protocol.patch_index).height;
+    if (!(initial_height > 0.0))
+      throw InputError({scene.file.string()}, "protocol", "", "the protocol watches a bed, and the initial regions hold no solids",
+                       "an [[initial.regions]] entry with solids");
+    io::on_rank_zero(comm, [&] { protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}); });
+  }
+  std::string protocol_end;
   if (talk) print_header(scene, time, output, ranks);
 
   output.write_fields(model, 0.0, 0);
@@ -168,14 +210,14 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   const long cells = scene.mesh.cell_count();
   while (!clock.finished()) {
     const double dt = clock.next_dt();
-    const StepReport report = model.advance(dt);
+    const StepReport report = two_fluid.advance(dt);
     linear_iterations += static_cast<long>(report.linear_iterations);
     clipped_fractions += report.clipped_fractions;
     if (!report.converged) {
       if (clock.reject(report.failure_kind, report.outer_iterations, report.failure) == numerics::AfterFailure::give_up) {
         // The model restored the start of the step: the last good state.
         if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-        const RunSummary summary = summarise(clock, model.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
+        const RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
                                              seconds_since(loop_started), output.field_outputs());
         throw RunGaveUp(clock.give_up_message(), summary);
       }
@@ -191,6 +233,29 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
     for (std::size_t p = 0; p < probe_schedules.size(); ++p)
       if (clock.output_due(probe_schedules[p])) output.write_probe(model, p, clock.time());
     output.write_monitors(model, clock.time());
+    if (steps) {
+      const BedState bed = bed_state(two_fluid, model, local_fractions, scene, scene.protocol.patch_index);
+      const protocol::Observation seen{clock.time(), bed.fastest_speed, bed.discharge, bed.height / initial_height - 1.0};
+      const protocol::Decision decision = steps->observe(seen);
+      if (decision != protocol::Decision::hold) {
+        const protocol::StepRecord& record = steps->last_record();
+        const double gradient = protocol::hydraulic_gradient(record.pressure, scene.fluid.density,
+                                                             std::abs(scene.domain.gravity[static_cast<std::size_t>(vertical)]), initial_height);
+        io::on_rank_zero(comm, [&] { protocol_writer->write(record, gradient, bed.porosity, {}); });
+        if (talk)
+          std::cout << "  protocol: step " << record.step << " at " << number("%g", record.pressure) << " Pa "
+                    << (record.failed ? "failed (heave above protocol.failure_heave)" : record.settled ? "settled" : "held to hold_max, not settled") << " after "
+                    << number("%.3g", record.end - record.start) << " s: discharge " << number("%.4g", seen.discharge) << " m/s, heave "
+                    << number("%.4f", seen.heave) << ", fastest " << number("%.2g", seen.fastest_speed) << " m/s" << std::endl;
+        if (decision == protocol::Decision::next_step) {
+          two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
+        } else {
+          protocol_end = steps->failed() ? "the bed failed at step " + std::to_string(record.step) + " (" + number("%g", record.pressure) + " Pa)"
+                                         : "every step settled";
+          break;
+        }
+      }
+    }
     if (talk) {
       // One line a step, but not more than one a second.
       const double wall = seconds_since(loop_started);
@@ -204,8 +269,11 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   }
   // An end between two output times (--end) still leaves its state on disk.
   if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-  return summarise(clock, model.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds, seconds_since(loop_started),
-                   output.field_outputs());
+  if (steps && protocol_end.empty()) protocol_end = "stopped at time.end in step " + std::to_string(steps->step());
+  RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
+                                 seconds_since(loop_started), output.field_outputs());
+  summary.protocol = protocol_end;
+  return summary;
 }
 
 }  // namespace quicksand::tfm

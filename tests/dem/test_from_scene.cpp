@@ -24,10 +24,10 @@ TEST_CASE("the upward seepage column's scene as DEM settings", "[dem][scene]") {
   CHECK(s.materials[0].density == 2650.0);
   CHECK(s.rolling_resistance);
   CHECK(s.domain.periodic == std::array<bool, 3>{true, true, false});
-  // Walls at the bottom and the top of the 48 mm column only.
+  // Walls at the bottom and the top of the 24 mm column only.
   REQUIRE(s.walls.size() == 2);
   CHECK((s.walls[0].axis == 2 && !s.walls[0].high_side && s.walls[0].position == 0.0));
-  CHECK((s.walls[1].axis == 2 && s.walls[1].high_side && s.walls[1].position == Approx(0.048)));
+  CHECK((s.walls[1].axis == 2 && s.walls[1].high_side && s.walls[1].position == Approx(0.024)));
   CHECK(s.gravity.z() == Approx(-9.81));
   // Skin 0.3 (the default) of the largest sieve, 1.8 mm.
   CHECK(s.skin == Approx(0.3 * 1.8e-3));
@@ -36,7 +36,7 @@ TEST_CASE("the upward seepage column's scene as DEM settings", "[dem][scene]") {
   CHECK(sizes.largest_diameter() == 1.8e-3);
 
   // An engine from it takes 0.2 of the smallest sphere's Rayleigh time as its step.
-  const Particles bed = insert_random(s.domain, InsertionRegion{Vector3::Zero(), Vector3(0.016, 0.016, 0.004)}, sizes,
+  const Particles bed = insert_random(s.domain, InsertionRegion{Vector3::Zero(), Vector3(0.008, 0.008, 0.004)}, sizes,
                                       s.materials[0].density, 0, 0.2, 1);
   double smallest = 1.0;
   for (double r : bed.radius) smallest = std::min(smallest, r);

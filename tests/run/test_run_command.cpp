@@ -1,7 +1,8 @@
 // `quicksand run` as a user calls it: a small packed bed at rest runs to its end and writes its
-// fields, probes and monitors; what would overwrite an earlier run, ask for the CFD-DEM engine or
-// read a bad scene is refused with exit code 2 before anything is written; a run that cannot go on
-// stops with exit code 3 and its last good state on disk.
+// fields, probes and monitors; a small CFD-DEM column makes its packing, runs, writes the same
+// fluid files and its particles and DEM monitors, and starts again from the saved packing; what
+// would overwrite an earlier run, or a bad scene, is refused with exit code 2 before anything is
+// written; a run that cannot go on stops with exit code 3 and its last good state on disk.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -218,14 +219,14 @@ TEST_CASE("quicksand run writes the fields, probes and monitors of a packed bed 
   }
 }
 
-TEST_CASE("quicksand run refuses the CFD-DEM engine and bad input with exit code 2, writing nothing", "[run]") {
+TEST_CASE("quicksand run refuses bad input with exit code 2, writing nothing", "[run]") {
   testing::TemporaryDirectory work("quicksand_run");
   const fs::path out = work.path() / "out";
   const fs::path scene = write_scene(work.path(), "bed.toml", bed_scene(out, bed_time));
 
   const testing::ProgramResult dem = testing::run_quicksand("run \"" + scene.string() + "\" --model cfd-dem");
   CHECK(dem.exit_code == 2);
-  CHECK_THAT(dem.err, Contains("CFD-DEM engine is not built yet"));
+  CHECK_THAT(dem.err, Contains("youngs_modulus"));
 
   const std::string dem_material = "\n[solids.dem]\nyoungs_modulus = 5.0e6\npoisson_ratio = 0.3\n";
   std::string dem_text = "model = \"cfd-dem\"\n" + bed_scene(out, bed_time);
@@ -234,8 +235,8 @@ TEST_CASE("quicksand run refuses the CFD-DEM engine and bad input with exit code
   const testing::ProgramResult dem_file = testing::run_quicksand("run \"" + dem_scene.string() + "\"");
   INFO(dem_file.err);
   CHECK(dem_file.exit_code == 2);
-  CHECK_THAT(dem_file.err, Contains("CFD-DEM engine is not built yet"));
-  CHECK_THAT(dem_file.err, Contains("model = \"cfd-dem\""));
+  CHECK_THAT(dem_file.err, Contains("[domain.dimension]"));
+  CHECK_THAT(dem_file.err, Contains("3D"));
 
   const testing::ProgramResult bad =
       testing::run_quicksand(std::string("run \"") + QUICKSAND_TEST_DATA + "/bad_unknown_key.toml\"");
@@ -364,4 +365,147 @@ eps_s = [0.0]
   }
   // Into the domain through the inlet, out through the top: 1000 kg/m3 x 0.002 m/s x 0.01 m.
   CHECK(csv_rows(parallel / "monitor_outflow.csv").back()[1] == Approx(-0.02).epsilon(1e-6));
+}
+
+namespace {
+
+// A 4 x 4 mm periodic column of 1 mm spheres on a screen, 2 mm fluid cells, water at rest above.
+std::string column_scene(const fs::path& output) {
+  return R"(title = "small CFD-DEM column"
+model = "cfd-dem"
+[domain]
+dimension = 3
+length = [0.004, 0.004, 0.008]
+periodic = ["x", "y"]
+[mesh]
+cells = [2, 2, 4]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+name = "sand"
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[solids.dem]
+youngs_modulus = 8.0e6
+poisson_ratio = 0.3
+friction_coefficient = 0.5
+rolling_friction = 0.1
+[closures]
+drag = "di-felice"
+contact = "hertz-mindlin"
+rolling_resistance = "constant-directional-torque"
+eps_star = 0.4
+[initial]
+[[initial.regions]]
+min = [0.0, 0.0, 0.0]
+max = [0.004, 0.004, 0.004]
+eps_s = [0.6]
+[[boundaries]]
+name = "inlet"
+type = "pressure-inflow"
+side = "z-"
+pressure = 0.0
+pressure_reference = "excess"
+[[boundaries]]
+name = "outlet"
+type = "pressure-outflow"
+side = "z+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 0.03
+dt = 1.0e-4
+[output]
+directory = ")" + output.generic_string() + R"("
+fields_every = 0.015
+[[output.probes]]
+name = "axis"
+from = [0.002, 0.002, 0.0]
+to = [0.002, 0.002, 0.008]
+points = 9
+fields = ["p_excess", "eps_f"]
+[[output.monitors]]
+name = "discharge"
+patch = "outlet"
+[dem]
+monitor_every = 0.005
+[dem.packing]
+rest_energy = 1.0e-6
+[[dem.measurement_regions]]
+name = "bed"
+min = [0.0, 0.0, 0.0]
+max = [0.004, 0.004, 0.008]
+)";
+}
+
+// The named column of a CSV file (its header's "name [unit]").
+std::vector<double> csv_column(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string header;
+  std::getline(in, header);
+  std::stringstream cells(header);
+  std::string cell;
+  std::size_t index = 0, found = std::string::npos;
+  for (; std::getline(cells, cell, ','); ++index)
+    if (cell.rfind(name + " [", 0) == 0) found = index;
+  REQUIRE(found != std::string::npos);
+  std::vector<double> values;
+  for (const auto& row : csv_rows(file)) values.push_back(row.at(found));
+  return values;
+}
+
+}  // namespace
+
+TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, particles and the bed's contact stress", "[run][cfd-dem]") {
+  testing::TemporaryDirectory work("quicksand_run");
+  const fs::path out = work.path() / "out";
+  const fs::path scene = write_scene(work.path(), "column.toml", column_scene(out));
+  const testing::ProgramResult first = testing::run_quicksand("run \"" + scene.string() + "\"");
+  INFO(first.out << first.err);
+  REQUIRE(first.exit_code == 0);
+  CHECK_THAT(first.out, Contains("(packing made)"));
+  // The two-fluid model's files under the same names, and the particles'.
+  for (const char* name : {"fields.xmf", "probe_axis_p_excess.csv", "probe_axis_eps_f.csv", "monitor_discharge.csv", "particles.xmf",
+                           "packing.txt", "dem.csv", "region_bed.csv"})
+    CHECK(fs::exists(out / name));
+  CHECK(files_in(out, ".h5").size() == 6);  // fields and particles at t = 0, 0.015 and 0.03 s
+  const fs::path last_particles = out / "particles_000300.h5";
+  REQUIRE(fs::exists(last_particles));
+  const io::StoredField radius = io::read_field(last_particles, "radius");
+  CHECK(radius.values.size() > 50);
+  CHECK(radius.values.front() == Approx(0.5e-3));
+
+  // The spheres' weight less their buoyancy, sum m g (1 - rho_f/rho_s), rests on the floor: the
+  // fluid at rest gives each sphere -V grad p = its buoyancy. And taking each sphere's balance
+  // against its height (tests/dem/test_packing.cpp), the bed's mean effective stress
+  // sigma'_zz = sum_i m_i g' z_i / V over the measurement box, to the floor's contact points
+  // (within a micrometre of z = 0) and the packing's residual motion. The packing keeps no
+  // tangential springs, so the bed shifts a little as it starts (the floor's force swings by a
+  // quarter over the first 5 ms) and has come back to rest by 20 ms.
+  const double volume_each = 4.0 / 3.0 * 3.14159265358979 * std::pow(0.5e-3, 3);
+  const double buoyant_weight_each = (2650.0 - 1000.0) * volume_each * 9.81;
+  const double spheres = static_cast<double>(radius.values.size());
+  const std::vector<double> floor = csv_column(out / "dem.csv", "wall_z-_force");
+  REQUIRE(floor.size() == 7);
+  CHECK(std::isnan(floor.front()));  // t = 0: no measured forces yet
+  CHECK(-floor.back() == Approx(spheres * buoyant_weight_each).epsilon(0.02));
+  const io::StoredField position = io::read_field(last_particles, "/particles/position");
+  double moment = 0.0;
+  for (std::size_t i = 0; i < radius.values.size(); ++i) moment += buoyant_weight_each * position.values[3 * i + 2];
+  const std::vector<double> stress = csv_column(out / "region_bed.csv", "effective_stress_zz");
+  REQUIRE(stress.size() == 6);
+  CHECK(stress.back() == Approx(moment / (0.004 * 0.004 * 0.008)).epsilon(0.02));
+  CHECK(csv_column(out / "region_bed.csv", "spheres").back() == spheres);
+  const std::vector<double> porosity = csv_column(out / "dem.csv", "porosity");
+  CHECK(porosity.front() > 0.3);
+  CHECK(porosity.front() < 0.5);
+
+  // Again: the packing is read, and the run is the same.
+  const testing::ProgramResult again = testing::run_quicksand("run \"" + scene.string() + "\" --overwrite");
+  REQUIRE(again.exit_code == 0);
+  CHECK_THAT(again.out, Contains("(packing read)"));
+  CHECK(csv_column(out / "dem.csv", "wall_z-_force").back() == floor.back());
 }

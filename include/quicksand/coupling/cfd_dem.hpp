@@ -20,10 +20,12 @@ class CfdDem {
 
   // One fluid step of `dem_steps` DEM steps (dt_fluid = dem_steps * the DEM's step). A fluid step
   // that does not converge is reported and nothing moves.
-  FluidStepReport advance(long dem_steps);
+  // With `measure`, the last DEM step's forces are measured too (DemEngine::measure_next_forces).
+  FluidStepReport advance(long dem_steps, bool measure = false);
 
   const ParticleFluid& fluid() const { return fluid_; }
   const dem::DemEngine& dem() const { return dem_; }
+  ParticleFluid& fluid() { return fluid_; }
   double time() const { return dem_.time(); }
   // The particles as the fluid sees them (views of the DEM's arrays).
   ParticleView particle_view() const;

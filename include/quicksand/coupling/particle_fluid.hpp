@@ -65,6 +65,12 @@ class ParticleFluid {
 
   const StaggeredGrid& grid() const { return grid_; }
   const FlowState& state() const { return state_; }
+  const FlowCoefficients& coefficients() const { return coefficients_; }
+  // cell_dm: the fluid's hydrostatic pressure at rest, which p_excess is measured from [Pa].
+  Vec hydrostatic_pressure() const { return hydrostatic_; }
+  // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the
+  // patch says): a stepped inlet pressure.
+  void set_patch_pressure(int patch, double pressure);
   const CellLayout& layout() const { return layout_; }
   // Per cell (natural order), after a deposit: the solid fraction and the drag coefficient K [kg/(m3 s)].
   std::span<const double> solid_fraction() const { return solids_; }
@@ -97,7 +103,7 @@ class ParticleFluid {
   // Cell-centred fluid state for the particles: fraction, velocity (3 per cell), grad p (3 per cell).
   std::vector<double> fluid_fraction_, fluid_velocity_, pressure_gradient_, pressure_;
   std::vector<double> particle_scratch_, particle_drag_, cell_scratch_;
-  OwnedVec local_pressure_;
+  OwnedVec local_pressure_, hydrostatic_;
   std::array<OwnedVec, 3> local_velocity_;
 };
 

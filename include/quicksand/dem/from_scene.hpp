@@ -2,7 +2,10 @@
 // A scene's sand as the DEM engine sees it: the same materials as the two-fluid model (density,
 // restitution) with their DEM properties, the box with its periodic axes, gravity and the time-step
 // rules of the scene's [dem] table.
+#include <filesystem>
+
 #include "quicksand/dem/engine.hpp"
+#include "quicksand/dem/particles.hpp"
 #include "quicksand/dem/size_sampler.hpp"
 #include "quicksand/scene/scene.hpp"
 
@@ -17,5 +20,24 @@ DemSettings dem_settings(const scene::Scene& scene);
 
 // The diameters of a phase: its size distribution, or its one diameter.
 SizeSampler size_sampler(const scene::SolidPhase& phase);
+
+// The particles a CFD-DEM run starts from (scene::DemPacking): read from `file` if it exists,
+// else made from the scene's initial regions and saved there. Making them: each region holding
+// solids gets eps_s times its volume of spheres drawn from the phase's size distribution,
+// inserted at insertion_fraction into a box of the region's cross-section standing on the
+// region's bottom (as tall as that needs; the settling box grows above the domain if it must),
+// then settled under the buoyant gravity g (1 - rho_f/rho_s) with the packing friction, in
+// still fluid, until the kinetic energy is below rest_energy sum m g' d. The settled spheres
+// start at rest. One solid phase, gravity along -z. Throws InputError naming the scene key (or
+// the file) when it cannot: a bed that does not come to rest, a settled bed above the domain,
+// a file of another scene's materials or box.
+struct ScenePacking {
+  Particles particles;
+  bool loaded = false;         // read from the file (false: made now and saved to it)
+  double settle_time = 0;      // [s] simulated settling (made now)
+  long settle_steps = 0;
+  double settle_seconds = 0;   // wall time of making it
+};
+ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file);
 
 }  // namespace quicksand::dem

@@ -197,6 +197,33 @@ struct Output {
   std::vector<Monitor> monitors;
 };
 
+// How a CFD-DEM run gets its particles at t = 0: the packing file if it exists, or else the
+// initial regions filled by random insertion and settled under buoyant gravity without flow,
+// then saved to the file for the next run.
+struct DemPacking {
+  // As written; a run takes a relative path from the scene file's folder. Empty: packing.txt in
+  // output.directory.
+  std::filesystem::path file;
+  unsigned long seed;          // of the insertion
+  // The spheres of a region (its eps_s times its volume) are inserted at this solids fraction
+  // into a box as wide as the region, as much taller as that needs, standing on its bottom:
+  // random insertion jams near 0.38 (packing.hpp), a settled bed packs near 0.6.
+  double insertion_fraction;
+  // Coulomb mu while settling (denser the lower; seed 003 sets its porosity so), reset to the
+  // materials' for the run; < 0: the materials' own.
+  double friction;
+  // Settled when the kinetic energy is below this fraction of sum m_i g' d_i (g' buoyant) [-].
+  double rest_energy;
+  double max_time;             // [s] of settling before giving up
+};
+
+// A box whose particles' contact stresses are averaged (seed 002's measurement spheres, seed
+// 000's effective stress against depth): the spheres with their centre inside.
+struct MeasurementRegion {
+  std::string name;
+  Box box;
+};
+
 struct Dem {
   double time_step;         // [s]; 0: from the contact time and `time_step_safety`
   double time_step_safety;  // fraction of the Rayleigh / contact time
@@ -204,6 +231,26 @@ struct Dem {
   VoidFraction void_fraction;
   int substeps;             // DEM steps per fluid step; 0: dt_fluid / dt_dem
   DemMaterial wall;         // the walls' own material
+  DemPacking packing;
+  std::vector<MeasurementRegion> measurement_regions;
+  double monitor_every;     // [s] between lines of dem.csv (and of the regions' files)
+};
+
+// The stepped-pressure protocol (seed 003): a pressure patch's pressure raised step by step, each
+// held until the bed has come to rest (the fastest particle, or solids velocity in the two-fluid
+// model, below `settled_speed`) and the discharge is steady (its relative change over the last
+// half of `hold_min` below `steady_discharge`), for at least hold_min and at most hold_max (then
+// the next step follows, the record saying it did not settle). A heave above failure_heave is
+// the bed's failure: it is recorded and the run ends. protocol.csv gets one line per step.
+struct SteppedPressure {
+  bool enabled = false;
+  std::string patch;
+  int patch_index = -1;
+  std::vector<double> pressures;  // [Pa], in the patch's terms (gauge or excess), ascending
+  double hold_min = 0, hold_max = 0;  // [s]
+  double settled_speed = 0;           // [m/s]
+  double steady_discharge = 0;        // [-]
+  double failure_heave = 0;           // [-] of the initial bed height
 };
 
 struct Scene {
@@ -222,6 +269,7 @@ struct Scene {
   Numerics numerics;
   Output output;
   Dem dem;
+  SteppedPressure protocol;
 };
 
 // The keys a probe or a field output may name.

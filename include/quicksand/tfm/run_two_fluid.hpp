@@ -13,7 +13,7 @@
 // Field names. Per solid phase the phase's name is appended: eps_s_sand, p_s_sand, beta_sand,
 // u_s_sand_x. Face velocities are written per axis as face fields (u_f_x: raw on the x-faces as
 // u_f_x_xface, and averaged to the cells as u_f_x); a probe of u_f samples those cell averages,
-// one file per axis. `theta` is not written: the algebraic granular temperature is not stored.
+// one file per axis. `theta` is the algebraic granular temperature at the written state.
 //
 // Monitors hold, per patch, the flow into the domain (positive inwards), each face's volume
 // fraction taken upwind:
@@ -29,16 +29,13 @@
 
 #include "quicksand/fluid/flow_solver.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
+#include "quicksand/run_options.hpp"
 #include "quicksand/scene/scene.hpp"
 #include "quicksand/tfm/two_fluid_model.hpp"
 
 namespace quicksand::tfm {
 
-struct RunOptions {
-  bool overwrite = false;            // replace the outputs of an earlier run in the output directory
-  std::optional<double> end_time;    // run to this time instead of the scene's time.end [s]
-  bool quiet = false;                // no start-up lines and no progress lines on stdout
-};
+using quicksand::RunOptions;
 
 // What a run cost; the numbers of the benchmark line.
 struct RunSummary {
@@ -56,6 +53,7 @@ struct RunSummary {
   double microseconds_per_cell_step = 0;   // wall_seconds / (cells * steps)
   double wall_per_simulated_second = 0;    // wall_seconds / (end_time - start_time)
   long field_outputs = 0;
+  std::string protocol;                    // "", or how a [protocol] ended
 
   // "32 cells, 4 steps (0 retried), 3.0 outer and 21.5 linear iterations per step, 0 solids fractions
   //  clipped at zero, dt mean 5.0e-3 s, wall 0.04 s (set-up 0.01 s), 310 us per cell per step,

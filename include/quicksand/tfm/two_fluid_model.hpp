@@ -53,7 +53,10 @@ class TwoFluidModel {
   // algebraic (local-equilibrium) Theta, zero where the phase is absent or at rest.
   Vec granular_temperature() const { return granular_temperature_; }
   const Physics& physics() const { return physics_; }
-  double mass(int phase) const;  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
+  double mass(int phase) const;
+  // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the patch
+  // says): a stepped inlet pressure.
+  void set_patch_pressure(int patch, double pressure);  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
 
   // Closures at the current iterate (called by advance; public for tests and output). A factor
   // w < 1 in `relaxation` moves the frictional viscosity, or the algebraic granular temperature

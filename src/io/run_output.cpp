@@ -1,21 +1,26 @@
-#include "run_output.hpp"
+#include "quicksand/io/run_output.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <regex>
 #include <stdexcept>
+#include <system_error>
 
+#include "quicksand/errors.hpp"
 #include "quicksand/fluid/field_view.hpp"
 
-namespace quicksand::tfm {
+namespace quicksand::io {
 namespace {
 
 constexpr const char* axis_suffix[3] = {"x", "y", "z"};
 
-// Runs `work` on rank 0 and makes its failure every rank's failure, so that a writer that throws
-// on rank 0 does not leave the other ranks waiting in the next collective call.
-template <class Work>
-void on_rank_zero(MPI_Comm comm, int rank, Work&& work) {
+}  // namespace
+
+void on_rank_zero(MPI_Comm comm, const std::function<void()>& work) {
+  int rank = 0;
+  QS_CHECK(MPI_Comm_rank(comm, &rank));
   std::string error;
   int failed = 0;
   if (rank == 0) {
@@ -35,7 +40,51 @@ void on_rank_zero(MPI_Comm comm, int rank, Work&& work) {
   throw std::runtime_error(error);
 }
 
-}  // namespace
+void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm) {
+  namespace fs = std::filesystem;
+  int rank = 0;
+  QS_CHECK(MPI_Comm_rank(comm, &rank));
+  const fs::path& directory = scene.output.directory;
+  // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned.
+  int verdict = 0;
+  std::string detail;
+  if (rank == 0) {
+    std::error_code error;
+    if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
+      verdict = 2;
+    } else if (fs::is_directory(directory, error)) {
+      std::vector<fs::path> xmf;
+      for (const auto& entry : fs::directory_iterator(directory, error))
+        if (entry.path().extension() == ".xmf") xmf.push_back(entry.path());
+      if (!xmf.empty() && !overwrite) {
+        verdict = 1;
+        detail = xmf.front().filename().string();
+      } else if (overwrite) {
+        static const std::regex series(R"((fields|particles)(\.xmf|_[0-9]{6,}\.h5(\.part)?))");
+        for (const auto& entry : fs::directory_iterator(directory, error))
+          if (std::regex_match(entry.path().filename().string(), series) && !fs::remove(entry.path(), error)) {
+            verdict = 3;
+            detail = entry.path().string() + ": " + error.message();
+          }
+      }
+    }
+  }
+  QS_CHECK(MPI_Bcast(&verdict, 1, MPI_INT, 0, comm));
+  if (verdict == 0) return;
+  int length = static_cast<int>(detail.size());
+  QS_CHECK(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
+  detail.resize(static_cast<std::size_t>(length));
+  QS_CHECK(MPI_Bcast(detail.data(), length, MPI_CHAR, 0, comm));
+  const std::string value = "\"" + directory.string() + "\"";
+  if (verdict == 1)
+    throw InputError({scene.file.string()}, "output.directory", value,
+                     "holds the outputs of an earlier run (" + detail + "); refusing to write over them",
+                     "a new directory, one without .xmf files, or `quicksand run --overwrite` to replace them");
+  if (verdict == 2)
+    throw InputError({scene.file.string()}, "output.directory", value, "exists and is not a directory", "a directory");
+  throw InputError({scene.file.string()}, "output.directory", value,
+                   "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
+}
 
 std::string file_name_safe(const std::string& name) {
   std::string safe = name;
@@ -93,7 +142,23 @@ std::vector<OutputQuantity> output_quantities(const scene::Scene& scene, const s
   return quantities;
 }
 
-RunOutput::RunOutput(const TwoFluidModel& model, const scene::Scene& scene)
+std::vector<OutputQuantity> RunOutput::available(const FlowFields& model, const std::vector<std::string>& names) {
+  using Source = OutputQuantity::Source;
+  std::vector<OutputQuantity> kept;
+  for (OutputQuantity& q : output_quantities(scene_, names)) {
+    const bool missing = (q.source == Source::solids_pressure && model.solids_pressure() == nullptr) ||
+                         (q.source == Source::drag && model.drag() == nullptr) ||
+                         (q.source == Source::granular_temperature && model.granular_temperature() == nullptr);
+    if (!missing) {
+      kept.push_back(std::move(q));
+    } else if (std::find(omitted_.begin(), omitted_.end(), q.name) == omitted_.end()) {
+      omitted_.push_back(q.name);
+    }
+  }
+  return kept;
+}
+
+RunOutput::RunOutput(const FlowFields& model, const scene::Scene& scene)
     : grid_(model.grid()),
       scene_(scene),
       phases_(model.grid().phases()),
@@ -109,21 +174,21 @@ RunOutput::RunOutput(const TwoFluidModel& model, const scene::Scene& scene)
   QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_fractions_.out()));
 
   const auto& out = scene.output;
-  field_quantities_ = output_quantities(scene, out.fields);
+  field_quantities_ = available(model, out.fields);
   const int dimension = grid_.dimension();
   const auto& axes = scene.mesh.axes;
 
   // Probes: the samplers on every rank (cheap, and a bad probe fails everywhere alike).
   for (const scene::Probe& probe : out.probes) {
     ProbeOutput p;
-    p.quantities = output_quantities(scene, probe.fields);
+    p.quantities = available(model, probe.fields);
     std::array<std::vector<double>, 3> nodes{axes[0].nodes, axes[1].nodes, axes[2].nodes};
-    io::ProbeSampler::Vector from = probe.from, to = probe.to;
+    ProbeSampler::Vector from = probe.from, to = probe.to;
     if (dimension == 2) {
       // One layer of cells across z: the point's z only has to lie inside it.
       from[2] = to[2] = 0.5 * (nodes[2].front() + nodes[2].back());
     }
-    p.sampler = std::make_unique<io::ProbeSampler>(nodes, from, to, probe.points);
+    p.sampler = std::make_unique<ProbeSampler>(nodes, from, to, probe.points);
     probes_.push_back(std::move(p));
   }
   for (const scene::Monitor& monitor : out.monitors) {
@@ -135,8 +200,8 @@ RunOutput::RunOutput(const TwoFluidModel& model, const scene::Scene& scene)
     monitors_.push_back({patch, p.axis, p.high_side, monitor.every, 0.0, std::nullopt});
   }
 
-  on_rank_zero(grid_.comm(), rank_, [&] {
-    io::RectilinearGrid writer_grid{axes[0].nodes, axes[1].nodes, dimension == 3 ? axes[2].nodes : std::vector<double>{}};
+  on_rank_zero(grid_.comm(), [&] {
+    RectilinearGrid writer_grid{axes[0].nodes, axes[1].nodes, dimension == 3 ? axes[2].nodes : std::vector<double>{}};
     field_writer_.emplace(out.directory, "fields", writer_grid);
     for (std::size_t i = 0; i < probes_.size(); ++i) {
       const scene::Probe& probe = out.probes[i];
@@ -149,10 +214,10 @@ RunOutput::RunOutput(const TwoFluidModel& model, const scene::Scene& scene)
       }
       for (const OutputQuantity& q : p.quantities)
         p.writers.emplace_back(out.directory / ("probe_" + file_name_safe(probe.name) + "_" + q.name + ".csv"),
-                               io::CsvColumn{q.name, q.units}, points);
+                               CsvColumn{q.name, q.units}, points);
     }
     const bool two_d = dimension == 2;
-    const std::vector<io::CsvColumn> columns{{"fluid_mass_flow", two_d ? "kg/(m s)" : "kg/s"},
+    const std::vector<CsvColumn> columns{{"fluid_mass_flow", two_d ? "kg/(m s)" : "kg/s"},
                                              {"fluid_volume_flow", two_d ? "m2/s" : "m3/s"},
                                              {"solids_mass_flow", two_d ? "kg/(m s)" : "kg/s"}};
     for (std::size_t i = 0; i < monitors_.size(); ++i)
@@ -166,7 +231,7 @@ PetscInt RunOutput::face_grid_index(int axis, PetscInt f) const {
   return first_[axis] - 1 + f;
 }
 
-void RunOutput::gather(TwoFluidModel& model, const std::vector<OutputQuantity>& quantities) {
+void RunOutput::gather(FlowFields& model, const std::vector<OutputQuantity>& quantities) {
   using Source = OutputQuantity::Source;
   bool pressure = false, fractions = false, solids_pressure = false, drag = false, theta = false;
   std::array<bool, 3> velocity{};
@@ -187,8 +252,8 @@ void RunOutput::gather(TwoFluidModel& model, const std::vector<OutputQuantity>& 
   const FlowState& state = model.state();
   if (pressure) cell_gather_.gather(state.pressure, pressure_);
   if (fractions) phase_gather_.gather(state.fractions, fractions_);
-  if (solids_pressure) phase_gather_.gather(model.coefficients().solids_pressure, solids_pressure_);
-  if (drag) phase_gather_.gather(model.coefficients().drag, drag_);
+  if (solids_pressure) phase_gather_.gather(model.solids_pressure(), solids_pressure_);
+  if (drag) phase_gather_.gather(model.drag(), drag_);
   if (theta) phase_gather_.gather(model.granular_temperature(), granular_temperature_);
   for (int a = 0; a < grid_.dimension(); ++a)
     if (velocity[a]) phase_gather_.gather(state.velocity[a], velocity_[a]);
@@ -241,14 +306,14 @@ void RunOutput::face_values(const OutputQuantity& q, std::vector<double>& out) c
       }
 }
 
-void RunOutput::write_fields(TwoFluidModel& model, double time, long step) {
+void RunOutput::write_fields(FlowFields& model, double time, long step) {
   gather(model, field_quantities_);
-  on_rank_zero(grid_.comm(), rank_, [&] {
-    io::Snapshot snapshot = field_writer_->begin(time, step);
+  on_rank_zero(grid_.comm(), [&] {
+    Snapshot snapshot = field_writer_->begin(time, step);
     for (const OutputQuantity& q : field_quantities_) {
       if (q.source == OutputQuantity::Source::velocity) {
         face_values(q, values_);
-        snapshot.add_face_field(static_cast<io::Axis>(q.axis), q.name, q.units, values_);
+        snapshot.add_face_field(static_cast<Axis>(q.axis), q.name, q.units, values_);
       } else {
         cell_values(q, values_);
         snapshot.add_cell_field(q.name, q.units, values_);
@@ -260,10 +325,10 @@ void RunOutput::write_fields(TwoFluidModel& model, double time, long step) {
   last_field_time_ = time;
 }
 
-void RunOutput::write_probe(TwoFluidModel& model, std::size_t probe, double time) {
+void RunOutput::write_probe(FlowFields& model, std::size_t probe, double time) {
   ProbeOutput& p = probes_.at(probe);
   gather(model, p.quantities);
-  on_rank_zero(grid_.comm(), rank_, [&] {
+  on_rank_zero(grid_.comm(), [&] {
     sampled_.resize(static_cast<std::size_t>(p.sampler->points()));
     for (std::size_t i = 0; i < p.quantities.size(); ++i) {
       cell_values(p.quantities[i], values_);
@@ -273,7 +338,7 @@ void RunOutput::write_probe(TwoFluidModel& model, std::size_t probe, double time
   });
 }
 
-void RunOutput::write_monitors(const TwoFluidModel& model, double time, bool force) {
+void RunOutput::write_monitors(const FlowFields& model, double time, bool force) {
   bool scattered = false;
   for (MonitorOutput& m : monitors_) {
     // Every rank decides alike (the same clock), so the reductions below match.
@@ -287,11 +352,11 @@ void RunOutput::write_monitors(const TwoFluidModel& model, double time, bool for
     const std::array<double, 3> local = patch_flow_rates(model, local_fractions_, m.patch);
     std::array<double, 3> rates{};
     QS_CHECK(MPI_Allreduce(local.data(), rates.data(), 3, MPI_DOUBLE, MPI_SUM, grid_.comm()));
-    on_rank_zero(grid_.comm(), rank_, [&] { m.writer->write(time, rates); });
+    on_rank_zero(grid_.comm(), [&] { m.writer->write(time, rates); });
   }
 }
 
-std::array<double, 3> patch_flow_rates(const TwoFluidModel& model, Vec local_fractions, int patch) {
+std::array<double, 3> patch_flow_rates(const FlowFields& model, Vec local_fractions, int patch) {
   const StaggeredGrid& grid = model.grid();
   const scene::Scene& scene = grid.scene();
   const scene::Patch& p = scene.patches.at(static_cast<std::size_t>(patch));
@@ -322,4 +387,4 @@ std::array<double, 3> patch_flow_rates(const TwoFluidModel& model, Vec local_fra
   return rates;
 }
 
-}  // namespace quicksand::tfm
+}  // namespace quicksand::io

@@ -1,8 +1,10 @@
 #pragma once
-// The outputs of a two-fluid run (see include/quicksand/tfm/run_two_fluid.hpp for the files and
-// their names): the distributed state gathered on rank 0 for the serial writers, and the patch
-// flow rates summed over the ranks.
+// The fluid-side outputs of a run, the same for the two-fluid model and for CFD-DEM so that the
+// two engines' files compare column by column (see include/quicksand/tfm/run_two_fluid.hpp for
+// the files and their names): fields, line probes and patch monitors. The distributed state is
+// gathered on rank 0 for the serial writers, and the patch flow rates are summed over the ranks.
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,10 +13,30 @@
 #include "quicksand/io/csv_writer.hpp"
 #include "quicksand/io/field_writer.hpp"
 #include "quicksand/io/probe_sampling.hpp"
+#include "quicksand/fluid/flow_solver.hpp"
+#include "quicksand/grid.hpp"
 #include "quicksand/petsc.hpp"
-#include "quicksand/tfm/two_fluid_model.hpp"
+#include "quicksand/scene/scene.hpp"
 
-namespace quicksand::tfm {
+namespace quicksand::io {
+
+// What the outputs read of an engine: its grid, its state and the coefficients at that state.
+// The two-fluid model has them all; CFD-DEM's fluid has a deposited solid phase and its drag, but
+// no solids pressure or granular temperature (the particles carry their stress by contacts).
+class FlowFields {
+ public:
+  virtual ~FlowFields() = default;
+  virtual const StaggeredGrid& grid() const = 0;
+  virtual const FlowState& state() const = 0;
+  // cell_dm: the hydrostatic pressure of the fluid at rest that p_excess is measured from [Pa].
+  virtual Vec hydrostatic_pressure() const = 0;
+  // Brings the coefficients below to the current state (before they are written).
+  virtual void update_coefficients() = 0;
+  // phase_dm, each solid's slot; nullptr where the engine has no such field.
+  virtual Vec solids_pressure() const = 0;
+  virtual Vec drag() const = 0;
+  virtual Vec granular_temperature() const = 0;
+};
 
 // A DMDA global vector gathered onto rank 0 in natural ordering (x fastest, then y, then z, the
 // dof of a point together), boundary cells included. Collective; created once, reused.
@@ -40,28 +62,32 @@ struct OutputQuantity {
   int axis = -1;      // velocity: the face normal
 };
 
-// The quantities a list of scene field names stands for; `theta` stands for none.
+// The quantities a list of scene field names stands for.
 std::vector<OutputQuantity> output_quantities(const scene::Scene& scene, const std::vector<std::string>& fields);
 
 class RunOutput {
  public:
   // Creates the writers (rank 0) in scene.output.directory; collective.
-  RunOutput(const TwoFluidModel& model, const scene::Scene& scene);
+  // The quantities `model` has no field for are left out (listed by omitted_quantities()).
+  RunOutput(const FlowFields& model, const scene::Scene& scene);
 
   // Collective. `step` is the number of accepted time steps (it names the .h5).
-  void write_fields(TwoFluidModel& model, double time, long step);
-  void write_probe(TwoFluidModel& model, std::size_t probe, double time);
+  void write_fields(FlowFields& model, double time, long step);
+  void write_probe(FlowFields& model, std::size_t probe, double time);
   // Samples the monitors whose time has come (all of them with `force`).
-  void write_monitors(const TwoFluidModel& model, double time, bool force = false);
+  void write_monitors(const FlowFields& model, double time, bool force = false);
 
   long field_outputs() const { return field_outputs_; }
   double last_field_time() const { return last_field_time_; }
-  // The quantities of the field outputs, and whether `theta` was asked for and left out.
   const std::vector<OutputQuantity>& field_quantities() const { return field_quantities_; }
+  // The names asked for (fields and probes) that this engine has no field for.
+  const std::vector<std::string>& omitted_quantities() const { return omitted_; }
 
  private:
+  // The quantities of `names` that `model` has, the others added to omitted_.
+  std::vector<OutputQuantity> available(const FlowFields& model, const std::vector<std::string>& names);
   // Gathers onto rank 0 what `quantities` need (collective: every rank passes the same list).
-  void gather(TwoFluidModel& model, const std::vector<OutputQuantity>& quantities);
+  void gather(FlowFields& model, const std::vector<OutputQuantity>& quantities);
   // Rank 0, from the gathered data: the interior cells of a quantity in writer order (x
   // fastest; a velocity averaged from its two faces), and the faces of a velocity component.
   void cell_values(const OutputQuantity& q, std::vector<double>& out) const;
@@ -84,14 +110,15 @@ class RunOutput {
   std::vector<double> values_, sampled_;
 
   std::vector<OutputQuantity> field_quantities_;
-  std::optional<io::FieldWriter> field_writer_;
+  std::vector<std::string> omitted_;
+  std::optional<FieldWriter> field_writer_;
   long field_outputs_ = 0;
   double last_field_time_ = -1;
 
   struct ProbeOutput {
     std::vector<OutputQuantity> quantities;
-    std::unique_ptr<io::ProbeSampler> sampler;
-    std::vector<io::LineProbeWriter> writers;  // one per quantity (rank 0)
+    std::unique_ptr<ProbeSampler> sampler;
+    std::vector<LineProbeWriter> writers;  // one per quantity (rank 0)
   };
   std::vector<ProbeOutput> probes_;
 
@@ -101,7 +128,7 @@ class RunOutput {
     bool high_side;
     double every;
     double next_time;
-    std::optional<io::MonitorWriter> writer;  // rank 0
+    std::optional<MonitorWriter> writer;  // rank 0
   };
   std::vector<MonitorOutput> monitors_;
   OwnedVec local_fractions_;
@@ -109,9 +136,20 @@ class RunOutput {
 
 // The flow rates into the domain through one patch (rank-local sums; see run_two_fluid.hpp):
 // fluid mass [kg/s], fluid volume [m3/s], solids mass [kg/s].
-std::array<double, 3> patch_flow_rates(const TwoFluidModel& model, Vec local_fractions, int patch);
+std::array<double, 3> patch_flow_rates(const FlowFields& model, Vec local_fractions, int patch);
 
 // A file-name-safe form of a name: letters, digits, '_', '-' and '.'; anything else becomes '_'.
 std::string file_name_safe(const std::string& name);
 
-}  // namespace quicksand::tfm
+// Refuses (on every rank alike) an output directory that holds an earlier run's .xmf, unless
+// `overwrite`; then removes that run's series (fields_*.h5, particles_*.h5 and their .xmf),
+// which a shorter new run would not replace. Collective; decided on rank 0, which writes.
+// Throws InputError naming output.directory.
+void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm);
+
+// Runs `work` on rank 0 and makes its failure every rank's failure (a std::runtime_error with
+// its message), so that a writer that throws on rank 0 does not leave the other ranks waiting
+// in the next collective call.
+void on_rank_zero(MPI_Comm comm, const std::function<void()>& work);
+
+}  // namespace quicksand::io

@@ -1,0 +1,91 @@
+#pragma once
+// The stepped-pressure protocol's decisions (scene::SteppedPressure, seed 003's procedure): the
+// run loop reports what it sees after every accepted step, and is told whether to hold the
+// pressure, to go to the next one, or to stop. The same for either engine: the two-fluid model
+// reports its fastest solids velocity where CFD-DEM reports its fastest particle.
+//
+// A step ends settled at the first observation with
+//   time held >= hold_min, fastest speed < settled_speed, and the discharge steady: its change
+//   since the observation half of hold_min earlier below steady_discharge of its value;
+// or unsettled at hold_max without that (a few grains still moving, or a bed creeping: the
+// next step follows, and its record says so). The bed fails at once when the heave exceeds
+// failure_heave. The failure, or the end of the last step, finishes the protocol.
+#include <cstddef>
+#include <deque>
+#include <optional>
+
+#include <string>
+#include <vector>
+
+#include "quicksand/io/csv_writer.hpp"
+#include "quicksand/scene/scene.hpp"
+
+namespace quicksand::protocol {
+
+// The bed's height from its solids' volume-weighted centroid: a uniform layer standing on z =
+// bottom has its centroid at half its height, and a layer that expands uniformly keeps that, so
+// the heave is the centroid's rise, read the same way from particles and from cells.
+inline double bed_height(double bottom, double centroid) { return 2.0 * (centroid - bottom); }
+// The porosity of that layer, of cross-section `area`, holding `solids_volume`.
+inline double bed_porosity(double solids_volume, double area, double height) { return 1.0 - solids_volume / (area * height); }
+// The hydraulic gradient across a bed of height h under an excess pressure difference dp:
+// the head loss dp / (rho_f |g|) over the bed's thickness (seed 003's i).
+inline double hydraulic_gradient(double excess_pressure, double fluid_density, double gravity, double height) {
+  return excess_pressure / (fluid_density * gravity * height);
+}
+
+struct Observation {
+  double time;           // [s]
+  double fastest_speed;  // [m/s]
+  double discharge;      // Darcy (superficial) velocity through the patch [m/s]
+  double heave;          // bed height / initial bed height - 1 [-]
+};
+
+enum class Decision { hold, next_step, finished };
+
+// How a step ended.
+struct StepRecord {
+  std::size_t step = 0;    // 0-based
+  double pressure = 0;     // [Pa], in the patch's terms
+  double start = 0, end = 0;  // [s]
+  bool settled = false;    // came to rest with a steady discharge (false: held to hold_max, or the bed failed)
+  bool failed = false;     // the heave passed failure_heave
+  Observation last{};      // the step's last observation
+};
+
+// protocol.csv: one line per step, the columns both engines write, then `extra` (CFD-DEM's
+// contact and kinetic-energy columns).
+class ProtocolWriter {
+ public:
+  ProtocolWriter(const std::filesystem::path& path, std::vector<io::CsvColumn> extra);
+  void write(const StepRecord& record, double gradient, double porosity, const std::vector<double>& extra);
+
+ private:
+  io::CsvWriter csv_;
+  std::vector<double> row_;
+};
+
+class SteppedPressure {
+ public:
+  SteppedPressure(const scene::SteppedPressure& settings, double start_time);
+
+  double pressure() const { return settings_.pressures[step_]; }
+  std::size_t step() const { return step_; }
+  bool finished() const { return finished_; }
+  bool failed() const { return failed_; }
+
+  // After each accepted step. On next_step the caller sets pressure(), the new step's.
+  Decision observe(const Observation& observation);
+  // The step that the last next_step or finished ended.
+  const StepRecord& last_record() const { return record_; }
+
+ private:
+  scene::SteppedPressure settings_;
+  std::size_t step_ = 0;
+  double step_start_ = 0;
+  bool finished_ = false, failed_ = false;
+  std::deque<Observation> history_;  // this step's observations over the last half of hold_min
+  StepRecord record_;
+};
+
+}  // namespace quicksand::protocol

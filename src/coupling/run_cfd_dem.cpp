@@ -1,0 +1,384 @@
+#include "quicksand/coupling/run_cfd_dem.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "quicksand/coupling/cfd_dem.hpp"
+#include "quicksand/dem/from_scene.hpp"
+#include "quicksand/errors.hpp"
+#include "quicksand/io/field_writer.hpp"
+#include "quicksand/io/run_output.hpp"
+#include "quicksand/numerics/time_step_controller.hpp"
+#include "quicksand/protocol/stepped_pressure.hpp"
+
+namespace quicksand::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+std::string number(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+constexpr double pi = 3.14159265358979323846;
+
+// CFD-DEM's fluid as the outputs read it: the deposit is its solid phase, K its drag; the
+// particles carry their stress by contacts, so there is no solids pressure or granular temperature.
+class ParticleFluidFields final : public io::FlowFields {
+ public:
+  explicit ParticleFluidFields(const ParticleFluid& fluid) : fluid_(fluid) {}
+  const StaggeredGrid& grid() const override { return fluid_.grid(); }
+  const FlowState& state() const override { return fluid_.state(); }
+  Vec hydrostatic_pressure() const override { return fluid_.hydrostatic_pressure(); }
+  void update_coefficients() override {}  // the deposit's, set with it
+  Vec solids_pressure() const override { return nullptr; }
+  Vec drag() const override { return fluid_.coefficients().drag; }
+  Vec granular_temperature() const override { return nullptr; }
+
+ private:
+  const ParticleFluid& fluid_;
+};
+
+// An output every `every` seconds, on the first step at or after each multiple.
+struct Schedule {
+  double every;
+  double next;
+  bool due(double time) {
+    if (time + 1e-9 * every < next) return false;
+    next = (std::floor(time / every + 1e-9) + 1.0) * every;
+    return true;
+  }
+};
+
+// What the bed looks like now: its height and porosity from the solids' centroid (as the
+// two-fluid model reads its cells), and the fastest sphere.
+struct BedState {
+  double height = 0, porosity = 0, fastest_speed = 0;
+};
+BedState bed_state(const dem::Particles& p, const scene::Scene& scene) {
+  double volume = 0.0, moment = 0.0, fastest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v = 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+    volume += v;
+    moment += v * p.position[i].z();
+    fastest = std::max(fastest, p.velocity[i].norm());
+  }
+  BedState bed;
+  const double bottom = scene.domain.origin[2];
+  bed.height = volume > 0.0 ? protocol::bed_height(bottom, moment / volume) : 0.0;
+  bed.porosity = bed.height > 0.0 ? protocol::bed_porosity(volume, scene.domain.length[0] * scene.domain.length[1], bed.height) : 1.0;
+  bed.fastest_speed = fastest;
+  return bed;
+}
+
+// dem.csv and the measurement regions' files.
+class DemMonitors {
+ public:
+  DemMonitors(const scene::Scene& scene, const dem::DemEngine& engine) : scene_(scene) {
+    const auto& directory = scene.output.directory;
+    std::vector<io::CsvColumn> columns{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
+                                       {"kinetic_energy_rotational", "J"}, {"fastest_speed", "m/s"},
+                                       {"bed_height", "m"}, {"heave", "1"}, {"porosity", "1"}, {"capped_cells", "1"}};
+    for (const dem::PlaneWall& wall : engine.walls())
+      columns.push_back({std::string("wall_") + "xyz"[wall.axis] + (wall.high_side ? "+" : "-") + "_force", "N"});
+    dem_.emplace(directory / "dem.csv", columns);
+    for (const scene::MeasurementRegion& region : scene.dem.measurement_regions)
+      regions_.emplace_back(directory / ("region_" + io::file_name_safe(region.name) + ".csv"),
+                            std::vector<io::CsvColumn>{{"spheres", "1"}, {"mean_effective_stress", "Pa"},
+                                                       {"effective_stress_xx", "Pa"}, {"effective_stress_yy", "Pa"},
+                                                       {"effective_stress_zz", "Pa"}});
+  }
+
+  void write(const CfdDem& coupled, double initial_height) {
+    const dem::DemEngine& engine = coupled.dem();
+    const BedState bed = bed_state(engine.particles(), scene_);
+    row_ = {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy(),
+            bed.fastest_speed, bed.height, bed.height / initial_height - 1.0, bed.porosity,
+            static_cast<double>(coupled.fluid().capped_cells())};
+    const bool measured = engine.measured() && engine.measured_time() == engine.time();
+    for (std::size_t w = 0; w < engine.walls().size(); ++w)
+      row_.push_back(measured ? engine.wall_forces()[w][engine.walls()[w].axis] : std::numeric_limits<double>::quiet_NaN());
+    dem_->write(engine.time(), row_);
+    if (!measured) return;
+    const dem::Particles& p = engine.particles();
+    for (std::size_t r = 0; r < regions_.size(); ++r) {
+      const scene::Box& box = scene_.dem.measurement_regions[r].box;
+      Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+      long count = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const dem::Vector3 x = coupled.dem().settings().domain.wrap(p.position[i]);
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) inside = inside && x[a] >= box.min[a] && x[a] < box.max[a];
+        if (!inside) continue;
+        sum += engine.stress_moments()[i];
+        ++count;
+      }
+      const double volume = (box.max[0] - box.min[0]) * (box.max[1] - box.min[1]) * (box.max[2] - box.min[2]);
+      const Eigen::Matrix3d stress = -sum / volume;  // compression positive
+      const std::vector<double> values{static_cast<double>(count), stress.trace() / 3.0, stress(0, 0), stress(1, 1), stress(2, 2)};
+      regions_[r].write(engine.time(), values);
+    }
+  }
+
+ private:
+  const scene::Scene& scene_;
+  std::optional<io::MonitorWriter> dem_;
+  std::vector<io::MonitorWriter> regions_;
+  std::vector<double> row_;
+};
+
+void write_particles(io::ParticleWriter& writer, const dem::Particles& p, const dem::Domain& domain, double time, long step) {
+  const std::size_t n = p.size();
+  std::vector<double> positions(3 * n), velocity(3 * n), spin(3 * n), radius(n), id(n), material(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const dem::Vector3 x = domain.wrap(p.position[i]);
+    for (int a = 0; a < 3; ++a) {
+      positions[3 * i + static_cast<std::size_t>(a)] = x[a];
+      velocity[3 * i + static_cast<std::size_t>(a)] = p.velocity[i][a];
+      spin[3 * i + static_cast<std::size_t>(a)] = p.angular_velocity[i][a];
+    }
+    radius[i] = p.radius[i];
+    id[i] = static_cast<double>(p.id[i]);
+    material[i] = p.material[i];
+  }
+  io::ParticleSnapshot snapshot = writer.begin(time, step, positions);
+  snapshot.add_scalar_field("radius", "m", radius)
+      .add_vector_field("velocity", "m/s", velocity)
+      .add_vector_field("angular_velocity", "rad/s", spin)
+      .add_scalar_field("id", "1", id)
+      .add_scalar_field("material", "1", material);
+  snapshot.finish();
+}
+
+// The fluid volume flow into the domain through a patch over its area: the Darcy velocity.
+double discharge_velocity(const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
+  QS_CHECK(DMGlobalToLocal(fields.grid().phase_dm(), fields.state().fractions, INSERT_VALUES, local_fractions));
+  const std::array<double, 3> rates = io::patch_flow_rates(fields, local_fractions, patch);
+  const scene::Patch& p = scene.patches.at(static_cast<std::size_t>(patch));
+  const double area = (p.range_a[1] - p.range_a[0]) * (p.range_b[1] - p.range_b[0]);
+  return rates[1] / area;
+}
+
+std::filesystem::path packing_path(const scene::Scene& scene) {
+  const std::filesystem::path& given = scene.dem.packing.file;
+  if (given.empty()) return scene.output.directory / "packing.txt";
+  return given.is_absolute() ? given : scene.file.parent_path() / given;
+}
+
+}  // namespace
+
+std::string CfdDemSummary::text() const {
+  return std::to_string(particles) + " particles" + (packing_loaded ? " (packing read)" : " (packing made)") + ", " +
+         std::to_string(cells) + " fluid cells, " + std::to_string(fluid_steps) + " fluid steps of " + number("%.3g", fluid_dt) +
+         " s, " + std::to_string(dem_steps) + " DEM steps of " + number("%.3g", dem_dt) + " s (" + std::to_string(substeps) +
+         " a fluid step), " + number("%.1f", outer_iterations_per_step) + " outer iterations per fluid step, at most " +
+         std::to_string(most_capped_cells) + " capped cells, t = " + number("%g", start_time) + " -> " + number("%g", end_time) +
+         " s, wall " + number("%.3g", wall_seconds) + " s (set-up " + number("%.2g", setup_seconds) + " s; DEM " +
+         number("%.0f", wall_seconds > 0 ? 100.0 * dem_seconds / wall_seconds : 0.0) + "%), " +
+         number("%.3g", particle_steps_per_second) + " particle-steps per s, " + number("%.3g", wall_per_simulated_second) +
+         " wall s per simulated s" + (protocol.empty() ? "" : ", protocol: " + protocol);
+}
+
+CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) {
+  const Clock::time_point started = Clock::now();
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  int ranks = 1;
+  QS_CHECK(MPI_Comm_size(comm, &ranks));
+  if (ranks != 1)
+    throw InputError({"command line"}, "mpirun -n", std::to_string(ranks), "CFD-DEM runs on one MPI rank",
+                     "one rank (quicksand run without mpirun), or --model tfm");
+  const bool talk = !options.quiet;
+  const std::string file = scene.file.string();
+  if (scene.domain.dimension != 3)
+    throw InputError({file}, "domain.dimension", std::to_string(scene.domain.dimension), "CFD-DEM's particles are spheres in a 3D box",
+                     "dimension = 3, or --model tfm");
+
+  scene::TimeControl time = scene.time;
+  if (options.end_time) time.end = *options.end_time;
+  io::prepare_output_directory(scene, options.overwrite, comm);
+
+  // The particles at t = 0.
+  const std::filesystem::path packing_file = packing_path(scene);
+  if (talk) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
+  const dem::ScenePacking packing = dem::scene_packing(scene, packing_file);
+  if (talk) {
+    if (packing.loaded)
+      std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
+    else
+      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << number("%.3g", packing.settle_time)
+                << " s (" << packing.settle_steps << " steps, " << number("%.3g", packing.settle_seconds) << " s of wall time), saved to "
+                << packing_file.string() << "\n";
+  }
+
+  // The DEM step: dt_fluid split into equal steps no longer than the stable one.
+  dem::DemSettings settings = dem::dem_settings(scene);
+  settings.threads = options.threads;
+  const double contact_time = dem::characteristic_contact_time(settings, packing.particles);
+  const double stable = settings.time_step_safety * contact_time;
+  const double wanted = scene.dem.time_step > 0.0 ? scene.dem.time_step : stable;
+  if (wanted > stable * (1.0 + 1e-12))
+    throw InputError({file}, "dem.time_step", number("%g", wanted), "above the largest stable DEM step " + number("%.4g", stable) + " s (" +
+                         number("%g", settings.time_step_safety) + " x the contact time " + number("%.4g", contact_time) + " s)",
+                     "a step of at most " + number("%.4g", stable) + " s, or 0 for that step");
+  const long substeps = scene.dem.substeps > 0 ? scene.dem.substeps : std::max(1L, static_cast<long>(std::ceil(time.dt / wanted * (1.0 - 1e-12))));
+  settings.time_step = time.dt / static_cast<double>(substeps);
+  if (settings.time_step > stable * (1.0 + 1e-12))
+    throw InputError({file}, "dem.substeps", std::to_string(substeps),
+                     "time.dt / substeps = " + number("%.4g", settings.time_step) + " s is above the largest stable DEM step " +
+                         number("%.4g", stable) + " s",
+                     "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
+
+  CfdDem coupled(comm, scene, settings, packing.particles);
+  ParticleFluidFields fields(coupled.fluid());
+  io::RunOutput output(fields, scene);
+  io::ParticleWriter particle_writer(scene.output.directory, "particles");
+  DemMonitors dem_monitors(scene, coupled.dem());
+  const double initial_height = bed_state(coupled.dem().particles(), scene).height;
+
+  std::optional<protocol::SteppedPressure> steps;
+  std::optional<protocol::ProtocolWriter> protocol_writer;
+  OwnedVec local_fractions;
+  QS_CHECK(DMCreateLocalVector(fields.grid().phase_dm(), local_fractions.out()));
+  if (scene.protocol.enabled) {
+    steps.emplace(scene.protocol, 0.0);
+    coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
+    protocol_writer.emplace(scene.output.directory / "protocol.csv",
+                            std::vector<io::CsvColumn>{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
+                                                       {"kinetic_energy_rotational", "J"}});
+  }
+
+  if (talk) {
+    std::cout << "  CFD-DEM, " << scene.mesh.cell_count() << " fluid cells (" << scene.mesh.axes[0].cells() << " x " << scene.mesh.axes[1].cells()
+              << " x " << scene.mesh.axes[2].cells() << "), " << packing.particles.size() << " spheres, bed "
+              << number("%.4g", initial_height) << " m at porosity " << number("%.3f", bed_state(coupled.dem().particles(), scene).porosity)
+              << "\n  t = 0 -> " << time.end << " s, fluid dt = " << time.dt << " s, " << substeps << " DEM steps of "
+              << number("%.3g", settings.time_step) << " s each (stable " << number("%.3g", stable) << " s), " << settings.threads
+              << " thread" << (settings.threads == 1 ? "" : "s") << "\n  output: " << scene.output.directory.string() << ", fields every "
+              << scene.output.fields_every << " s:";
+    for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
+    if (!output.omitted_quantities().empty()) {
+      std::cout << " (no";
+      for (const auto& name : output.omitted_quantities()) std::cout << " " << name;
+      std::cout << " in CFD-DEM)";
+    }
+    std::cout << "; particles with the fields; dem.csv every " << scene.dem.monitor_every << " s";
+    if (steps) std::cout << "; protocol on " << scene.protocol.patch << ", " << scene.protocol.pressures.size() << " steps";
+    std::cout << "\n" << std::flush;
+  }
+
+  long step = 0;
+  auto write_state = [&](double t) {
+    output.write_fields(fields, t, step);
+    write_particles(particle_writer, coupled.dem().particles(), coupled.dem().settings().domain, t, step);
+  };
+  write_state(0.0);
+  for (std::size_t p = 0; p < scene.output.probes.size(); ++p) output.write_probe(fields, p, 0.0);
+  output.write_monitors(fields, 0.0, true);
+  dem_monitors.write(coupled, initial_height);
+  const double setup_seconds = seconds_since(started);
+
+  Schedule field_schedule{scene.output.fields_every, scene.output.fields_every};
+  Schedule dem_schedule{scene.dem.monitor_every, scene.dem.monitor_every};
+  std::vector<Schedule> probe_schedules;
+  for (const auto& probe : scene.output.probes) probe_schedules.push_back({probe.every, probe.every});
+
+  const Clock::time_point loop_started = Clock::now();
+  const numerics::ProgressLine progress(time.end);
+  double last_progress = -1.0;
+  long outer_iterations = 0, most_capped = 0;
+  std::string protocol_end;
+  auto summarise = [&]() {
+    CfdDemSummary s;
+    s.particles = static_cast<long>(coupled.dem().particles().size());
+    s.cells = scene.mesh.cell_count();
+    s.fluid_steps = step;
+    s.dem_steps = coupled.dem().statistics().steps;
+    s.substeps = substeps;
+    s.fluid_dt = time.dt;
+    s.dem_dt = settings.time_step;
+    s.outer_iterations_per_step = step > 0 ? static_cast<double>(outer_iterations) / static_cast<double>(step) : 0.0;
+    s.most_capped_cells = most_capped;
+    s.end_time = coupled.time();
+    s.setup_seconds = setup_seconds;
+    s.wall_seconds = seconds_since(loop_started);
+    const dem::DemStatistics& d = coupled.dem().statistics();
+    s.dem_seconds = d.contact_seconds + d.neighbour_seconds + d.integration_seconds;
+    s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.dem_steps) / s.wall_seconds : 0.0;
+    s.wall_per_simulated_second = s.end_time > 0 ? s.wall_seconds / s.end_time : 0.0;
+    s.packing_loaded = packing.loaded;
+    s.field_outputs = output.field_outputs();
+    s.protocol = protocol_end;
+    return s;
+  };
+
+  while (coupled.time() < time.end * (1.0 - 1e-12)) {
+    const double t_next = coupled.time() + time.dt;
+    const bool measure = t_next + 1e-9 * dem_schedule.every >= dem_schedule.next;
+    const FluidStepReport report = coupled.advance(substeps, measure);
+    outer_iterations += report.outer_iterations;
+    if (!report.converged) {
+      // Nothing moved: the state of the last step is the last good one.
+      if (output.last_field_time() != coupled.time()) write_state(coupled.time());
+      throw CfdDemGaveUp("the fluid step at t = " + number("%.6g", coupled.time()) + " s did not converge (" + report.failure + ")",
+                         summarise());
+    }
+    ++step;
+    most_capped = std::max(most_capped, coupled.fluid().capped_cells());
+    const double t = coupled.time();
+    if (field_schedule.due(t)) write_state(t);
+    for (std::size_t p = 0; p < probe_schedules.size(); ++p)
+      if (probe_schedules[p].due(t)) output.write_probe(fields, p, t);
+    output.write_monitors(fields, t);
+    if (dem_schedule.due(t)) dem_monitors.write(coupled, initial_height);
+
+    if (steps) {
+      const BedState bed = bed_state(coupled.dem().particles(), scene);
+      const protocol::Observation seen{t, bed.fastest_speed,
+                                       discharge_velocity(fields, local_fractions, scene, scene.protocol.patch_index),
+                                       bed.height / initial_height - 1.0};
+      const protocol::Decision decision = steps->observe(seen);
+      if (decision != protocol::Decision::hold) {
+        const protocol::StepRecord& record = steps->last_record();
+        const dem::DemEngine& engine = coupled.dem();
+        protocol_writer->write(record,
+                               protocol::hydraulic_gradient(record.pressure, scene.fluid.density, std::abs(scene.domain.gravity[2]), initial_height),
+                               bed.porosity,
+                               {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()});
+        if (talk)
+          std::cout << "  protocol: step " << record.step << " at " << number("%g", record.pressure) << " Pa "
+                    << (record.failed ? "failed (heave above protocol.failure_heave)" : record.settled ? "settled" : "held to hold_max, not settled") << " after " << number("%.3g", record.end - record.start)
+                    << " s: discharge " << number("%.4g", seen.discharge) << " m/s, heave " << number("%.4f", seen.heave)
+                    << ", fastest " << number("%.2g", seen.fastest_speed) << " m/s" << std::endl;
+        if (decision == protocol::Decision::next_step) {
+          coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
+        } else {
+          protocol_end = steps->failed() ? "the bed failed at step " + std::to_string(record.step) + " (" + number("%g", record.pressure) + " Pa)"
+                                         : "every step settled";
+          break;
+        }
+      }
+    }
+    if (talk) {
+      const double wall = seconds_since(loop_started);
+      if (last_progress < 0.0 || wall - last_progress >= 1.0) {
+        last_progress = wall;
+        std::cout << progress.format(t, time.dt, report.outer_iterations, wall) << "  KE "
+                  << number("%.2e", coupled.dem().translational_kinetic_energy()) << " J" << std::endl;
+      }
+    }
+  }
+  if (steps && protocol_end.empty()) protocol_end = "stopped at time.end in step " + std::to_string(steps->step());
+  if (output.last_field_time() != coupled.time()) write_state(coupled.time());
+  return summarise();
+}
+
+}  // namespace quicksand::coupling
