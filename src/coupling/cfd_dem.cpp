@@ -2,8 +2,10 @@
 
 namespace quicksand::coupling {
 
-CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles)
+CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles,
+               const dem::ContactHistory& history)
     : fluid_(comm, scene), dem_(std::move(settings), std::move(particles)) {
+  if (!history.pairs.empty() || !history.walls.empty()) dem_.restore_contact_history(history);
   dem_.set_external_force([this](const dem::Particles& p, std::vector<dem::Vector3>& force) {
     // The fluid's shares of the particles are by index: after a neighbour-list sort has
     // reordered the arrays, the particles are located again.

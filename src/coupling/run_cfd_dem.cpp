@@ -237,7 +237,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
                          number("%.4g", stable) + " s",
                      "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
 
-  CfdDem coupled(comm, scene, settings, packing.particles);
+  CfdDem coupled(comm, scene, settings, packing.particles, packing.history);
   ParticleFluidFields fields(coupled.fluid());
   io::RunOutput output(fields, scene);
   io::ParticleWriter particle_writer(scene.output.directory, "particles");

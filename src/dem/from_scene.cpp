@@ -156,6 +156,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
                            " J, asked below " + number_text(rest_energy) + " J)",
                        "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
     result.particles = engine.particles();
+    result.history = engine.contact_history();
   } catch (const std::runtime_error& error) {
     if (dynamic_cast<const InputError*>(&error) != nullptr) throw;
     throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
@@ -192,6 +193,7 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
     ScenePacking result;
     try {
       result.particles = load_packing(file);
+      result.history = load_contact_history(file);
     } catch (const std::runtime_error& e) {
       throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a packing file quicksand wrote");
     }
@@ -213,7 +215,7 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
   ScenePacking result = make_packing(scene);
   std::filesystem::create_directories(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(), error);
   try {
-    save_packing(file, result.particles);
+    save_packing(file, result.particles, result.history);
   } catch (const std::runtime_error& e) {
     throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a path this user may write");
   }

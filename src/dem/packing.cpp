@@ -125,7 +125,8 @@ bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check
 
 namespace {
 
-constexpr const char* packing_header = "# quicksand DEM packing 1";
+constexpr const char* packing_header = "# quicksand DEM packing 2";
+constexpr const char* packing_header_v1 = "# quicksand DEM packing 1";
 
 void write_number(std::string& line, double value) {
   char buffer[64];
@@ -134,9 +135,81 @@ void write_number(std::string& line, double value) {
   line.push_back(' ');
 }
 
+// Reads a packing file, line by line, with the line number for its messages.
+class PackingReader {
+ public:
+  explicit PackingReader(const std::filesystem::path& file) : file_(file), in_(file) {
+    if (!in_) throw std::runtime_error("cannot read the packing file " + file.string());
+    next_line();
+    if (line_ == packing_header) version_ = 2;
+    else if (line_ == packing_header_v1) version_ = 1;
+    else throw fail("not a quicksand DEM packing (the first line should be \"" + std::string(packing_header) + "\")");
+    next_line();  // the column names
+  }
+  int version() const { return version_; }
+  std::runtime_error fail(const std::string& problem) const {
+    return std::runtime_error(file_.string() + ":" + std::to_string(line_number_) + ": " + problem);
+  }
+  bool next_line() {
+    if (!std::getline(in_, line_)) return false;
+    ++line_number_;
+    at_ = line_.data();
+    end_ = line_.data() + line_.size();
+    return true;
+  }
+  std::size_t count(const char* what) {
+    if (!next_line()) throw fail(std::string("the file ends before the ") + what + " count");
+    std::size_t n = 0;
+    if (std::from_chars(at_, end_, n).ec != std::errc{}) throw fail(std::string("expected the ") + what + " count");
+    return n;
+  }
+  template <class T>
+  T read(const char* what) {
+    while (at_ < end_ && *at_ == ' ') ++at_;
+    T value{};
+    const auto r = std::from_chars(at_, end_, value);
+    if (r.ec != std::errc{}) throw fail(std::string("expected ") + what);
+    at_ = r.ptr;
+    return value;
+  }
+  void skip_comment() { next_line(); }
+
+ private:
+  std::filesystem::path file_;
+  std::ifstream in_;
+  std::string line_;
+  int line_number_ = 0;
+  int version_ = 0;
+  const char* at_ = nullptr;
+  const char* end_ = nullptr;
+};
+
+Particles read_spheres(PackingReader& in) {
+  const std::size_t count = in.count("sphere");
+  Particles p;
+  for (std::size_t n = 0; n < count; ++n) {
+    if (!in.next_line()) throw in.fail("the file ends after " + std::to_string(n) + " of " + std::to_string(count) + " spheres");
+    const auto id = in.read<std::int64_t>("an id");
+    const int material = in.read<int>("a material index");
+    double v[12];
+    for (double& x : v) x = in.read<double>("12 numbers after the id and material");
+    p.id.push_back(id);
+    p.material.push_back(material);
+    p.radius.push_back(v[0]);
+    p.mass.push_back(v[1]);
+    p.inertia.push_back(v[2]);
+    p.position.emplace_back(v[3], v[4], v[5]);
+    p.velocity.emplace_back(v[6], v[7], v[8]);
+    p.angular_velocity.emplace_back(v[9], v[10], v[11]);
+    p.force.push_back(Vector3::Zero());
+    p.torque.push_back(Vector3::Zero());
+  }
+  return p;
+}
+
 }  // namespace
 
-void save_packing(const std::filesystem::path& file, const Particles& p) {
+void save_packing(const std::filesystem::path& file, const Particles& p, const ContactHistory& history) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write the packing file " + file.string());
   out << packing_header << "\n# id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]\n"
@@ -150,60 +223,54 @@ void save_packing(const std::filesystem::path& file, const Particles& p) {
     line.back() = '\n';
     out << line;
   }
+  out << "# contacts: id_first id_second xi_x xi_y xi_z[m]\n" << history.pairs.size() << "\n";
+  for (const ContactHistory::PairSpring& c : history.pairs) {
+    line = std::to_string(c.first) + " " + std::to_string(c.second) + " ";
+    for (int a = 0; a < 3; ++a) write_number(line, c.spring[a]);
+    line.back() = '\n';
+    out << line;
+  }
+  out << "# wall contacts: id wall xi_x xi_y xi_z[m]\n" << history.walls.size() << "\n";
+  for (const ContactHistory::WallSpring& c : history.walls) {
+    line = std::to_string(c.sphere) + " " + std::to_string(c.wall) + " ";
+    for (int a = 0; a < 3; ++a) write_number(line, c.spring[a]);
+    line.back() = '\n';
+    out << line;
+  }
   if (!out) throw std::runtime_error("writing the packing file " + file.string() + " failed");
 }
 
 Particles load_packing(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read the packing file " + file.string());
-  std::string line;
-  int line_number = 0;
-  const auto fail = [&](const std::string& problem) {
-    return std::runtime_error(file.string() + ":" + std::to_string(line_number) + ": " + problem);
-  };
-  std::getline(in, line), ++line_number;
-  if (line != packing_header) throw fail("not a quicksand DEM packing (the first line should be \"" + std::string(packing_header) + "\")");
-  std::getline(in, line), ++line_number;
-  std::getline(in, line), ++line_number;
-  std::size_t count = 0;
-  if (std::from_chars(line.data(), line.data() + line.size(), count).ec != std::errc{}) throw fail("expected the sphere count");
-  Particles p;
-  for (std::size_t n = 0; n < count; ++n) {
-    if (!std::getline(in, line)) throw fail("the file ends after " + std::to_string(n) + " of " + std::to_string(count) + " spheres");
-    ++line_number;
-    const char* at = line.data();
-    const char* end = line.data() + line.size();
-    const auto skip = [&] {
-      while (at < end && *at == ' ') ++at;
-    };
-    std::int64_t id = 0;
-    int material = 0;
-    double v[12];
-    skip();
-    auto r = std::from_chars(at, end, id);
-    if (r.ec != std::errc{}) throw fail("expected an id");
-    at = r.ptr, skip();
-    r = std::from_chars(at, end, material);
-    if (r.ec != std::errc{}) throw fail("expected a material index");
-    at = r.ptr;
-    for (int k = 0; k < 12; ++k) {
-      skip();
-      r = std::from_chars(at, end, v[k]);
-      if (r.ec != std::errc{}) throw fail("expected 12 numbers after the id and material");
-      at = r.ptr;
-    }
-    p.id.push_back(id);
-    p.material.push_back(material);
-    p.radius.push_back(v[0]);
-    p.mass.push_back(v[1]);
-    p.inertia.push_back(v[2]);
-    p.position.emplace_back(v[3], v[4], v[5]);
-    p.velocity.emplace_back(v[6], v[7], v[8]);
-    p.angular_velocity.emplace_back(v[9], v[10], v[11]);
-    p.force.push_back(Vector3::Zero());
-    p.torque.push_back(Vector3::Zero());
+  PackingReader in(file);
+  return read_spheres(in);
+}
+
+ContactHistory load_contact_history(const std::filesystem::path& file) {
+  PackingReader in(file);
+  read_spheres(in);
+  ContactHistory history;
+  if (in.version() < 2) return history;
+  in.skip_comment();
+  const std::size_t pairs = in.count("contact");
+  for (std::size_t n = 0; n < pairs; ++n) {
+    if (!in.next_line()) throw in.fail("the file ends after " + std::to_string(n) + " of " + std::to_string(pairs) + " contacts");
+    ContactHistory::PairSpring c;
+    c.first = in.read<std::int64_t>("two sphere ids");
+    c.second = in.read<std::int64_t>("two sphere ids");
+    for (int a = 0; a < 3; ++a) c.spring[a] = in.read<double>("3 spring components");
+    history.pairs.push_back(c);
   }
-  return p;
+  in.skip_comment();
+  const std::size_t walls = in.count("wall contact");
+  for (std::size_t n = 0; n < walls; ++n) {
+    if (!in.next_line()) throw in.fail("the file ends after " + std::to_string(n) + " of " + std::to_string(walls) + " wall contacts");
+    ContactHistory::WallSpring c;
+    c.sphere = in.read<std::int64_t>("a sphere id");
+    c.wall = in.read<int>("a wall index");
+    for (int a = 0; a < 3; ++a) c.spring[a] = in.read<double>("3 spring components");
+    history.walls.push_back(c);
+  }
+  return history;
 }
 
 }  // namespace quicksand::dem

@@ -2,6 +2,7 @@
 // gravity onto a floor, and the packing file's exact round trip.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -129,7 +130,10 @@ TEST_CASE("settling onto a floor under gravity comes to rest, the floor carries 
   CHECK(std::abs(net_force_z) < 0.01 * weight);
   CHECK(stress_zz < 0.0);  // compressed
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "quicksand_test_packing.txt";
-  save_packing(file, settled);
+  const ContactHistory history = engine.contact_history();
+  REQUIRE(history.pairs.size() > settled.size());  // a settled bed's contacts hold tangential springs
+  REQUIRE(!history.walls.empty());
+  save_packing(file, settled, history);
   const Particles loaded = load_packing(file);
   CHECK(loaded.position == settled.position);
   CHECK(loaded.velocity == settled.velocity);
@@ -139,6 +143,45 @@ TEST_CASE("settling onto a floor under gravity comes to rest, the floor carries 
   CHECK(loaded.inertia == settled.inertia);
   CHECK(loaded.id == settled.id);
   CHECK(loaded.material == settled.material);
+  // The springs come back by sphere id, into an engine that sorts the spheres its own way: each
+  // pair's spring again, negated where the pair is listed the other way round.
+  const auto canonical = [](ContactHistory h) {
+    for (auto& c : h.pairs)
+      if (c.first > c.second) std::swap(c.first, c.second), c.spring = -c.spring;
+    std::sort(h.pairs.begin(), h.pairs.end(), [](const auto& a, const auto& b) { return std::pair(a.first, a.second) < std::pair(b.first, b.second); });
+    std::sort(h.walls.begin(), h.walls.end(), [](const auto& a, const auto& b) { return std::pair(a.sphere, a.wall) < std::pair(b.sphere, b.wall); });
+    return h;
+  };
+  const ContactHistory read_back = canonical(load_contact_history(file));
+  DemEngine restarted(settings, loaded);
+  restarted.restore_contact_history(load_contact_history(file));
+  const ContactHistory restored = canonical(restarted.contact_history());
+  const ContactHistory saved = canonical(history);
+  REQUIRE(read_back.pairs.size() == saved.pairs.size());
+  REQUIRE(restored.pairs.size() == saved.pairs.size());
+  REQUIRE(restored.walls.size() == saved.walls.size());
+  // The file keeps them bit for bit. A restart's first force evaluation turns each spring into
+  // its contact's tangent plane and holds it to Coulomb's limit at the state it starts from (the
+  // step's end, not its middle, where the damping of a sliding contact was taken): the same as
+  // the settled engine restored from its own history gives, to round-off (the restart wraps
+  // the periodic positions into the box, which changes their last bits).
+  engine.restore_contact_history(history);
+  const ContactHistory reference = canonical(engine.contact_history());
+  REQUIRE(reference.pairs.size() == saved.pairs.size());
+  bool same_ids = true, same_file = true, same_springs = true;
+  for (std::size_t k = 0; k < saved.pairs.size(); ++k) {
+    same_ids = same_ids && read_back.pairs[k].first == saved.pairs[k].first && restored.pairs[k].first == saved.pairs[k].first &&
+               restored.pairs[k].second == saved.pairs[k].second;
+    same_file = same_file && read_back.pairs[k].spring == saved.pairs[k].spring;
+    same_springs = same_springs && (restored.pairs[k].spring - reference.pairs[k].spring).norm() <= 1e-9 * reference.pairs[k].spring.norm();
+  }
+  for (std::size_t k = 0; k < saved.walls.size(); ++k) {
+    same_ids = same_ids && restored.walls[k].sphere == saved.walls[k].sphere;
+    same_springs = same_springs && (restored.walls[k].spring - reference.walls[k].spring).norm() <= 1e-9 * reference.walls[k].spring.norm();
+  }
+  CHECK(same_ids);
+  CHECK(same_file);
+  CHECK(same_springs);
   {
     std::ofstream broken(file);
     broken << "# quicksand DEM packing 1\n# columns\n2\n0 0 1e-3 1e-6\n";

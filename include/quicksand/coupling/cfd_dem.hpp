@@ -13,7 +13,9 @@ namespace quicksand::coupling {
 
 class CfdDem {
  public:
-  CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles);
+  // `history`: the particles' contact springs (a saved packing's).
+  CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles,
+         const dem::ContactHistory& history = {});
   // The engine's external force refers to this object: it stays where it was made.
   CfdDem(const CfdDem&) = delete;
   CfdDem& operator=(const CfdDem&) = delete;

@@ -86,6 +86,23 @@ struct PairContactLaw {
 };
 PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Material& b);
 
+// The tangential springs of the contacts that hold one, by sphere id: what a packing file keeps
+// beside the spheres, so that a run starting from it carries the friction the settled bed held
+// (without it every contact starts unloaded tangentially and the bed slips as it starts).
+struct ContactHistory {
+  struct PairSpring {
+    std::int64_t first, second;  // sphere ids; the spring acts on `first`, v_t of first relative to second
+    Vector3 spring;              // xi [m]
+  };
+  struct WallSpring {
+    std::int64_t sphere;
+    int wall;                    // index into DemEngine::walls()
+    Vector3 spring;
+  };
+  std::vector<PairSpring> pairs;
+  std::vector<WallSpring> walls;
+};
+
 // Where the time went (wall seconds) and what the neighbour list did.
 struct DemStatistics {
   long steps = 0;
@@ -126,6 +143,12 @@ class DemEngine {
   const std::vector<PlaneWall>& walls() const { return walls_; }
   const NeighbourList& neighbour_list() const { return list_; }
   const DemStatistics& statistics() const { return statistics_; }
+
+  // The springs of the contacts now (those not zero).
+  ContactHistory contact_history() const;
+  // Gives each listed pair and wall contact named in `history` its spring, then evaluates the
+  // forces again (as at construction). Entries for pairs not listed now are ignored.
+  void restore_contact_history(const ContactHistory& history);
 
   // Rebuild the neighbour list now (a test's handle on the history's carry-over).
   void rebuild_neighbour_list(bool sort);

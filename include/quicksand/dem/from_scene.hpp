@@ -28,11 +28,12 @@ SizeSampler size_sampler(const scene::SolidPhase& phase);
 // region's bottom (as tall as that needs; the settling box grows above the domain if it must),
 // then settled under the buoyant gravity g (1 - rho_f/rho_s) with the packing friction, in
 // still fluid, until the kinetic energy is below rest_energy sum m g' d. The settled spheres
-// start at rest. One solid phase, gravity along -z. Throws InputError naming the scene key (or
+// start at rest, with their contacts' tangential springs. One solid phase, gravity along -z. Throws InputError naming the scene key (or
 // the file) when it cannot: a bed that does not come to rest, a settled bed above the domain,
 // a file of another scene's materials or box.
 struct ScenePacking {
   Particles particles;
+  ContactHistory history;      // the settled contacts' tangential springs
   bool loaded = false;         // read from the file (false: made now and saved to it)
   double settle_time = 0;      // [s] simulated settling (made now)
   long settle_steps = 0;

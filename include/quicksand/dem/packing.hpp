@@ -33,13 +33,23 @@ Particles insert_random_count(const Domain& domain, const InsertionRegion& regio
 bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every = 100);
 
 // A packing file: text, one sphere per line, every number as the shortest decimal that reads
-// back to the same double (so a saved packing reloads bit for bit):
-//   # quicksand DEM packing 1
+// back to the same double (so a saved packing reloads bit for bit), then the contacts'
+// tangential springs:
+//   # quicksand DEM packing 2
 //   # id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]
 //   <count>
 //   <count lines of the 15 columns>
-void save_packing(const std::filesystem::path& file, const Particles& particles);
+//   # contacts: id_first id_second xi_x xi_y xi_z[m]
+//   <count>
+//   <count lines>
+//   # wall contacts: id wall xi_x xi_y xi_z[m]
+//   <count>
+//   <count lines>
+// Version 1 files (no contacts) are read too.
+void save_packing(const std::filesystem::path& file, const Particles& particles, const ContactHistory& history = {});
 // Throws std::runtime_error naming the file and line of anything it cannot read.
 Particles load_packing(const std::filesystem::path& file);
+// The file's springs (none for a version 1 file).
+ContactHistory load_contact_history(const std::filesystem::path& file);
 
 }  // namespace quicksand::dem
