@@ -97,7 +97,10 @@ void ParticleFluid::set_patch_pressure(int patch, double pressure) {
   flow_.apply_boundary_values(state_);
 }
 
-void ParticleFluid::locate(const Spheres& spheres) { shares_.update(layout_, spheres, scene_.dem.void_fraction); }
+void ParticleFluid::locate(const Spheres& spheres) {
+  shares_.update(layout_, spheres, scene_.dem.void_fraction);
+  at_particles_stale_ = true;
+}
 
 void ParticleFluid::deposit(const ParticleView& particles) {
   const std::size_t cells = layout_.cell_count(), n = particles.size();
@@ -253,22 +256,32 @@ void ParticleFluid::update_cell_fields() {
       pressure_gradient_[slot] = faces > 0 ? sum / faces : 0.0;
     }
   }
+  at_particles_stale_ = true;
 }
 
-void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) const {
+void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) {
   const std::size_t cells = layout_.cell_count();
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    std::array<double, 3> u{}, grad_p{};
-    for (std::size_t a = 0; a < 3; ++a) {
-      u[a] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(a * cells, cells));
-      grad_p[a] = shares_.gather(i, std::span<const double>(pressure_gradient_).subspan(a * cells, cells));
+  if (at_particles_stale_ || at_particles_.size() != particles.size()) {
+    at_particles_.resize(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      std::array<double, 7>& at = at_particles_[i];
+      for (std::size_t a = 0; a < 3; ++a) {
+        at[a] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(a * cells, cells));
+        at[3 + a] = shares_.gather(i, std::span<const double>(pressure_gradient_).subspan(a * cells, cells));
+      }
+      at[6] = shares_.gather(i, fluid_fraction_);
     }
-    const double K = particle_drag(i, particles, u, shares_.gather(i, fluid_fraction_));
+    at_particles_stale_ = false;
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const std::array<double, 7>& at = at_particles_[i];
+    const std::array<double, 3> u{at[0], at[1], at[2]};
+    const double K = particle_drag(i, particles, u, at[6]);
     const double r = particles.spheres.radius[i];
     const double volume = 4.0 / 3.0 * M_PI * r * r * r;
     for (std::size_t a = 0; a < 3; ++a) {
       const auto axis = static_cast<Eigen::Index>(a);
-      force[i][axis] = K * (u[a] - particles.velocity[i][axis]) - volume * grad_p[a];
+      force[i][axis] = K * (u[a] - particles.velocity[i][axis]) - volume * at[3 + a];
     }
   }
 }

@@ -61,7 +61,7 @@ class ParticleFluid {
   void locate(const Spheres& spheres);
   // The fluid's force on each particle [N]: drag at the particle's current velocity, and the
   // pressure gradient's -V grad p. Uses the shares of the last deposit or locate.
-  void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force) const;
+  void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force);
 
   const StaggeredGrid& grid() const { return grid_; }
   const FlowState& state() const { return state_; }
@@ -103,6 +103,10 @@ class ParticleFluid {
   // Cell-centred fluid state for the particles: fraction, velocity (3 per cell), grad p (3 per cell).
   std::vector<double> fluid_fraction_, fluid_velocity_, pressure_gradient_, pressure_;
   std::vector<double> particle_scratch_, particle_drag_, cell_scratch_;
+  // The fluid state at each particle, gathered once for the DEM steps of a fluid step (the
+  // fluid is held and the shares do not change between them): u_f (3), grad p (3), eps_f.
+  std::vector<std::array<double, 7>> at_particles_;
+  bool at_particles_stale_ = true;  // the shares or the cell fields changed since the gather
   OwnedVec local_pressure_, hydrostatic_;
   std::array<OwnedVec, 3> local_velocity_;
 };
