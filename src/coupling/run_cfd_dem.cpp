@@ -332,6 +332,12 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
                          summarise());
     }
     ++step;
+    if (coupled.fluid().capped_cells() > 0 && most_capped == 0)
+      std::cerr << "quicksand run: warning: at t = " << number("%.6g", coupled.time()) << " s the particles' deposit in "
+                << coupled.fluid().capped_cells() << " fluid cell" << (coupled.fluid().capped_cells() == 1 ? "" : "s")
+                << " was above a solids fraction of " << number("%g", 1.0 - ParticleFluid::least_fluid_fraction)
+                << " and was held there (spheres overlapping, or cells too small for them); the summary gives the most in one step"
+                << std::endl;
     most_capped = std::max(most_capped, coupled.fluid().capped_cells());
     const double t = coupled.time();
     if (field_schedule.due(t)) write_state(t);
