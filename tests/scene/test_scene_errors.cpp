@@ -57,6 +57,11 @@ const BrokenScene broken_scenes[] = {
      "bad_dem_material.toml:15:1 [solids[0].dem.youngs_modulus]: missing: the contact law \"hertz-mindlin\" needs it. Allowed: a positive number."},
     {"bad_patch_side.toml",
      "bad_patch_side.toml:40:8 [boundaries[1].side] \"w+\": unknown choice. Allowed: one of \"x-\", \"x+\", \"y-\", \"y+\". Did you mean \"x+\"?"},
+    {"bad_protocol_pressures.toml",
+     "bad_protocol_pressures.toml:56:13 [protocol.pressures] [100, 300, 200]: the pressures do not ascend. Allowed: each step's pressure above the last."},
+    {"bad_protocol_patch.toml",
+     "bad_protocol_patch.toml:55:9 [protocol.patch] \"top\": the protocol's gradient is the excess pressure across the bed, and this patch's "
+     "pressure is a gauge pressure. Allowed: a patch with pressure_reference = \"excess\"."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };
