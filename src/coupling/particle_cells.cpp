@@ -20,13 +20,41 @@ CellLayout::CellLayout(const scene::Mesh& mesh, const std::array<bool, 3>& perio
 std::size_t CellLayout::index_along(int axis, double x) const {
   const std::vector<double>& nodes = nodes_[static_cast<std::size_t>(axis)];
   const double low = nodes.front(), high = nodes.back();
-  if (periodic_[static_cast<std::size_t>(axis)]) {
+  if (periodic_[static_cast<std::size_t>(axis)] && (x < low || x >= high)) {
     x = low + std::fmod(x - low, high - low);
     if (x < low) x += high - low;
   }
   // The cell whose faces bracket x; beyond the box, the outermost cell.
   const auto above = std::upper_bound(nodes.begin() + 1, nodes.end() - 1, x);
   return static_cast<std::size_t>(above - (nodes.begin() + 1));
+}
+
+CellLayout::AxisSpan CellLayout::span_along(int axis, double x, double r) const {
+  const std::vector<double>& nodes = nodes_[static_cast<std::size_t>(axis)];
+  const std::size_t n = nodes.size() - 1;
+  const bool periodic = periodic_[static_cast<std::size_t>(axis)];
+  const double low = nodes.front(), high = nodes.back();
+  if (periodic && (x < low || x >= high)) {
+    x = low + std::fmod(x - low, high - low);
+    if (x < low) x += high - low;
+  }
+  AxisSpan span;
+  span.centre = x;
+  span.home = index_along(axis, x);
+  span.low_face = nodes[span.home];
+  span.high_face = nodes[span.home + 1];
+  // The cells beyond: across a periodic side the other end's, beyond a wall the wall's own.
+  const bool first = span.home == 0, last = span.home + 1 == n;
+  span.below = first ? (periodic ? n - 1 : 0) : span.home - 1;
+  span.above = last ? (periodic ? 0 : n - 1) : span.home + 1;
+  const double below_reach = first ? (periodic ? low - (high - nodes[n - 1]) : -std::numeric_limits<double>::infinity()) : nodes[span.home - 1];
+  const double above_reach = last ? (periodic ? high + (nodes[1] - low) : std::numeric_limits<double>::infinity()) : nodes[span.home + 2];
+  // A point beyond a wall counts in the cell next to it; beyond a face of the box's first or
+  // last cell along a wall, x < low_face then means the wall's side, and `below` is that cell.
+  if (first && !periodic) span.low_face = -std::numeric_limits<double>::infinity();
+  if (last && !periodic) span.high_face = std::numeric_limits<double>::infinity();
+  span.within_neighbours = x - r >= below_reach && x + r < above_reach;
+  return span;
 }
 
 std::size_t CellLayout::cell_of(const std::array<double, 3>& x) const {
@@ -88,12 +116,46 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
   const double point_share = 1.0 / static_cast<double>(points.size());
   for (std::size_t p = 0; p < n; ++p) {
     const std::array<double, 3> centre{spheres.centre[p].x(), spheres.centre[p].y(), spheres.centre[p].z()};
+    const double r = spheres.radius[p];
+    if (method == scene::VoidFraction::divided) {
+      // The common case, a sphere smaller than the cells around it: each sample point's cell by
+      // three comparisons.
+      const std::array<CellLayout::AxisSpan, 3> span{layout.span_along(0, centre[0], r), layout.span_along(1, centre[1], r),
+                                                     layout.span_along(2, centre[2], r)};
+      if (span[0].within_neighbours && span[1].within_neighbours && span[2].within_neighbours) {
+        bool inside = true;
+        for (const auto& s : span) inside = inside && s.centre - r >= s.low_face && s.centre + r < s.high_face;
+        if (inside) {
+          cell_.push_back(layout.index(span[0].home, span[1].home, span[2].home));
+          share_.push_back(1.0);
+        } else {
+          const std::size_t start = cell_.size();
+          for (const auto& offset : points) {
+            std::size_t at[3];
+            for (int a = 0; a < 3; ++a) {
+              const CellLayout::AxisSpan& s = span[static_cast<std::size_t>(a)];
+              const double q = s.centre + r * offset[static_cast<std::size_t>(a)];
+              at[a] = q < s.low_face ? s.below : q >= s.high_face ? s.above : s.home;
+            }
+            const std::size_t cell = layout.index(at[0], at[1], at[2]);
+            const auto seen = std::find(cell_.begin() + static_cast<std::ptrdiff_t>(start), cell_.end(), cell);
+            if (seen != cell_.end()) {
+              share_[static_cast<std::size_t>(seen - cell_.begin())] += point_share;
+            } else {
+              cell_.push_back(cell);
+              share_.push_back(point_share);
+            }
+          }
+        }
+        first_[p + 1] = cell_.size();
+        continue;
+      }
+    }
     const std::size_t home = layout.cell_of(centre);
     bool whole = method == scene::VoidFraction::centroid;
     if (!whole) {
       // A sphere whose bounding box lies in its centre's cell needs no sampling.
       whole = true;
-      const double r = spheres.radius[p];
       for (int a = 0; a < 3 && whole; ++a)
         for (double side : {-r, r}) {
           std::array<double, 3> corner = centre;

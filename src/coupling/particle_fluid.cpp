@@ -269,14 +269,14 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vecto
         at[a] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(a * cells, cells));
         at[3 + a] = shares_.gather(i, std::span<const double>(pressure_gradient_).subspan(a * cells, cells));
       }
-      at[6] = shares_.gather(i, fluid_fraction_);
+      at[6] = particle_drag(i, particles, {at[0], at[1], at[2]}, shares_.gather(i, fluid_fraction_));
     }
     at_particles_stale_ = false;
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const std::array<double, 7>& at = at_particles_[i];
     const std::array<double, 3> u{at[0], at[1], at[2]};
-    const double K = particle_drag(i, particles, u, at[6]);
+    const double K = at[6];
     const double r = particles.spheres.radius[i];
     const double volume = 4.0 / 3.0 * M_PI * r * r * r;
     for (std::size_t a = 0; a < 3; ++a) {

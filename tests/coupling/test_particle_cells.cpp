@@ -178,3 +178,41 @@ dt = 1.0e-3
   const std::string warning = narrow.warning("cells.toml");
   CHECK_THAT(warning, Catch::Contains("cells.toml") && Catch::Contains("1.67") && Catch::Contains("0.0018"));
 }
+
+TEST_CASE("divided void fraction: each sample point in the cell that cell_of finds for it, on graded, periodic and walled axes",
+          "[coupling]") {
+  // The fast path finds a sample point's cell by comparing it with its sphere's faces; the
+  // reference asks cell_of for every point. Spheres everywhere, larger and smaller than cells,
+  // across periodic sides and pressed into walls.
+  scene::Mesh mesh = uniform_mesh({3, 4, 5}, 2e-3);
+  mesh.axes[2].nodes = {0.0, 1e-3, 2.5e-3, 4.5e-3, 7e-3, 10e-3};  // graded
+  const CellLayout layout(mesh, {true, false, false});
+  Cloud cloud;
+  std::uint64_t state = 12345;
+  auto uniform = [&](double low, double high) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return low + (high - low) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int k = 0; k < 400; ++k)
+    cloud.add(uniform(-2e-3, 8e-3), uniform(-0.5e-3, 8.5e-3), uniform(-0.5e-3, 10.5e-3), uniform(0.2e-3, k % 10 == 0 ? 2.2e-3 : 0.9e-3));
+  ParticleCells cells;
+  cells.update(layout, cloud.spheres(), scene::VoidFraction::divided);
+  const auto& points = ParticleCells::divided_points();
+  std::size_t checked = 0;
+  for (std::size_t p = 0; p < cloud.r.size(); ++p) {
+    std::vector<double> expected(layout.cell_count(), 0.0);
+    for (const auto& offset : points) {
+      const std::array<double, 3> x{cloud.centre[p].x() + cloud.r[p] * offset[0], cloud.centre[p].y() + cloud.r[p] * offset[1],
+                                    cloud.centre[p].z() + cloud.r[p] * offset[2]};
+      expected[layout.cell_of(x)] += 1.0 / static_cast<double>(points.size());
+    }
+    std::vector<double> found(layout.cell_count(), 0.0);
+    for (std::size_t n = 0; n < cells.cells_of(p).size(); ++n) found[cells.cells_of(p)[n]] += cells.shares_of(p)[n];
+    bool same = true;
+    for (std::size_t c = 0; c < found.size(); ++c) same = same && std::abs(found[c] - expected[c]) < 1e-12;
+    CAPTURE(p, cloud.centre[p].transpose(), cloud.r[p]);
+    REQUIRE(same);
+    ++checked;
+  }
+  CHECK(checked == 400);
+}

@@ -3,9 +3,9 @@
 // (docs/design.md section 4). A coupled step is
 //   the particles at t_n deposited into the cells (fraction, drag coefficient, mean velocity);
 //   the fluid advanced by dt_fluid with that solid phase, the drag implicit;
-//   then dt_fluid / dt_dem DEM steps with the fluid held, each particle's drag re-evaluated at its
-//   current velocity at every DEM step (an explicit drag on the fluid's time step would be
-//   unstable for fine grains; on the DEM's it is not).
+//   then dt_fluid / dt_dem DEM steps with the fluid held, each particle's drag K_i (u_f - v_i)
+//   taken at its velocity of every DEM step, K_i once per fluid step (a drag force held over the
+//   fluid's step would be unstable for fine grains; one that follows the DEM's steps is not).
 #include "quicksand/coupling/particle_fluid.hpp"
 #include "quicksand/dem/engine.hpp"
 

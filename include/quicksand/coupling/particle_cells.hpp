@@ -35,6 +35,19 @@ class CellLayout {
   std::size_t cell_of(const std::array<double, 3>& x) const;
   double volume(std::size_t cell) const;
 
+  // Where a sphere of radius r centred at x lies along one axis, in the centre's own coordinate
+  // (wrapped into a periodic box): its centre's cell and that cell's faces, the cells beyond them
+  // (as cell_of counts a point beyond a wall or a periodic side), and whether the sphere stays
+  // within those three cells. Then a point q of the sphere lies in `below` for q < low_face, in
+  // `above` for q >= high_face and in `home` otherwise: what cell_of gives, without a search.
+  struct AxisSpan {
+    double centre, low_face, high_face;
+    std::size_t home, below, above;
+    bool within_neighbours;
+  };
+  AxisSpan span_along(int axis, double x, double r) const;
+  std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return (k * cells(1) + j) * cells(0) + i; }
+
  private:
   std::size_t index_along(int axis, double x) const;
   std::array<std::vector<double>, 3> nodes_;

@@ -59,8 +59,12 @@ class ParticleFluid {
   // Find the particles' cells again (the shares are by particle index: after the DEM reorders
   // its arrays, and before `forces`). The cells' fields stay those of the last deposit.
   void locate(const Spheres& spheres);
-  // The fluid's force on each particle [N]: drag at the particle's current velocity, and the
-  // pressure gradient's -V grad p. Uses the shares of the last deposit or locate.
+  // The fluid's force on each particle [N]: the drag K_i (u_f - v_i) at the particle's current
+  // velocity, and the pressure gradient's -V grad p. K_i is evaluated once per fluid step (and
+  // again when the particles are located anew), at the velocity of the first call: the drag
+  // law's dependence on the slip lags by at most a fluid step, while the force follows each DEM
+  // step's velocity, which is what keeps a fine grain's drag stable. Uses the shares of the
+  // last deposit or locate.
   void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force);
 
   const StaggeredGrid& grid() const { return grid_; }
@@ -104,7 +108,8 @@ class ParticleFluid {
   std::vector<double> fluid_fraction_, fluid_velocity_, pressure_gradient_, pressure_;
   std::vector<double> particle_scratch_, particle_drag_, cell_scratch_;
   // The fluid state at each particle, gathered once for the DEM steps of a fluid step (the
-  // fluid is held and the shares do not change between them): u_f (3), grad p (3), eps_f.
+  // fluid is held and the shares do not change between them): u_f (3), grad p (3), and the
+  // drag coefficient K_i = beta_i V_i / eps_s at the particle's velocity when gathered.
   std::vector<std::array<double, 7>> at_particles_;
   bool at_particles_stale_ = true;  // the shares or the cell fields changed since the gather
   OwnedVec local_pressure_, hydrostatic_;
