@@ -1,14 +1,42 @@
 // `quicksand check SCENE [--model tfm|cfd-dem]`: read and validate a scene, print it resolved
 // (every default filled) and the physics it switches on. Writes nothing.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "quicksand/coupling/particle_cells.hpp"
+#include "quicksand/dem/from_scene.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
 
 namespace quicksand::cli {
+namespace {
+
+// The DEM step a run will take: the smallest sphere of each phase's sizes sets the contact time.
+void print_dem_step(const scene::Scene& s) {
+  dem::DemSettings settings;
+  try {
+    settings = dem::dem_settings(s);
+  } catch (const std::invalid_argument& error) {
+    std::cout << "DEM: " << error.what() << "\n";
+    return;
+  }
+  dem::Particles smallest;
+  for (std::size_t phase = 0; phase < s.solids.size(); ++phase)
+    smallest.add_sphere(dem::Vector3::Zero(), 0.5 * dem::size_sampler(s.solids[phase]).smallest_diameter(), s.solids[phase].density,
+                        static_cast<int>(phase));
+  const double contact_time = dem::characteristic_contact_time(settings, smallest);
+  const double stable = settings.time_step_safety * contact_time;
+  const double step = s.dem.time_step > 0.0 ? s.dem.time_step : stable;
+  const long substeps = s.dem.substeps > 0 ? s.dem.substeps : std::max(1L, static_cast<long>(std::ceil(s.time.dt / step * (1.0 - 1e-12))));
+  std::cout << "DEM: contact time " << contact_time << " s of the smallest sphere, stable step " << stable << " s ("
+            << settings.time_step_safety << " of it); " << substeps << " DEM steps of " << s.time.dt / static_cast<double>(substeps)
+            << " s per fluid step of " << s.time.dt << " s\n";
+}
+
+}  // namespace
 namespace {
 
 void print_mesh(const scene::Scene& s) {
@@ -101,6 +129,7 @@ int check_command(const std::vector<std::string>& arguments) {
                 << cells.largest_diameter << " m)\n";
       const std::string warning = cells.warning(file);
       if (!warning.empty()) std::cerr << warning << "\n";
+      print_dem_step(s);
     }
     std::cout << "scene OK\n";
     return 0;

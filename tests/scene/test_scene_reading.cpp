@@ -173,4 +173,10 @@ TEST_CASE("every example scene passes quicksand check", "[scene][examples][cli]"
       testing::run_quicksand("check \"" + (examples / "upward_seepage_column.toml").string() + "\" --model tfm");
   CHECK(override_model.exit_code == 0);
   CHECK_THAT(override_model.out, Contains("engine: two-fluid model (tfm), 3D"));
+  // As CFD-DEM: the cell size over the largest grain (4 mm / 1.8 mm), and the DEM step: 0.2 of
+  // the Rayleigh time of the smallest grain, pi r sqrt(rho/G) / (0.1631 nu + 0.8766) with
+  // r = 0.285 mm, G = E / (2 (1 + nu)) = 3.077 MPa: 2.839e-5 s; 1e-4 s in 18 steps.
+  const auto column = testing::run_quicksand("check \"" + (examples / "upward_seepage_column.toml").string() + "\"");
+  CHECK_THAT(column.out, Contains("2.22222 of the largest particle diameter") && Contains("contact time 2.839") &&
+                             Contains("18 DEM steps of 5.55556e-06 s per fluid step"));
 }
