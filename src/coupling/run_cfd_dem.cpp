@@ -111,19 +111,16 @@ class DemMonitors {
     if (!measured) return;
     const dem::Particles& p = engine.particles();
     for (std::size_t r = 0; r < regions_.size(); ++r) {
-      const scene::Box& box = scene_.dem.measurement_regions[r].box;
+      const scene::MeasurementRegion& region = scene_.dem.measurement_regions[r];
       Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
       long count = 0;
       for (std::size_t i = 0; i < p.size(); ++i) {
         const dem::Vector3 x = coupled.dem().settings().domain.wrap(p.position[i]);
-        bool inside = true;
-        for (int a = 0; a < 3; ++a) inside = inside && x[a] >= box.min[a] && x[a] < box.max[a];
-        if (!inside) continue;
+        if (!region.contains({x.x(), x.y(), x.z()})) continue;
         sum += engine.stress_moments()[i];
         ++count;
       }
-      const double volume = (box.max[0] - box.min[0]) * (box.max[1] - box.min[1]) * (box.max[2] - box.min[2]);
-      const Eigen::Matrix3d stress = -sum / volume;  // compression positive
+      const Eigen::Matrix3d stress = -sum / region.volume();  // compression positive
       const std::vector<double> values{static_cast<double>(count), stress.trace() / 3.0, stress(0, 0), stress(1, 1), stress(2, 2)};
       regions_[r].write(engine.time(), values);
     }

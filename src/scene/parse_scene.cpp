@@ -531,8 +531,19 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   for (auto& region : de.tables("measurement_regions")) {
     MeasurementRegion r;
     r.name = region.text("name");
-    r.box.min = read_point(region, "min", d, true);
-    r.box.max = read_point(region, "max", d, true);
+    if (region.has("centre")) {
+      if (region.has("min") || region.has("max"))
+        region.fail("centre", "", "a measurement region is a box (min, max) or a sphere (centre, radius), not both", "one of the two");
+      const Vector centre = read_point(region, "centre", d, true);
+      r.radius = region.number("radius", positive("m"));
+      for (int a = 0; a < 3; ++a) {
+        r.box.min[a] = centre[a] - r.radius;
+        r.box.max[a] = centre[a] + r.radius;
+      }
+    } else {
+      r.box.min = read_point(region, "min", d, true);
+      r.box.max = read_point(region, "max", d, true);
+    }
     for (int a = 0; a < d.dimension; ++a)
       if (r.box.max[a] <= r.box.min[a])
         region.fail("max", "", std::string("the box is empty along ") + axis_names[a], "max > min on every axis");
@@ -619,6 +630,22 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
 
 long Mesh::cell_count() const {
   return static_cast<long>(axes[0].cells()) * axes[1].cells() * axes[2].cells();
+}
+
+bool MeasurementRegion::contains(const Vector& x) const {
+  if (radius > 0.0) {
+    double distance_squared = 0.0;
+    for (int a = 0; a < 3; ++a) distance_squared += std::pow(x[a] - 0.5 * (box.min[a] + box.max[a]), 2);
+    return distance_squared < radius * radius;
+  }
+  for (int a = 0; a < 3; ++a)
+    if (!(x[a] >= box.min[a] && x[a] < box.max[a])) return false;
+  return true;
+}
+
+double MeasurementRegion::volume() const {
+  if (radius > 0.0) return 4.0 / 3.0 * pi * radius * radius * radius;
+  return (box.max[0] - box.min[0]) * (box.max[1] - box.min[1]) * (box.max[2] - box.min[2]);
 }
 
 std::string Patch::side_name() const { return std::string(axis_names[axis]) + (high_side ? "+" : "-"); }

@@ -275,8 +275,15 @@ std::string to_toml(const Scene& s) {
     for (const auto& r : s.dem.measurement_regions) {
       w.entry("dem.measurement_regions");
       w.text("name", r.name);
-      w.key("min", numbers(r.box.min.data(), n));
-      w.key("max", numbers(r.box.max.data(), n));
+      if (r.radius > 0.0) {
+        Vector centre;
+        for (int a = 0; a < 3; ++a) centre[a] = 0.5 * (r.box.min[a] + r.box.max[a]);
+        w.key("centre", numbers(centre.data(), n));
+        w.key("radius", r.radius);
+      } else {
+        w.key("min", numbers(r.box.min.data(), n));
+        w.key("max", numbers(r.box.max.data(), n));
+      }
     }
   }
   if (s.protocol.enabled) {

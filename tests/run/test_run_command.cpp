@@ -438,6 +438,10 @@ rest_energy = 1.0e-6
 name = "bed"
 min = [0.0, 0.0, 0.0]
 max = [0.004, 0.004, 0.008]
+[[dem.measurement_regions]]
+name = "ball"
+centre = [0.002, 0.002, 0.002]
+radius = 0.0015
 )";
 }
 
@@ -505,6 +509,14 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   REQUIRE(stress.size() == 6);  // from the first measured step on: dem.csv's rows 1, 2, ...
   CHECK(stress[calmest - 1] == Approx(moment / (0.004 * 0.004 * 0.008)).epsilon(0.02));
   CHECK(csv_column(out / "region_bed.csv", "spheres").back() == spheres);
+  // The measurement sphere holds the spheres with their centre less than 1.5 mm from its own.
+  long in_ball = 0;
+  for (std::size_t i = 0; i < radius.values.size(); ++i) {
+    const double dx = position.values[3 * i] - 0.002, dy = position.values[3 * i + 1] - 0.002, dz = position.values[3 * i + 2] - 0.002;
+    if (dx * dx + dy * dy + dz * dz < 0.0015 * 0.0015) ++in_ball;
+  }
+  CHECK(in_ball > 0);
+  CHECK(std::abs(csv_column(out / "region_ball.csv", "spheres").front() - static_cast<double>(in_ball)) <= 1.0);
   const std::vector<double> porosity = csv_column(out / "dem.csv", "porosity");
   CHECK(porosity.front() > 0.3);
   CHECK(porosity.front() < 0.5);

@@ -217,11 +217,15 @@ struct DemPacking {
   double max_time;             // [s] of settling before giving up
 };
 
-// A box whose particles' contact stresses are averaged (seed 002's measurement spheres, seed
-// 000's effective stress against depth): the spheres with their centre inside.
+// A region whose particles' contact stresses are averaged: a box (seed 000's effective stress
+// against depth, layer by layer) or a sphere (seed 002's measurement spheres); the particles
+// with their centre inside.
 struct MeasurementRegion {
   std::string name;
-  Box box;
+  Box box;               // the region, or the sphere's bounding box
+  double radius = 0;     // > 0: a sphere of this radius centred in the box [m]
+  bool contains(const Vector& x) const;
+  double volume() const;
 };
 
 struct Dem {
