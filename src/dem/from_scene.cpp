@@ -56,8 +56,24 @@ DemSettings dem_settings(const scene::Scene& scene) {
     s.domain.periodic[a] = scene.domain.periodic[a];
     s.gravity[a] = scene.domain.gravity[a];
     if (scene.domain.periodic[a]) continue;
-    s.walls.push_back(PlaneWall{a, false, scene.domain.origin[a], 0.0});
-    s.walls.push_back(PlaneWall{a, true, scene.domain.origin[a] + scene.domain.length[a], 0.0});
+    for (bool high : {false, true}) {
+      PlaneWall wall{a, high, scene.domain.origin[a] + (high ? scene.domain.length[a] : 0.0), 0.0, {}};
+      // The patches that let sand through are openings: an outflow, an inflow without a screen.
+      bool whole_side_open = false;
+      for (const scene::Patch& patch : scene.patches) {
+        const bool open = patch.type == scene::PatchType::pressure_outflow ||
+                          (patch.type == scene::PatchType::pressure_inflow && patch.solids_pass);
+        if (!open || patch.axis != a || patch.high_side != high) continue;
+        wall.openings.push_back({patch.range_a, patch.range_b});
+        const int first = a == 0 ? 1 : 0, second = a == 2 ? 1 : 2;
+        const auto spans = [&](const std::array<double, 2>& range, int along) {
+          const double low = scene.domain.origin[along], length = scene.domain.length[along];
+          return range[0] <= low + 1e-12 * length && range[1] >= low + length * (1.0 - 1e-12);
+        };
+        whole_side_open = whole_side_open || (spans(patch.range_a, first) && spans(patch.range_b, second));
+      }
+      if (!whole_side_open) s.walls.push_back(wall);
+    }
   }
   s.time_step = scene.dem.time_step;
   s.time_step_safety = scene.dem.time_step_safety;

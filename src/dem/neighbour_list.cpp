@@ -106,14 +106,18 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
   std::vector<Carried> carried;
   {
     const auto current = [&](std::uint32_t k) { return new_index_of_old.empty() ? k : static_cast<std::uint32_t>(new_index_of_old[k]); };
+    // A pair with a sphere mapped beyond the spheres now (taken out) is not carried.
+    const auto carries = [&](std::size_t k) {
+      return (springs_[k][0] != 0.0 || springs_[k][1] != 0.0 || springs_[k][2] != 0.0) && current(first_[k]) < n && current(second_[k]) < n;
+    };
     std::size_t live = 0;
     for (std::size_t k = 0; k < first_.size(); ++k)
-      if (springs_[k][0] != 0.0 || springs_[k][1] != 0.0 || springs_[k][2] != 0.0) ++carried_start[std::min(current(first_[k]), current(second_[k])) + 1], ++live;
+      if (carries(k)) ++carried_start[std::min(current(first_[k]), current(second_[k])) + 1], ++live;
     for (std::size_t i = 0; i < n; ++i) carried_start[i + 1] += carried_start[i];
     carried.resize(live);
     std::vector<int> fill(carried_start.begin(), carried_start.end() - 1);
     for (std::size_t k = 0; k < first_.size(); ++k) {
-      if (springs_[k][0] == 0.0 && springs_[k][1] == 0.0 && springs_[k][2] == 0.0) continue;
+      if (!carries(k)) continue;
       const std::uint32_t a = current(first_[k]), b = current(second_[k]);
       // The spring acts on the pair's first sphere: swapping the pair's order turns it round.
       if (a < b)

@@ -33,6 +33,20 @@ std::size_t Particles::add_sphere(const Vector3& x, double r, double density, in
   return size() - 1;
 }
 
+void Particles::truncate(std::size_t count) {
+  if (count > size()) throw std::invalid_argument("Particles::truncate: more spheres than there are");
+  position.resize(count);
+  velocity.resize(count);
+  angular_velocity.resize(count);
+  force.resize(count);
+  torque.resize(count);
+  radius.resize(count);
+  mass.resize(count);
+  inertia.resize(count);
+  material.resize(count);
+  id.resize(count);
+}
+
 void Particles::permute(const std::vector<std::size_t>& order) {
   if (order.size() != size()) throw std::invalid_argument("Particles::permute: the order must name every sphere once");
   reorder(position, order);

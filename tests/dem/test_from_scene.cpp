@@ -24,10 +24,11 @@ TEST_CASE("the upward seepage column's scene as DEM settings", "[dem][scene]") {
   CHECK(s.materials[0].density == 2650.0);
   CHECK(s.rolling_resistance);
   CHECK(s.domain.periodic == std::array<bool, 3>{true, true, false});
-  // Walls at the bottom and the top of the 24 mm column only.
-  REQUIRE(s.walls.size() == 2);
+  // A wall at the bottom only: the inlet below is a screen, the outlet at the top (the whole
+  // side) lets sand through.
+  REQUIRE(s.walls.size() == 1);
   CHECK((s.walls[0].axis == 2 && !s.walls[0].high_side && s.walls[0].position == 0.0));
-  CHECK((s.walls[1].axis == 2 && s.walls[1].high_side && s.walls[1].position == Approx(0.024)));
+  CHECK(s.walls[0].openings.empty());
   CHECK(s.gravity.z() == Approx(-9.81));
   // Skin 0.3 (the default) of the largest sieve, 1.8 mm.
   CHECK(s.skin == Approx(0.3 * 1.8e-3));
@@ -42,4 +43,22 @@ TEST_CASE("the upward seepage column's scene as DEM settings", "[dem][scene]") {
   for (double r : bed.radius) smallest = std::min(smallest, r);
   const DemEngine engine(s, bed);
   CHECK(engine.time_step() == Approx(0.2 * closures::rayleigh_time(smallest, 2650.0, 8e6, 0.3)).epsilon(1e-12));
+}
+
+TEST_CASE("a patch that lets sand through is an opening in its wall", "[dem][scene]") {
+  scene::Scene scene = scene::load_scene(std::filesystem::path(QUICKSAND_SOURCE_DIR) / "examples" / "upward_seepage_column.toml");
+  // The inlet becomes a slot without a screen in the middle of the bottom, the outlet a screen.
+  scene::Patch& inlet = scene.patches.at(0);
+  inlet.solids_pass = true;
+  inlet.range_a = {0.002, 0.006};
+  inlet.range_b = {0.003, 0.005};
+  scene.patches.at(1).type = scene::PatchType::velocity_inflow;
+  const DemSettings s = dem_settings(scene);
+  REQUIRE(s.walls.size() == 2);
+  REQUIRE(s.walls[0].openings.size() == 1);
+  CHECK(s.walls[1].openings.empty());
+  const WallOpening& slot = s.walls[0].openings[0];
+  CHECK(slot.over(Vector3(0.004, 0.004, 0.0), 2));
+  CHECK_FALSE(slot.over(Vector3(0.001, 0.004, 0.0), 2));
+  CHECK_FALSE(slot.over(Vector3(0.004, 0.0055, 0.0), 2));
 }

@@ -42,6 +42,17 @@ struct Material {
   double restitution = 1;           // e [-], in (0, 1]
 };
 
+// A rectangle of a wall that spheres pass through (an open boundary patch): a sphere whose
+// centre lies over it does not touch the wall. Its extent along the wall's two other axes, in
+// order (x, y, z less the wall's axis) [m].
+struct WallOpening {
+  std::array<double, 2> range_a{}, range_b{};
+  bool over(const Vector3& x, int wall_axis) const {
+    const int a = wall_axis == 0 ? 1 : 0, b = wall_axis == 2 ? 1 : 2;
+    return x[a] >= range_a[0] && x[a] <= range_a[1] && x[b] >= range_b[0] && x[b] <= range_b[1];
+  }
+};
+
 // An infinite plane normal to one axis. A low wall (high_side = false) keeps the spheres on its
 // + side, a high wall on its - side. It moves at `velocity` along +axis (compaction, say).
 struct PlaneWall {
@@ -49,6 +60,7 @@ struct PlaneWall {
   bool high_side = false;
   double position = 0;     // [m]
   double velocity = 0;     // [m/s], along +axis
+  std::vector<WallOpening> openings;
 };
 
 struct DemSettings {

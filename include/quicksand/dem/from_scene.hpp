@@ -12,8 +12,11 @@
 namespace quicksand::dem {
 
 // One material per solid phase, in order; the walls are the box's sides on every non-periodic
-// axis (inflow and outflow patches hold the spheres back like walls for now), with the scene's
-// wall material and the first phase's restitution (the scene gives walls none of their own).
+// axis, with the scene's wall material and the first phase's restitution (the scene gives walls
+// none of their own). A patch that lets sand through (a pressure outflow, a pressure inflow
+// with solids_pass) is an opening in its wall, and a side that is all one such patch has no
+// wall: spheres leave there (CfdDem takes out those whose centre has left the box). Other
+// patches (screens, velocity inflows) hold the spheres back like walls.
 // The skin is the scene's fraction of the largest diameter. Throws std::invalid_argument for a
 // scene the engine cannot run (2D, or no DEM contact law).
 DemSettings dem_settings(const scene::Scene& scene);

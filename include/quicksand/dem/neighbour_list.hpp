@@ -23,7 +23,8 @@ class NeighbourList {
 
   // List the pairs of the spheres at `positions` (wrapped into the domain on its periodic axes).
   // The springs of the last build are carried over to the pairs still listed; if the spheres were
-  // reordered since, `new_index_of_old[k]` is the current index of the sphere that had index k.
+  // reordered since, `new_index_of_old[k]` is the current index of the sphere that had index k
+  // (an index at or beyond positions.size(): the sphere was taken out, and its springs with it).
   void build(const std::vector<Vector3>& positions, const std::vector<double>& radii,
              const std::vector<std::size_t>& new_index_of_old = {});
 

@@ -36,6 +36,8 @@ struct Particles {
 
   // Reorder all arrays: the sphere at index order[k] moves to index k.
   void permute(const std::vector<std::size_t>& order);
+  // Keep the first `count` spheres only.
+  void truncate(std::size_t count);
 };
 
 }  // namespace quicksand::dem
