@@ -85,7 +85,7 @@ class DemMonitors {
  public:
   DemMonitors(const scene::Scene& scene, const dem::DemEngine& engine) : scene_(scene) {
     const auto& directory = scene.output.directory;
-    std::vector<io::CsvColumn> columns{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
+    std::vector<io::CsvColumn> columns{{"spheres", "1"}, {"spheres_out", "1"}, {"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
                                        {"kinetic_energy_rotational", "J"}, {"fastest_speed", "m/s"},
                                        {"bed_height", "m"}, {"heave", "1"}, {"porosity", "1"}, {"capped_cells", "1"}};
     for (const dem::PlaneWall& wall : engine.walls())
@@ -101,7 +101,8 @@ class DemMonitors {
   void write(const CfdDem& coupled, double initial_height) {
     const dem::DemEngine& engine = coupled.dem();
     const BedState bed = bed_state(engine.particles(), scene_);
-    row_ = {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy(),
+    row_ = {static_cast<double>(engine.particles().size()), static_cast<double>(coupled.removed()), engine.coordination_number(),
+            engine.translational_kinetic_energy(), engine.rotational_kinetic_energy(),
             bed.fastest_speed, bed.height, bed.height / initial_height - 1.0, bed.porosity,
             static_cast<double>(coupled.fluid().capped_cells())};
     const bool measured = engine.measured() && engine.measured_time() == engine.time();
@@ -174,7 +175,8 @@ std::filesystem::path packing_path(const scene::Scene& scene) {
 }  // namespace
 
 std::string CfdDemSummary::text() const {
-  return std::to_string(particles) + " particles" + (packing_loaded ? " (packing read)" : " (packing made)") + ", " +
+  return std::to_string(particles) + " particles" + (packing_loaded ? " (packing read)" : " (packing made)") +
+         (removed > 0 ? ", " + std::to_string(removed) + " gone out" : std::string()) + ", " +
          std::to_string(cells) + " fluid cells, " + std::to_string(fluid_steps) + " fluid steps of " + number("%.3g", fluid_dt) +
          " s, " + std::to_string(dem_steps) + " DEM steps of " + number("%.3g", dem_dt) + " s (" + std::to_string(substeps) +
          " a fluid step), " + number("%.1f", outer_iterations_per_step) + " outer iterations per fluid step, at most " +
@@ -292,10 +294,12 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   const numerics::ProgressLine progress(time.end);
   double last_progress = -1.0;
   long outer_iterations = 0, most_capped = 0;
+  double particle_steps = 0.0;  // sum over DEM steps of the spheres stepped
   std::string protocol_end;
   auto summarise = [&]() {
     CfdDemSummary s;
     s.particles = static_cast<long>(coupled.dem().particles().size());
+    s.removed = coupled.removed();
     s.cells = scene.mesh.cell_count();
     s.fluid_steps = step;
     s.dem_steps = coupled.dem().statistics().steps;
@@ -309,7 +313,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     s.wall_seconds = seconds_since(loop_started);
     const dem::DemStatistics& d = coupled.dem().statistics();
     s.dem_seconds = d.contact_seconds + d.neighbour_seconds + d.integration_seconds;
-    s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.dem_steps) / s.wall_seconds : 0.0;
+    s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(particle_steps) / s.wall_seconds : 0.0;
     s.wall_per_simulated_second = s.end_time > 0 ? s.wall_seconds / s.end_time : 0.0;
     s.packing_loaded = packing.loaded;
     s.field_outputs = output.field_outputs();
@@ -320,6 +324,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   while (coupled.time() < time.end * (1.0 - 1e-12)) {
     const double t_next = coupled.time() + time.dt;
     const bool measure = t_next + 1e-9 * dem_schedule.every >= dem_schedule.next;
+    particle_steps += static_cast<double>(coupled.dem().particles().size()) * static_cast<double>(substeps);
     const FluidStepReport report = coupled.advance(substeps, measure);
     outer_iterations += report.outer_iterations;
     if (!report.converged) {

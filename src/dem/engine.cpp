@@ -221,6 +221,44 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
     }
     ++statistics_.sorts;
   }
+  build_list(new_index_of_old);
+  statistics_.neighbour_seconds += seconds_since(start);
+}
+
+std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
+  const std::size_t n = particles_.size();
+  if (remove.size() != n) throw std::invalid_argument("DEM: remove_spheres needs one flag per sphere");
+  // The kept spheres first, in their order, then the others, which are cut off.
+  std::vector<std::size_t> order;
+  order.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!remove[i]) order.push_back(i);
+  const std::size_t kept = order.size();
+  if (kept == n) return 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (remove[i]) order.push_back(i);
+  particles_.permute(order);
+  particles_.truncate(kept);
+  if (stress_moments_.size() == n) {  // a measurement's moments follow their spheres
+    std::vector<Eigen::Matrix3d> moments(kept);
+    for (std::size_t k = 0; k < kept; ++k) moments[k] = stress_moments_[order[k]];
+    stress_moments_.swap(moments);
+  }
+  std::vector<std::size_t> new_index_of_old(n);
+  for (std::size_t k = 0; k < n; ++k) new_index_of_old[order[k]] = k;  // >= kept: taken out
+  const std::size_t w = walls_.size();
+  std::vector<Vector3> springs(kept * w);
+  for (std::size_t k = 0; k < kept; ++k)
+    for (std::size_t m = 0; m < w; ++m) springs[k * w + m] = wall_springs_[order[k] * w + m];
+  wall_springs_.swap(springs);
+  const auto start = Clock::now();
+  build_list(new_index_of_old);
+  ++statistics_.sorts;  // the spheres' indices changed, as a sort changes them
+  statistics_.neighbour_seconds += seconds_since(start);
+  return n - kept;
+}
+
+void DemEngine::build_list(const std::vector<std::size_t>& new_index_of_old) {
   list_.build(particles_.position, particles_.radius, new_index_of_old);
   pair_radius_mass_.resize(list_.pair_count());
   for (std::size_t k = 0; k < list_.pair_count(); ++k) {
@@ -230,7 +268,6 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
     pair_radius_mass_[k] = {p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
   }
   ++statistics_.list_builds;
-  statistics_.neighbour_seconds += seconds_since(start);
 }
 
 void DemEngine::kick(double half_step) {
@@ -419,6 +456,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
     Vector3* wall_springs = wall_springs_.data();
     for (std::size_t w = 0; w < wall_count; ++w) {
       const PlaneWall& wall = walls_[w];
+      const bool has_openings = !wall.openings.empty();
       const int a = wall.axis;
       // The side the spheres are on: +1 above a low wall, -1 below a high wall.
       const double side = wall.high_side ? -1.0 : 1.0;
@@ -432,6 +470,12 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double gap = side * (position[i][a] - wall_position);
         const double r_i = radius[i];
         if (gap >= r_i) {
+          wall_springs[i * wall_count + w].setZero();
+          continue;
+        }
+        if (has_openings && std::any_of(wall.openings.begin(), wall.openings.end(),
+                                        [&](const WallOpening& opening) { return opening.over(position[i], a); })) {
+          // Over an opening the sphere passes; one straddling its edge does not feel the edge.
           wall_springs[i * wall_count + w].setZero();
           continue;
         }

@@ -21,7 +21,9 @@ class CfdDem {
   CfdDem& operator=(const CfdDem&) = delete;
 
   // One fluid step of `dem_steps` DEM steps (dt_fluid = dem_steps * the DEM's step). A fluid step
-  // that does not converge is reported and nothing moves.
+  // that does not converge is reported and nothing moves. After the DEM steps, the spheres whose
+  // centre has left the box along a non-periodic axis (through an opening of dem_settings) are
+  // taken out.
   // With `measure`, the last DEM step's forces are measured too (DemEngine::measure_next_forces).
   FluidStepReport advance(long dem_steps, bool measure = false);
 
@@ -29,6 +31,7 @@ class CfdDem {
   const dem::DemEngine& dem() const { return dem_; }
   ParticleFluid& fluid() { return fluid_; }
   double time() const { return dem_.time(); }
+  long removed() const { return removed_; }  // spheres taken out so far
   // The particles as the fluid sees them (views of the DEM's arrays).
   ParticleView particle_view() const;
 
@@ -37,6 +40,9 @@ class CfdDem {
   dem::DemEngine dem_;
   std::vector<Eigen::Vector3d> fluid_force_;  // per particle, scratch of each DEM step [N]
   long sorts_located_ = 0;  // the DEM's sort count when the fluid last located the particles
+  long removed_ = 0;
+  std::array<bool, 3> periodic_{};
+  Eigen::Vector3d low_, high_;  // the box [m]
 };
 
 }  // namespace quicksand::coupling

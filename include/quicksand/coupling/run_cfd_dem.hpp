@@ -12,7 +12,8 @@
 //                                  angular_velocity, id, material (at every field output)
 //   packing.txt                    the packing the run started from, unless dem.packing.file
 //                                  names another place (dem/packing.hpp's format)
-//   dem.csv                        every dem.monitor_every: coordination_number, the translational
+//   dem.csv                        every dem.monitor_every: spheres (in the box), spheres_out (taken
+//                                  out through openings so far), coordination_number, the translational
 //                                  and rotational kinetic energies, fastest_speed, bed_height and
 //                                  heave (protocol/stepped_pressure.hpp: from the solids'
 //                                  centroid), porosity of that bed, capped_cells (fluid cells
@@ -36,7 +37,8 @@
 namespace quicksand::coupling {
 
 struct CfdDemSummary {
-  long particles = 0;
+  long particles = 0;                    // at the end
+  long removed = 0;                      // taken out through openings
   long cells = 0;
   long fluid_steps = 0;
   long dem_steps = 0;
@@ -48,7 +50,7 @@ struct CfdDemSummary {
   double setup_seconds = 0;              // wall time before the time loop (packing, outputs at t = 0)
   double wall_seconds = 0;               // the time loop's, outputs included
   double dem_seconds = 0;                // of which the DEM's (contacts, neighbours, integration)
-  double particle_steps_per_second = 0;  // particles * dem_steps / wall_seconds
+  double particle_steps_per_second = 0;  // sum of the spheres stepped over the DEM steps / wall_seconds
   double wall_per_simulated_second = 0;
   bool packing_loaded = false;
   long field_outputs = 0;

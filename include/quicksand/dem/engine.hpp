@@ -162,6 +162,11 @@ class DemEngine {
   // forces again (as at construction). Entries for pairs not listed now are ignored.
   void restore_contact_history(const ContactHistory& history);
 
+  // Takes out the spheres with remove[i] set (spheres that left the box through an opening),
+  // with their contacts; the others keep their order and springs, the list is built again.
+  // Counts as a sort (statistics().sorts): indices change. Returns how many were taken out.
+  std::size_t remove_spheres(const std::vector<bool>& remove);
+
   // Rebuild the neighbour list now (a test's handle on the history's carry-over).
   void rebuild_neighbour_list(bool sort);
 
@@ -194,6 +199,8 @@ class DemEngine {
  private:
   template <class Law, bool Measure> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
+  // The neighbour list and its pairs' R* and m*, the springs carried by new_index_of_old.
+  void build_list(const std::vector<std::size_t>& new_index_of_old);
   void kick(double half_step);
   bool sort_due() const;
 
