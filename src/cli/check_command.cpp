@@ -23,11 +23,7 @@ void print_dem_step(const scene::Scene& s) {
     std::cout << "DEM: " << error.what() << "\n";
     return;
   }
-  dem::Particles smallest;
-  for (std::size_t phase = 0; phase < s.solids.size(); ++phase)
-    smallest.add_sphere(dem::Vector3::Zero(), 0.5 * dem::size_sampler(s.solids[phase]).smallest_diameter(), s.solids[phase].density,
-                        static_cast<int>(phase));
-  const double contact_time = dem::characteristic_contact_time(settings, smallest);
+  const double contact_time = dem::scene_contact_time(s, settings);
   const double stable = settings.time_step_safety * contact_time;
   const double step = s.dem.time_step > 0.0 ? s.dem.time_step : stable;
   const long substeps = s.dem.substeps > 0 ? s.dem.substeps : std::max(1L, static_cast<long>(std::ceil(s.time.dt / step * (1.0 - 1e-12))));

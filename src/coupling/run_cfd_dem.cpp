@@ -205,23 +205,16 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   if (options.end_time) time.end = *options.end_time;
   io::prepare_output_directory(scene, options.overwrite, comm);
 
-  // The particles at t = 0.
-  const std::filesystem::path packing_file = packing_path(scene);
-  if (talk) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
-  const dem::ScenePacking packing = dem::scene_packing(scene, packing_file);
-  if (talk) {
-    if (packing.loaded)
-      std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
-    else
-      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << number("%.3g", packing.settle_time)
-                << " s (" << packing.settle_steps << " steps, " << number("%.3g", packing.settle_seconds) << " s of wall time), saved to "
-                << packing_file.string() << "\n";
+  // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
+  // stable one of the smallest sphere the sizes allow (what quicksand check prints).
+  dem::DemSettings settings;
+  try {
+    settings = dem::dem_settings(scene);
+  } catch (const std::invalid_argument& error) {
+    throw InputError({file}, "closures.contact", "", error.what(), "a scene the DEM engine can run");
   }
-
-  // The DEM step: dt_fluid split into equal steps no longer than the stable one.
-  dem::DemSettings settings = dem::dem_settings(scene);
   settings.threads = options.threads;
-  const double contact_time = dem::characteristic_contact_time(settings, packing.particles);
+  const double contact_time = dem::scene_contact_time(scene, settings);
   const double stable = settings.time_step_safety * contact_time;
   const double wanted = scene.dem.time_step > 0.0 ? scene.dem.time_step : stable;
   if (wanted > stable * (1.0 + 1e-12))
@@ -236,7 +229,26 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
                          number("%.4g", stable) + " s",
                      "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
 
-  CfdDem coupled(comm, scene, settings, packing.particles, packing.history);
+  // The particles at t = 0.
+  const std::filesystem::path packing_file = packing_path(scene);
+  if (talk) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
+  const dem::ScenePacking packing = dem::scene_packing(scene, packing_file);
+  if (talk) {
+    if (packing.loaded)
+      std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
+    else
+      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << number("%.3g", packing.settle_time)
+                << " s (" << packing.settle_steps << " steps, " << number("%.3g", packing.settle_seconds) << " s of wall time), saved to "
+                << packing_file.string() << "\n";
+  }
+
+  std::unique_ptr<CfdDem> made;
+  try {
+    made = std::make_unique<CfdDem>(comm, scene, settings, packing.particles, packing.history);
+  } catch (const std::invalid_argument& error) {
+    throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");
+  }
+  CfdDem& coupled = *made;
   ParticleFluidFields fields(coupled.fluid());
   io::RunOutput output(fields, scene);
   io::ParticleWriter particle_writer(scene.output.directory, "particles");

@@ -32,6 +32,14 @@ SizeSampler size_sampler(const scene::SolidPhase& phase) {
   return phase.size_distribution ? SizeSampler(*phase.size_distribution) : SizeSampler::single(phase.diameter);
 }
 
+double scene_contact_time(const scene::Scene& scene, const DemSettings& settings) {
+  Particles smallest;
+  for (std::size_t phase = 0; phase < scene.solids.size(); ++phase)
+    smallest.add_sphere(Vector3::Zero(), 0.5 * size_sampler(scene.solids[phase]).smallest_diameter(), scene.solids[phase].density,
+                        static_cast<int>(phase));
+  return characteristic_contact_time(settings, smallest);
+}
+
 DemSettings dem_settings(const scene::Scene& scene) {
   if (scene.domain.dimension != 3) throw std::invalid_argument("the DEM engine needs a 3D domain");
   if (scene.solids.empty()) throw std::invalid_argument("the DEM engine needs a solid phase");

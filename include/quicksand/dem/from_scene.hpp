@@ -24,6 +24,10 @@ DemSettings dem_settings(const scene::Scene& scene);
 // The diameters of a phase: its size distribution, or its one diameter.
 SizeSampler size_sampler(const scene::SolidPhase& phase);
 
+// The contact time that sets a scene's DEM step: characteristic_contact_time for the smallest
+// sphere each phase's sizes can hold (so it holds for any packing of the scene) [s].
+double scene_contact_time(const scene::Scene& scene, const DemSettings& settings);
+
 // The particles a CFD-DEM run starts from (scene::DemPacking): read from `file` if it exists,
 // else made from the scene's initial regions and saved there. Making them: each region holding
 // solids gets eps_s times its volume of spheres drawn from the phase's size distribution,
