@@ -5,9 +5,19 @@
 // closures, cited there; tests/closures/test_contact.cpp checks that each kernel gives what its
 // closure gives. coulomb_tangential and rolling_resistance_torque are the kernels themselves (the
 // closure functions call them), so their physics is written once, here.
+//
+// Each kernel is written once for a `Real` that is either a double or a DoublePair: two
+// contacts evaluated at once in the two lanes of one SSE2 register (the DEM loop's fast path).
+// A lane does exactly the arithmetic a double does, in the same order, so both give the same
+// results bit for bit; a branch becomes a selection of each lane's result (both sides computed,
+// the lane's own kept), skipped where no lane needs the costly side.
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "quicksand/closures/contact.hpp"
 
@@ -20,12 +30,68 @@
 
 namespace quicksand::closures {
 
-// What a contact's normal law gives the tangential spring.
-struct ContactCoefficients {
-  double normal_force;  // F_n [N], >= 0
-  double k_t;           // tangential stiffness [N/m]
-  double c_t;           // tangential damping [kg/s]
+// --- Lanes: one double, or a pair of them (GCC's and Clang's vector extension).
+using DoublePair = double __attribute__((vector_size(16)));
+// What comparing two DoublePairs gives: per lane all bits set (true) or none.
+using DoublePairMask = decltype(DoublePair{} < DoublePair{});
+
+inline double square_root(double x) { return std::sqrt(x); }
+inline DoublePair square_root(DoublePair x) {
+#if defined(__SSE2__)
+  return _mm_sqrt_pd(x);
+#else
+  return DoublePair{std::sqrt(x[0]), std::sqrt(x[1])};
+#endif
+}
+// Each lane's a where its mask is true, b where not.
+inline double select(bool mask, double a, double b) { return mask ? a : b; }
+inline DoublePair select(DoublePairMask mask, DoublePair a, DoublePair b) { return mask ? a : b; }
+// Whether some lane's mask is true.
+inline bool any(bool mask) { return mask; }
+inline bool any(DoublePairMask mask) { return (mask[0] | mask[1]) != 0; }
+// The constant c in every lane.
+template <class Real> Real splat(double c) {
+  if constexpr (std::is_same_v<Real, double>)
+    return c;
+  else
+    return Real{c, c};
+}
+
+// A 3-vector of Real: x, y, z of one contact, or of two in lanes.
+template <class Real>
+struct Vec3 {
+  Real x, y, z;
 };
+template <class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> operator+(const Vec3<Real>& a, const Vec3<Real>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> operator-(const Vec3<Real>& a, const Vec3<Real>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+// s v, s a Real or a double (the same in every lane)
+template <class Scale, class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> operator*(Scale s, const Vec3<Real>& v) {
+  return {s * v.x, s * v.y, s * v.z};
+}
+template <class Real> QUICKSAND_CONTACT_KERNEL Real dot(const Vec3<Real>& a, const Vec3<Real>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> cross(const Vec3<Real>& a, const Vec3<Real>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class Mask, class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> select(Mask mask, const Vec3<Real>& a, const Vec3<Real>& b) {
+  return {select(mask, a.x, b.x), select(mask, a.y, b.y), select(mask, a.z, b.z)};
+}
+inline Vec3<double> vec3(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+inline Eigen::Vector3d eigen(const Vec3<double>& v) { return {v.x, v.y, v.z}; }
+
+// What a contact's normal law gives the tangential spring.
+template <class Real>
+struct ContactCoefficientsOf {
+  Real normal_force;  // F_n [N], >= 0
+  Real k_t;           // tangential stiffness [N/m]
+  Real c_t;           // tangential damping [kg/s]
+};
+using ContactCoefficients = ContactCoefficientsOf<double>;
 
 // LinearSpringDashpot::normal with its k_t and tangential_damping, the law's constants taken once.
 struct LinearSpringDashpotKernel {
@@ -36,13 +102,16 @@ struct LinearSpringDashpotKernel {
         tangential_damping_factor(2.0 * law.damping_ratio * std::sqrt(law.k_t)) {}
   double k_n, k_t, normal_damping_factor, tangential_damping_factor;
 
-  QUICKSAND_CONTACT_KERNEL ContactCoefficients operator()(double delta, double v_n, double, double m_eff) const {
-    if (delta <= 0.0) return {0.0, k_t, 0.0};
-    const double root_mass = std::sqrt(m_eff);
-    const double c_n = normal_damping_factor * root_mass;
+  template <class Real>
+  QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real, Real m_eff) const {
+    const auto touching = delta > 0.0;
+    if (!any(touching)) return {Real{}, splat<Real>(k_t), Real{}};
+    const Real root_mass = square_root(m_eff);
+    const Real c_n = normal_damping_factor * root_mass;
     // F_n = k_n delta + c_n d(delta)/dt, clamped at zero
-    const double force = k_n * delta + c_n * v_n;
-    return {force > 0.0 ? force : 0.0, k_t, tangential_damping_factor * root_mass};
+    const Real force = k_n * delta + c_n * v_n;
+    return {select(touching & (force > 0.0), force, Real{}), splat<Real>(k_t),
+            select(touching, tangential_damping_factor * root_mass, Real{})};
   }
 };
 
@@ -56,60 +125,79 @@ struct HertzMindlinKernel {
         tangential_damping_factor(-2.0 * std::sqrt(5.0 / 6.0) * law.damping_beta * std::sqrt(8.0 * law.G_eff)) {}
   double E_eff, G_eff, normal_damping_factor, tangential_damping_factor;
 
-  QUICKSAND_CONTACT_KERNEL ContactCoefficients operator()(double delta, double v_n, double r_eff, double m_eff) const {
-    if (delta <= 0.0) return {0.0, 0.0, 0.0};
-    const double contact_radius = std::sqrt(r_eff * delta);  // sqrt(R* delta)
-    const double root_mass_stiffness = std::sqrt(m_eff * contact_radius);
-    const double c_n = normal_damping_factor * root_mass_stiffness;
+  template <class Real>
+  QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real r_eff, Real m_eff) const {
+    const auto touching = delta > 0.0;
+    if (!any(touching)) return {Real{}, Real{}, Real{}};
+    const Real contact_radius = square_root(r_eff * delta);  // sqrt(R* delta)
+    const Real root_mass_stiffness = square_root(m_eff * contact_radius);
+    const Real c_n = normal_damping_factor * root_mass_stiffness;
     // F_n = (4/3) E* sqrt(R*) delta^(3/2) + c_n d(delta)/dt = (4/3) E* sqrt(R* delta) delta + ..., clamped at zero
-    const double force = 4.0 / 3.0 * E_eff * contact_radius * delta + c_n * v_n;
+    const Real force = 4.0 / 3.0 * E_eff * contact_radius * delta + c_n * v_n;
     // S_t = 8 G* sqrt(R* delta)
-    return {force > 0.0 ? force : 0.0, 8.0 * G_eff * contact_radius, tangential_damping_factor * root_mass_stiffness};
+    return {select(touching & (force > 0.0), force, Real{}), select(touching, 8.0 * G_eff * contact_radius, Real{}),
+            select(touching, tangential_damping_factor * root_mass_stiffness, Real{})};
   }
 };
 
 // The Coulomb slider with history; see coulomb_tangential in contact.hpp and closures/contact/coulomb.cpp.
-QUICKSAND_CONTACT_KERNEL TangentialContact coulomb_tangential_kernel(const Eigen::Vector3d& spring, const Eigen::Vector3d& normal,
-                                                   const Eigen::Vector3d& v_t, double k_t, double c_t, double mu,
-                                                   double normal_force, double dt) {
+template <class Real>
+struct TangentialContactOf {
+  Vec3<Real> force;
+  Vec3<Real> spring;
+  decltype(Real{} < Real{}) sliding;
+};
+template <class Real>
+QUICKSAND_CONTACT_KERNEL TangentialContactOf<Real> coulomb_tangential_lanes(const Vec3<Real>& spring, const Vec3<Real>& normal,
+                                                                           const Vec3<Real>& v_t, Real k_t, Real c_t, double mu,
+                                                                           Real normal_force, double dt) {
   // Rotate the history into the current tangent plane: xi <- (xi - (xi.n) n) |xi| / |xi - (xi.n) n|
-  Eigen::Vector3d xi = spring - spring.dot(normal) * normal;
-  const double length_before_squared = spring.squaredNorm();
-  const double length_projected_squared = xi.squaredNorm();
-  if (length_projected_squared > 1e-24 * length_before_squared)
-    xi *= std::sqrt(length_before_squared / length_projected_squared);
-  else
-    xi.setZero();
+  Vec3<Real> xi = spring - dot(spring, normal) * normal;
+  const Real length_before_squared = dot(spring, spring);
+  const Real length_projected_squared = dot(xi, xi);
+  const auto kept = length_projected_squared > 1e-24 * length_before_squared;
+  xi = select(kept, square_root(length_before_squared / length_projected_squared) * xi, Vec3<Real>{});
 
   // Only the tangential part of the relative velocity loads the spring.
-  const Eigen::Vector3d tangential_velocity = v_t - v_t.dot(normal) * normal;
+  const Vec3<Real> tangential_velocity = v_t - dot(v_t, normal) * normal;
   // xi <- xi + v_t dt
-  xi += tangential_velocity * dt;
+  xi = xi + dt * tangential_velocity;
 
   // F_t = -k_t xi - c_t v_t
-  Eigen::Vector3d force = -k_t * xi - c_t * tangential_velocity;
+  Vec3<Real> force = -k_t * xi - c_t * tangential_velocity;
   // |F_t| <= mu F_n
-  const double limit = mu * (normal_force > 0.0 ? normal_force : 0.0);
-  const double magnitude_squared = force.squaredNorm();
-  if (magnitude_squared <= limit * limit) return {force, xi, false};
+  const Real limit = mu * select(normal_force > 0.0, normal_force, Real{});
+  const Real magnitude_squared = dot(force, force);
+  const auto sliding = magnitude_squared > limit * limit;
+  if (!any(sliding)) return {force, xi, sliding};
 
-  force *= limit / std::sqrt(magnitude_squared);
+  force = select(sliding, (limit / square_root(magnitude_squared)) * force, force);
   // Sliding: rescale the spring so that k_t |xi| = mu F_n.
-  const double spring_length = xi.norm();
-  if (k_t > 0.0 && spring_length > 0.0)
-    xi *= limit / (k_t * spring_length);
-  else
-    xi.setZero();
-  return {force, xi, true};
+  const Real spring_length = square_root(dot(xi, xi));
+  const Vec3<Real> rescaled =
+      select((k_t > 0.0) & (spring_length > 0.0), (limit / (k_t * spring_length)) * xi, Vec3<Real>{});
+  return {force, select(sliding, rescaled, xi), sliding};
+}
+QUICKSAND_CONTACT_KERNEL TangentialContact coulomb_tangential_kernel(const Eigen::Vector3d& spring, const Eigen::Vector3d& normal,
+                                                                     const Eigen::Vector3d& v_t, double k_t, double c_t, double mu,
+                                                                     double normal_force, double dt) {
+  const TangentialContactOf<double> t =
+      coulomb_tangential_lanes(vec3(spring), vec3(normal), vec3(v_t), k_t, c_t, mu, normal_force, dt);
+  return {eigen(t.force), eigen(t.spring), t.sliding};
 }
 
 // Constant directional torque; see rolling_resistance_torque in contact.hpp.
-QUICKSAND_CONTACT_KERNEL Eigen::Vector3d rolling_resistance_torque_kernel(const Eigen::Vector3d& w_rel, double mu_r, double r_eff,
-                                                        double normal_force, double w_min) {
-  const double rate = w_rel.norm();
-  if (rate <= w_min || rate == 0.0) return Eigen::Vector3d::Zero();
+template <class Real>
+QUICKSAND_CONTACT_KERNEL Vec3<Real> rolling_resistance_torque_lanes(const Vec3<Real>& w_rel, double mu_r, Real r_eff,
+                                                                    Real normal_force, double w_min) {
+  const Real rate = square_root(dot(w_rel, w_rel));
+  const auto off = (rate <= w_min) | (rate == 0.0);
   // M_r = -mu_r R* F_n w_rel / |w_rel|
-  return (-mu_r * r_eff * normal_force / rate) * w_rel;
+  return select(off, Vec3<Real>{}, (-mu_r * r_eff * normal_force / rate) * w_rel);
+}
+QUICKSAND_CONTACT_KERNEL Eigen::Vector3d rolling_resistance_torque_kernel(const Eigen::Vector3d& w_rel, double mu_r, double r_eff,
+                                                                          double normal_force, double w_min) {
+  return eigen(rolling_resistance_torque_lanes(vec3(w_rel), mu_r, r_eff, normal_force, w_min));
 }
 
 }  // namespace quicksand::closures
