@@ -64,6 +64,19 @@ std::vector<Smallest> smallest_spheres(const DemSettings& settings, const Partic
   return smallest;
 }
 
+// What the contact loop needs of a pair's law, copied out of the table: with one material it is
+// the same for every pair and is held in local variables, which the loop's force writes cannot
+// alias (a table entry read through a pointer is reloaded after each write).
+template <class Law>
+struct PairLaw {
+  Law law;
+  double friction;          // mu [-]
+  double rolling_friction;  // mu_r [-]
+};
+template <class Law> PairLaw<Law> pair_law(const PairContactLaw& pair) {
+  return {law_of<Law>(pair), pair.friction, pair.rolling_friction};
+}
+
 // One contact's force on sphere i and the torques on i and j (j may be a wall), from the
 // closures' kernels; the tangential spring is updated in place.
 struct ContactResponse {
@@ -72,14 +85,13 @@ struct ContactResponse {
   Vector3 torque_j;
 };
 template <class Law>
-QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairContactLaw& pair, const Vector3& normal, double delta,
+QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairLaw<Law>& pair, const Vector3& normal, double delta,
                                                           const Vector3& v_c, double lever_i, double lever_j,
                                                           const Vector3& w_rel, double r_eff, double m_eff, Vector3& spring,
                                                           double spring_dt, bool rolling, double w_min) {
-  const Law& law = law_of<Law>(pair);
   // v_n = v_c . n > 0 while approaching
   const double v_n = v_c.dot(normal);
-  const closures::ContactCoefficients c = law(delta, v_n, r_eff, m_eff);
+  const closures::ContactCoefficients c = pair.law(delta, v_n, r_eff, m_eff);
   // The normal force pushes i back along -n.
   ContactResponse out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
   if (pair.friction > 0.0) {
@@ -99,6 +111,140 @@ QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairContactLaw& 
   }
   return out;
 }
+
+using closures::DoublePair;
+using Vec3Pair = closures::Vec3<DoublePair>;
+
+// Sphere a's and sphere b's vector in the two lanes.
+inline Vec3Pair lanes(const Vector3& a, const Vector3& b) {
+  return {DoublePair{a[0], b[0]}, DoublePair{a[1], b[1]}, DoublePair{a[2], b[2]}};
+}
+inline Vector3 lane(const Vec3Pair& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
+
+// The sphere-sphere contacts of one thread's rows when every sphere is of one material and
+// nothing is measured (the common case): contact_response's physics, evaluated two contacts at
+// a time in the lanes of DoublePairs. The contacts are collected as the rows find them and
+// evaluated in batches; their forces are added in the row-by-row loop's order (each contact's
+// reaction on j at once, sphere i's own sum over its row when the row is done).
+template <class Law>
+class ContactPairs {
+ public:
+  struct Arrays {
+    const Vector3 *position, *velocity, *angular_velocity;
+    const double* radius;
+    const std::array<double, 2>* radius_mass;  // R*, m* of each pair
+    const std::uint8_t* image;
+    const NeighbourList* list;
+    Vector3* springs;
+    Vector3 *force, *torque;  // this thread's sums
+  };
+  ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
+      : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
+
+  // Pair k (i, j), i's rows in ascending order, is in contact.
+  void add(std::uint32_t k, std::uint32_t i, std::uint32_t j) {
+    found_[count_++] = {k, i, j};
+    if (count_ == capacity) evaluate();
+  }
+  // Evaluates what is left and adds the last row's sums.
+  void finish() {
+    evaluate();
+    add_row_sums();
+  }
+
+ private:
+  struct Contact {
+    std::uint32_t k, i, j;
+  };
+  // Big enough that the lanes are nearly always full, small enough to stay in L1.
+  static constexpr std::size_t capacity = 64;
+
+  void evaluate() {
+    for (std::size_t c = 0; c < count_; c += 2) {
+      // An odd last contact fills both lanes; the second is not added.
+      const Contact& p = found_[c];
+      const Contact& q = found_[c + 1 < count_ ? c + 1 : c];
+      evaluate(p, q, c + 1 < count_ ? 2 : 1);
+    }
+    count_ = 0;
+  }
+
+  QUICKSAND_CONTACT_KERNEL void evaluate(const Contact& p, const Contact& q, int used) {
+    const Arrays& a = a_;
+    const Vec3Pair x_i = lanes(a.position[p.i], a.position[q.i]);
+    const Vec3Pair shift = lanes(a.list->image_shift(a.image[p.k]), a.list->image_shift(a.image[q.k]));
+    const Vec3Pair d = (lanes(a.position[p.j], a.position[q.j]) + shift) - x_i;
+    const DoublePair r_i{a.radius[p.i], a.radius[q.i]}, r_j{a.radius[p.j], a.radius[q.j]};
+    const DoublePair reach = r_i + r_j;
+    const DoublePair distance = closures::square_root(dot(d, d));
+    const Vec3Pair normal = (1.0 / distance) * d;
+    const DoublePair delta = reach - distance;
+    const DoublePair lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+    const Vec3Pair w_i = lanes(a.angular_velocity[p.i], a.angular_velocity[q.i]);
+    const Vec3Pair w_j = lanes(a.angular_velocity[p.j], a.angular_velocity[q.j]);
+    // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+    const Vec3Pair v_c = (lanes(a.velocity[p.i], a.velocity[q.i]) - lanes(a.velocity[p.j], a.velocity[q.j])) +
+                         cross(lever_i * w_i + lever_j * w_j, normal);
+    const DoublePair r_eff{a.radius_mass[p.k][0], a.radius_mass[q.k][0]};
+    const DoublePair m_eff{a.radius_mass[p.k][1], a.radius_mass[q.k][1]};
+
+    // As contact_response.
+    const DoublePair v_n = dot(v_c, normal);
+    const closures::ContactCoefficientsOf<DoublePair> c = law_.law(delta, v_n, r_eff, m_eff);
+    Vec3Pair force = -c.normal_force * normal;
+    Vec3Pair torque_i{}, torque_j{};
+    Vec3Pair spring{};
+    if (law_.friction > 0.0) {
+      const closures::TangentialContactOf<DoublePair> t = closures::coulomb_tangential_lanes(
+          lanes(a.springs[p.k], a.springs[q.k]), normal, v_c, c.k_t, c.c_t, law_.friction, c.normal_force, spring_dt_);
+      spring = t.spring;
+      force = force + t.force;
+      const Vec3Pair arm_torque = cross(normal, t.force);
+      torque_i = lever_i * arm_torque;
+      torque_j = lever_j * arm_torque;
+    }
+    if (rolling_) {
+      const Vec3Pair m_r =
+          closures::rolling_resistance_torque_lanes(w_i - w_j, law_.rolling_friction, r_eff, c.normal_force, w_min_);
+      torque_i = torque_i + m_r;
+      torque_j = torque_j - m_r;
+    }
+
+    add(p, lane(force, 0), lane(torque_i, 0), lane(torque_j, 0), lane(spring, 0));
+    if (used == 2) add(q, lane(force, 1), lane(torque_i, 1), lane(torque_j, 1), lane(spring, 1));
+  }
+
+  void add(const Contact& contact, const Vector3& force, const Vector3& torque_i, const Vector3& torque_j,
+           const Vector3& spring) {
+    if (law_.friction > 0.0) a_.springs[contact.k] = spring;
+    if (contact.i != row_) {
+      add_row_sums();
+      row_ = contact.i;
+    }
+    row_force_ += force;
+    row_torque_ += torque_i;
+    a_.force[contact.j] -= force;
+    a_.torque[contact.j] += torque_j;
+  }
+  void add_row_sums() {
+    if (row_ == none) return;
+    a_.force[row_] += row_force_;
+    a_.torque[row_] += row_torque_;
+    row_force_.setZero();
+    row_torque_.setZero();
+  }
+
+  Arrays a_;
+  PairLaw<Law> law_;
+  double spring_dt_;
+  bool rolling_;
+  double w_min_;
+  Contact found_[capacity];
+  std::size_t count_ = 0;
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t row_ = none;  // the row whose sums these are
+  Vector3 row_force_ = Vector3::Zero(), row_torque_ = Vector3::Zero();
+};
 
 }  // namespace
 
@@ -293,20 +439,28 @@ void DemEngine::compute_forces(double spring_dt) {
     wall_forces_.assign(walls_.size(), Vector3::Zero());
     stress_moments_.assign(particles_.size(), Eigen::Matrix3d::Zero());
     if (linear)
-      compute_forces_with<closures::LinearSpringDashpotKernel, true>(spring_dt);
+      compute_forces_for<closures::LinearSpringDashpotKernel, true>(spring_dt);
     else
-      compute_forces_with<closures::HertzMindlinKernel, true>(spring_dt);
+      compute_forces_for<closures::HertzMindlinKernel, true>(spring_dt);
     measure_next_ = false;
     // The forces of the step being taken: at time_ + dt (the step's time is advanced after them).
     measured_time_ = time_ + spring_dt;
   } else if (linear) {
-    compute_forces_with<closures::LinearSpringDashpotKernel, false>(spring_dt);
+    compute_forces_for<closures::LinearSpringDashpotKernel, false>(spring_dt);
   } else {
-    compute_forces_with<closures::HertzMindlinKernel, false>(spring_dt);
+    compute_forces_for<closures::HertzMindlinKernel, false>(spring_dt);
   }
 }
 
 template <class Law, bool Measure>
+void DemEngine::compute_forces_for(double spring_dt) {
+  if (settings_.materials.size() == 1)
+    compute_forces_with<Law, Measure, true>(spring_dt);
+  else
+    compute_forces_with<Law, Measure, false>(spring_dt);
+}
+
+template <class Law, bool Measure, bool OneMaterial>
 void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
@@ -337,6 +491,10 @@ void DemEngine::compute_forces_with(double spring_dt) {
   Vector3* force = p.force.data();
   Vector3* torque = p.torque.data();
   long contacts = 0;
+  // With one material every sphere pair has the law of pair_laws_[0] and every wall contact that
+  // of pair_laws_[1].
+  const PairLaw<Law> one_law = pair_law<Law>(pair_laws_[0]);
+  const PairLaw<Law> one_wall_law = pair_law<Law>(pair_laws_[stride - 1]);
 
   QUICKSAND_OMP(omp parallel num_threads(threads) if (threads > 1) reduction(+ : contacts))
   {
@@ -356,9 +514,33 @@ void DemEngine::compute_forces_with(double spring_dt) {
       torque[i].setZero();
     }
 
+    // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
+    // touches it.
+    if constexpr (OneMaterial && !Measure) {
+      ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, image, &list_, springs, force_out, torque_out},
+                              one_law, spring_dt, rolling, w_min);
+      QUICKSAND_OMP(omp for schedule(static) nowait)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vector3 x_i = position[i];
+        const double r_i = radius[i];
+        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const std::uint32_t j = second[k];
+          const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
+          const double reach = r_i + radius[j];
+          if (d.squaredNorm() >= reach * reach) {
+            // Apart: the contact and its history end.
+            springs[k].setZero();
+            continue;
+          }
+          ++contacts;
+          pairs.add(k, static_cast<std::uint32_t>(i), j);
+        }
+      }
+      pairs.finish();
+      QUICKSAND_OMP(omp barrier)
+    } else {
     // Row by row of the half list: sphere i's state stays in registers and its force and torque
-    // are summed locally, written once per row. A thread takes a block of rows; the pair's
-    // spring belongs to its row, so only that thread touches it.
+    // are summed locally, written once per row.
     QUICKSAND_OMP(omp for schedule(static))
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t row_end = row_start[i + 1];
@@ -387,8 +569,9 @@ void DemEngine::compute_forces_with(double spring_dt) {
         // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
         const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
         const auto [r_eff, m_eff] = radius_mass[k];
-        const ContactResponse c = contact_response<Law>(laws_i[material[j]], normal, delta, v_c, lever_i, lever_j, w_i - w_j,
-                                                        r_eff, m_eff, springs[k], spring_dt, rolling, w_min);
+        const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
+        const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
+                                                        springs[k], spring_dt, rolling, w_min);
         force_i += c.force;
         torque_i += c.torque_i;
         force_out[j] -= c.force;
@@ -402,6 +585,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
       }
       force_out[i] += force_i;
       torque_out[i] += torque_i;
+    }
     }
 
     if (threads > 1) {
@@ -432,15 +616,16 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double gap = side * (position[i][a] - wall_position);
         const double r_i = radius[i];
         if (gap >= r_i) {
-          wall_springs[i * wall_count + w].setZero();
+          Vector3& spring = wall_springs[i * wall_count + w];
+          if (spring[0] != 0.0 || spring[1] != 0.0 || spring[2] != 0.0) spring.setZero();
           continue;
         }
         const double delta = r_i - gap;
         const double lever = r_i - 0.5 * delta;
         const Vector3 w_i = angular_velocity[i];
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
-        const PairContactLaw& pair = pair_laws_[material[i] * stride + wall_material];
-        const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
+        const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
+        const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
                                                         wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
         force[i] += c.force;
         torque[i] += c.torque_i;

@@ -157,7 +157,9 @@ class DemEngine {
   const std::vector<Eigen::Matrix3d>& stress_moments() const { return stress_moments_; }
 
  private:
-  template <class Law, bool Measure> void compute_forces_with(double spring_dt);
+  // The force evaluation for one contact law; OneMaterial: every sphere is of materials[0].
+  template <class Law, bool Measure> void compute_forces_for(double spring_dt);
+  template <class Law, bool Measure, bool OneMaterial> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
   void kick(double half_step);
   bool sort_due() const;
