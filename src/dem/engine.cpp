@@ -133,17 +133,16 @@ class ContactPairs {
     const Vector3 *position, *velocity, *angular_velocity;
     const double* radius;
     const std::array<double, 2>* radius_mass;  // R*, m* of each pair
-    const std::uint8_t* image;
-    const NeighbourList* list;
     Vector3* springs;
     Vector3 *force, *torque;  // this thread's sums
   };
   ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
       : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
 
-  // Pair k (i, j), i's rows in ascending order, is in contact.
-  void add(std::uint32_t k, std::uint32_t i, std::uint32_t j) {
-    found_[count_++] = {k, i, j};
+  // Pair k (i, j), i's rows in ascending order, is in contact; d = x_j - x_i (nearest image) and
+  // its squared length as the row found them.
+  void add(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared) {
+    found_[count_++] = {d, distance_squared, k, i, j};
     if (count_ == capacity) evaluate();
   }
   // Evaluates what is left and adds the last row's sums.
@@ -154,6 +153,8 @@ class ContactPairs {
 
  private:
   struct Contact {
+    Vector3 d;
+    double distance_squared;
     std::uint32_t k, i, j;
   };
   // Big enough that the lanes are nearly always full, small enough to stay in L1.
@@ -171,12 +172,10 @@ class ContactPairs {
 
   QUICKSAND_CONTACT_KERNEL void evaluate(const Contact& p, const Contact& q, int used) {
     const Arrays& a = a_;
-    const Vec3Pair x_i = lanes(a.position[p.i], a.position[q.i]);
-    const Vec3Pair shift = lanes(a.list->image_shift(a.image[p.k]), a.list->image_shift(a.image[q.k]));
-    const Vec3Pair d = (lanes(a.position[p.j], a.position[q.j]) + shift) - x_i;
+    const Vec3Pair d = lanes(p.d, q.d);
     const DoublePair r_i{a.radius[p.i], a.radius[q.i]}, r_j{a.radius[p.j], a.radius[q.j]};
     const DoublePair reach = r_i + r_j;
-    const DoublePair distance = closures::square_root(dot(d, d));
+    const DoublePair distance = closures::square_root(DoublePair{p.distance_squared, q.distance_squared});
     const Vec3Pair normal = (1.0 / distance) * d;
     const DoublePair delta = reach - distance;
     const DoublePair lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
@@ -517,23 +516,25 @@ void DemEngine::compute_forces_with(double spring_dt) {
     // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
     // touches it.
     if constexpr (OneMaterial && !Measure) {
-      ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, image, &list_, springs, force_out, torque_out},
+      ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out},
                               one_law, spring_dt, rolling, w_min);
+      const std::uint32_t* row_begin = row_start.data();
       QUICKSAND_OMP(omp for schedule(static) nowait)
       for (std::size_t i = 0; i < n; ++i) {
         const Vector3 x_i = position[i];
         const double r_i = radius[i];
-        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        for (std::uint32_t k = row_begin[i], row_end = row_begin[i + 1]; k < row_end; ++k) {
           const std::uint32_t j = second[k];
           const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
           const double reach = r_i + radius[j];
-          if (d.squaredNorm() >= reach * reach) {
+          const double distance_squared = d.squaredNorm();
+          if (distance_squared >= reach * reach) {
             // Apart: the contact and its history end.
             springs[k].setZero();
             continue;
           }
           ++contacts;
-          pairs.add(k, static_cast<std::uint32_t>(i), j);
+          pairs.add(k, static_cast<std::uint32_t>(i), j, d, distance_squared);
         }
       }
       pairs.finish();
