@@ -10,6 +10,7 @@
 #include "quicksand/closures/contact_kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #ifdef _OPENMP
 #include <omp.h>
@@ -143,6 +144,13 @@ class ContactPairs {
   // its squared length as the row found them.
   void add(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared) {
     found_[count_++] = {d, distance_squared, k, i, j};
+    if (count_ == capacity) evaluate();
+  }
+  // The same without a branch on contact (whether a listed pair touches follows no pattern the
+  // processor could predict): the pair is written down in any case and kept if `touching`.
+  void consider(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared, bool touching) {
+    found_[count_] = {d, distance_squared, k, i, j};
+    count_ += touching;
     if (count_ == capacity) evaluate();
   }
   // Evaluates what is left and adds the last row's sums.
@@ -528,13 +536,13 @@ void DemEngine::compute_forces_with(double spring_dt) {
           const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
           const double reach = r_i + radius[j];
           const double distance_squared = d.squaredNorm();
-          if (distance_squared >= reach * reach) {
-            // Apart: the contact and its history end.
-            springs[k].setZero();
-            continue;
-          }
-          ++contacts;
-          pairs.add(k, static_cast<std::uint32_t>(i), j, d, distance_squared);
+          const bool touching = !(distance_squared >= reach * reach);
+          // Apart: the contact and its history end (the spring's bits cleared, without a branch).
+          const std::uint64_t keep = -static_cast<std::uint64_t>(touching);
+          double* spring = springs[k].data();
+          for (int c = 0; c < 3; ++c) spring[c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(spring[c]) & keep);
+          contacts += touching;
+          pairs.consider(k, static_cast<std::uint32_t>(i), j, d, distance_squared, touching);
         }
       }
       pairs.finish();
