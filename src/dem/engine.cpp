@@ -140,14 +140,10 @@ class ContactPairs {
   ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
       : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
 
-  // Pair k (i, j), i's rows in ascending order, is in contact; d = x_j - x_i (nearest image) and
-  // its squared length as the row found them.
-  void add(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared) {
-    found_[count_++] = {d, distance_squared, k, i, j};
-    if (count_ == capacity) evaluate();
-  }
-  // The same without a branch on contact (whether a listed pair touches follows no pattern the
-  // processor could predict): the pair is written down in any case and kept if `touching`.
+  // Listed pair k (i, j), in the order of the rows, is `touching` or not; d = x_j - x_i (nearest
+  // image) and its squared length as the scan found them. Whether a listed pair touches follows
+  // no pattern a branch predictor could learn, so this takes no branch on it: the pair is
+  // written down in any case and kept if touching.
   void consider(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared, bool touching) {
     found_[count_] = {d, distance_squared, k, i, j};
     count_ += touching;
@@ -526,75 +522,79 @@ void DemEngine::compute_forces_with(double spring_dt) {
     if constexpr (OneMaterial && !Measure) {
       ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out},
                               one_law, spring_dt, rolling, w_min);
-      const std::uint32_t* row_begin = row_start.data();
-      QUICKSAND_OMP(omp for schedule(static) nowait)
-      for (std::size_t i = 0; i < n; ++i) {
-        const Vector3 x_i = position[i];
-        const double r_i = radius[i];
-        for (std::uint32_t k = row_begin[i], row_end = row_begin[i + 1]; k < row_end; ++k) {
-          const std::uint32_t j = second[k];
-          const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
-          const double reach = r_i + radius[j];
-          const double distance_squared = d.squaredNorm();
-          const bool touching = !(distance_squared >= reach * reach);
-          // Apart: the contact and its history end (the spring's bits cleared, without a branch).
-          const std::uint64_t keep = -static_cast<std::uint64_t>(touching);
-          double* spring = springs[k].data();
-          for (int c = 0; c < 3; ++c) spring[c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(spring[c]) & keep);
-          contacts += touching;
-          pairs.consider(k, static_cast<std::uint32_t>(i), j, d, distance_squared, touching);
-        }
+      // The thread's rows as one run of pairs: a loop per row would end at a different count each
+      // time (a mispredicted branch per row).
+#ifdef _OPENMP
+      const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+#else
+      const std::size_t team = 1;
+#endif
+      const std::size_t me = static_cast<std::size_t>(thread);
+      const std::size_t rows_begin = n * me / team, rows_end = n * (me + 1) / team;
+      const std::uint32_t* first = list_.first().data();
+      for (std::uint32_t k = row_start[rows_begin], pairs_end = row_start[rows_end]; k < pairs_end; ++k) {
+        const std::uint32_t i = first[k], j = second[k];
+        const Vector3 d = position[j] + list_.image_shift(image[k]) - position[i];
+        const double reach = radius[i] + radius[j];
+        const double distance_squared = d.squaredNorm();
+        const bool touching = !(distance_squared >= reach * reach);
+        // Apart: the contact and its history end (the spring's bits cleared, without a branch).
+        const std::uint64_t keep = -static_cast<std::uint64_t>(touching);
+        double* spring = springs[k].data();
+        for (int c = 0; c < 3; ++c) spring[c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(spring[c]) & keep);
+        contacts += touching;
+        pairs.consider(k, i, j, d, distance_squared, touching);
       }
       pairs.finish();
       QUICKSAND_OMP(omp barrier)
     } else {
-    // Row by row of the half list: sphere i's state stays in registers and its force and torque
-    // are summed locally, written once per row.
-    QUICKSAND_OMP(omp for schedule(static))
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t row_end = row_start[i + 1];
-      if (row_start[i] == row_end) continue;
-      const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
-      const double r_i = radius[i];
-      const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
-      Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
-      for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
-        const std::uint32_t j = second[k];
-        const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
-        const double r_j = radius[j];
-        const double reach = r_i + r_j;
-        const double distance_squared = d.squaredNorm();
-        if (distance_squared >= reach * reach) {
-          // Apart: the contact and its history end.
-          springs[k].setZero();
-          continue;
+      // Row by row of the half list: sphere i's state stays in registers and its force and torque
+      // are summed locally, written once per row.
+      QUICKSAND_OMP(omp for schedule(static))
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t row_end = row_start[i + 1];
+        if (row_start[i] == row_end) continue;
+        const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
+        const double r_i = radius[i];
+        const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
+        Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
+        for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
+          const std::uint32_t j = second[k];
+          const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
+          const double r_j = radius[j];
+          const double reach = r_i + r_j;
+          const double distance_squared = d.squaredNorm();
+          if (distance_squared >= reach * reach) {
+            // Apart: the contact and its history end.
+            springs[k].setZero();
+            continue;
+          }
+          ++contacts;
+          const double distance = std::sqrt(distance_squared);
+          const Vector3 normal = (1.0 / distance) * d;
+          const double delta = reach - distance;
+          const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+          const Vector3 w_j = angular_velocity[j];
+          // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+          const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
+          const auto [r_eff, m_eff] = radius_mass[k];
+          const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
+          const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
+                                                          springs[k], spring_dt, rolling, w_min);
+          force_i += c.force;
+          torque_i += c.torque_i;
+          force_out[j] -= c.force;
+          torque_out[j] += c.torque_j;
+          if constexpr (Measure) {
+            // The contact point lies l_i n from i and -l_j n from j, where -force acts.
+            const Eigen::Matrix3d moment = normal * c.force.transpose();
+            stress_moments_[i] += lever_i * moment;
+            stress_moments_[j] += lever_j * moment;
+          }
         }
-        ++contacts;
-        const double distance = std::sqrt(distance_squared);
-        const Vector3 normal = (1.0 / distance) * d;
-        const double delta = reach - distance;
-        const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
-        const Vector3 w_j = angular_velocity[j];
-        // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
-        const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
-        const auto [r_eff, m_eff] = radius_mass[k];
-        const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
-        const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
-                                                        springs[k], spring_dt, rolling, w_min);
-        force_i += c.force;
-        torque_i += c.torque_i;
-        force_out[j] -= c.force;
-        torque_out[j] += c.torque_j;
-        if constexpr (Measure) {
-          // The contact point lies l_i n from i and -l_j n from j, where -force acts.
-          const Eigen::Matrix3d moment = normal * c.force.transpose();
-          stress_moments_[i] += lever_i * moment;
-          stress_moments_[j] += lever_j * moment;
-        }
+        force_out[i] += force_i;
+        torque_out[i] += torque_i;
       }
-      force_out[i] += force_i;
-      torque_out[i] += torque_i;
-    }
     }
 
     if (threads > 1) {
