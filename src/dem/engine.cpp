@@ -78,40 +78,48 @@ template <class Law> PairLaw<Law> pair_law(const PairContactLaw& pair) {
   return {law_of<Law>(pair), pair.friction, pair.rolling_friction};
 }
 
+using closures::Vec3;
+
 // One contact's force on sphere i and the torques on i and j (j may be a wall), from the
-// closures' kernels; the tangential spring is updated in place.
+// closures' kernels, and its tangential spring updated; for one contact (Real = double) or two
+// in lanes (Real = DoublePair).
+template <class Real>
 struct ContactResponse {
-  Vector3 force;     // on i [N]; j receives -force
-  Vector3 torque_i;  // [N m]
-  Vector3 torque_j;
+  Vec3<Real> force;     // on i [N]; j receives -force
+  Vec3<Real> torque_i;  // [N m]
+  Vec3<Real> torque_j;
+  Vec3<Real> spring;    // xi [m]
 };
-template <class Law>
-QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairLaw<Law>& pair, const Vector3& normal, double delta,
-                                                          const Vector3& v_c, double lever_i, double lever_j,
-                                                          const Vector3& w_rel, double r_eff, double m_eff, Vector3& spring,
-                                                          double spring_dt, bool rolling, double w_min) {
+template <class Law, class Real>
+QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<Law>& pair, const Vec3<Real>& normal, Real delta,
+                                                                const Vec3<Real>& v_c, Real lever_i, Real lever_j,
+                                                                const Vec3<Real>& w_rel, Real r_eff, Real m_eff,
+                                                                const Vec3<Real>& spring, double spring_dt, bool rolling,
+                                                                double w_min) {
   // v_n = v_c . n > 0 while approaching
-  const double v_n = v_c.dot(normal);
-  const closures::ContactCoefficients c = pair.law(delta, v_n, r_eff, m_eff);
+  const Real v_n = dot(v_c, normal);
+  const closures::ContactCoefficientsOf<Real> c = pair.law(delta, v_n, r_eff, m_eff);
   // The normal force pushes i back along -n.
-  ContactResponse out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
+  ContactResponse<Real> out{-c.normal_force * normal, {}, {}, spring};
   if (pair.friction > 0.0) {
-    const closures::TangentialContact t =
-        closures::coulomb_tangential_kernel(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
-    spring = t.spring;
-    out.force += t.force;
+    const closures::TangentialContactOf<Real> t =
+        closures::coulomb_tangential_lanes(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
+    out.spring = t.spring;
+    out.force = out.force + t.force;
     // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
-    const Vector3 arm_torque = normal.cross(t.force);
+    const Vec3<Real> arm_torque = cross(normal, t.force);
     out.torque_i = lever_i * arm_torque;
     out.torque_j = lever_j * arm_torque;
   }
   if (rolling) {
-    const Vector3 m_r = closures::rolling_resistance_torque_kernel(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
-    out.torque_i += m_r;
-    out.torque_j -= m_r;
+    const Vec3<Real> m_r = closures::rolling_resistance_torque_lanes(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
+    out.torque_i = out.torque_i + m_r;
+    out.torque_j = out.torque_j - m_r;
   }
   return out;
 }
+using closures::eigen;
+using closures::vec3;
 
 using closures::DoublePair;
 using Vec3Pair = closures::Vec3<DoublePair>;
@@ -191,35 +199,15 @@ class ContactPairs {
     const DoublePair r_eff{a.radius_mass[p.k][0], a.radius_mass[q.k][0]};
     const DoublePair m_eff{a.radius_mass[p.k][1], a.radius_mass[q.k][1]};
 
-    // As contact_response.
-    const DoublePair v_n = dot(v_c, normal);
-    const closures::ContactCoefficientsOf<DoublePair> c = law_.law(delta, v_n, r_eff, m_eff);
-    Vec3Pair force = -c.normal_force * normal;
-    Vec3Pair torque_i{}, torque_j{};
-    Vec3Pair spring{};
-    if (law_.friction > 0.0) {
-      const closures::TangentialContactOf<DoublePair> t = closures::coulomb_tangential_lanes(
-          lanes(a.springs[p.k], a.springs[q.k]), normal, v_c, c.k_t, c.c_t, law_.friction, c.normal_force, spring_dt_);
-      spring = t.spring;
-      force = force + t.force;
-      const Vec3Pair arm_torque = cross(normal, t.force);
-      torque_i = lever_i * arm_torque;
-      torque_j = lever_j * arm_torque;
-    }
-    if (rolling_) {
-      const Vec3Pair m_r =
-          closures::rolling_resistance_torque_lanes(w_i - w_j, law_.rolling_friction, r_eff, c.normal_force, w_min_);
-      torque_i = torque_i + m_r;
-      torque_j = torque_j - m_r;
-    }
-
-    add(p, lane(force, 0), lane(torque_i, 0), lane(torque_j, 0), lane(spring, 0));
-    if (used == 2) add(q, lane(force, 1), lane(torque_i, 1), lane(torque_j, 1), lane(spring, 1));
+    const ContactResponse<DoublePair> c = contact_response(law_, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
+                                                           lanes(a.springs[p.k], a.springs[q.k]), spring_dt_, rolling_, w_min_);
+    add(p, lane(c.force, 0), lane(c.torque_i, 0), lane(c.torque_j, 0), lane(c.spring, 0));
+    if (used == 2) add(q, lane(c.force, 1), lane(c.torque_i, 1), lane(c.torque_j, 1), lane(c.spring, 1));
   }
 
   void add(const Contact& contact, const Vector3& force, const Vector3& torque_i, const Vector3& torque_j,
            const Vector3& spring) {
-    if (law_.friction > 0.0) a_.springs[contact.k] = spring;
+    a_.springs[contact.k] = spring;
     if (contact.i != row_) {
       add_row_sums();
       row_ = contact.i;
@@ -579,15 +567,17 @@ void DemEngine::compute_forces_with(double spring_dt) {
           const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
           const auto [r_eff, m_eff] = radius_mass[k];
           const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
-          const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
-                                                          springs[k], spring_dt, rolling, w_min);
-          force_i += c.force;
-          torque_i += c.torque_i;
-          force_out[j] -= c.force;
-          torque_out[j] += c.torque_j;
+          const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
+                                                             vec3(w_i - w_j), r_eff, m_eff, vec3(springs[k]), spring_dt, rolling, w_min);
+          const Vector3 force_c = eigen(c.force);
+          springs[k] = eigen(c.spring);
+          force_i += force_c;
+          torque_i += eigen(c.torque_i);
+          force_out[j] -= force_c;
+          torque_out[j] += eigen(c.torque_j);
           if constexpr (Measure) {
             // The contact point lies l_i n from i and -l_j n from j, where -force acts.
-            const Eigen::Matrix3d moment = normal * c.force.transpose();
+            const Eigen::Matrix3d moment = normal * force_c.transpose();
             stress_moments_[i] += lever_i * moment;
             stress_moments_[j] += lever_j * moment;
           }
@@ -634,13 +624,16 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const Vector3 w_i = angular_velocity[i];
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
         const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
-        const ContactResponse c = contact_response<Law>(law, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
-                                                        wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
-        force[i] += c.force;
-        torque[i] += c.torque_i;
+        Vector3& spring = wall_springs[i * wall_count + w];
+        const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i), r_i,
+                                                           mass[i], vec3(spring), spring_dt, rolling, w_min);
+        const Vector3 force_c = eigen(c.force);
+        spring = eigen(c.spring);
+        force[i] += force_c;
+        torque[i] += eigen(c.torque_i);
         if constexpr (Measure) {
-          wall_forces_[w] -= c.force;
-          stress_moments_[i] += lever * normal * c.force.transpose();
+          wall_forces_[w] -= force_c;
+          stress_moments_[i] += lever * normal * force_c.transpose();
         }
       }
     }
