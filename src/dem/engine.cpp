@@ -82,7 +82,11 @@ using closures::Vec3;
 
 // One contact's force on sphere i and the torques on i and j (j may be a wall), from the
 // closures' kernels, and its tangential spring updated; for one contact (Real = double) or two
-// in lanes (Real = DoublePair).
+// in lanes (Real = DoublePair). w_i, w_j are the angular velocities (a wall's is zero).
+// `spring()` gives the spring before the update: it is read where the friction needs it, after
+// the normal law, so that it does not hold registers through it; likewise the results are kept
+// in local vectors and put together at the return (GCC kept the members of a response being
+// filled in on the stack, and the lanes' evaluation ran 10% slower).
 template <class Real>
 struct ContactResponse {
   Vec3<Real> force;     // on i [N]; j receives -force
@@ -90,33 +94,35 @@ struct ContactResponse {
   Vec3<Real> torque_j;
   Vec3<Real> spring;    // xi [m]
 };
-template <class Law, class Real>
-QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<Law>& pair, const Vec3<Real>& normal, Real delta,
-                                                                const Vec3<Real>& v_c, Real lever_i, Real lever_j,
-                                                                const Vec3<Real>& w_rel, Real r_eff, Real m_eff,
-                                                                const Vec3<Real>& spring, double spring_dt, bool rolling,
+template <class Law, class Real, class Spring>
+QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<Law>& pair, Vec3<Real> normal, Real delta,
+                                                                Vec3<Real> v_c, Real lever_i, Real lever_j,
+                                                                Vec3<Real> w_i, Vec3<Real> w_j, Real r_eff, Real m_eff,
+                                                                const Spring& spring, double spring_dt, bool rolling,
                                                                 double w_min) {
   // v_n = v_c . n > 0 while approaching
   const Real v_n = dot(v_c, normal);
   const closures::ContactCoefficientsOf<Real> c = pair.law(delta, v_n, r_eff, m_eff);
   // The normal force pushes i back along -n.
-  ContactResponse<Real> out{-c.normal_force * normal, {}, {}, spring};
+  Vec3<Real> force = -c.normal_force * normal, torque_i{}, torque_j{}, new_spring;
   if (pair.friction > 0.0) {
     const closures::TangentialContactOf<Real> t =
-        closures::coulomb_tangential_lanes(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
-    out.spring = t.spring;
-    out.force = out.force + t.force;
+        closures::coulomb_tangential_lanes(spring(), normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
+    new_spring = t.spring;
+    force = force + t.force;
     // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
     const Vec3<Real> arm_torque = cross(normal, t.force);
-    out.torque_i = lever_i * arm_torque;
-    out.torque_j = lever_j * arm_torque;
+    torque_i = lever_i * arm_torque;
+    torque_j = lever_j * arm_torque;
+  } else {
+    new_spring = spring();
   }
   if (rolling) {
-    const Vec3<Real> m_r = closures::rolling_resistance_torque_lanes(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
-    out.torque_i = out.torque_i + m_r;
-    out.torque_j = out.torque_j - m_r;
+    const Vec3<Real> m_r = closures::rolling_resistance_torque_lanes(w_i - w_j, pair.rolling_friction, r_eff, c.normal_force, w_min);
+    torque_i = torque_i + m_r;
+    torque_j = torque_j - m_r;
   }
-  return out;
+  return {force, torque_i, torque_j, new_spring};
 }
 using closures::eigen;
 using closures::vec3;
@@ -199,8 +205,9 @@ class ContactPairs {
     const DoublePair r_eff{a.radius_mass[p.k][0], a.radius_mass[q.k][0]};
     const DoublePair m_eff{a.radius_mass[p.k][1], a.radius_mass[q.k][1]};
 
-    const ContactResponse<DoublePair> c = contact_response(law_, normal, delta, v_c, lever_i, lever_j, w_i - w_j, r_eff, m_eff,
-                                                           lanes(a.springs[p.k], a.springs[q.k]), spring_dt_, rolling_, w_min_);
+    const ContactResponse<DoublePair> c = contact_response(law_, normal, delta, v_c, lever_i, lever_j, w_i, w_j, r_eff, m_eff,
+                                                           [&] { return lanes(a.springs[p.k], a.springs[q.k]); }, spring_dt_,
+                                                           rolling_, w_min_);
     add(p, lane(c.force, 0), lane(c.torque_i, 0), lane(c.torque_j, 0), lane(c.spring, 0));
     if (used == 2) add(q, lane(c.force, 1), lane(c.torque_i, 1), lane(c.torque_j, 1), lane(c.spring, 1));
   }
@@ -568,7 +575,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
           const auto [r_eff, m_eff] = radius_mass[k];
           const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
           const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
-                                                             vec3(w_i - w_j), r_eff, m_eff, vec3(springs[k]), spring_dt, rolling, w_min);
+                                                             vec3(w_i), vec3(w_j), r_eff, m_eff, [&] { return vec3(springs[k]); }, spring_dt,
+                                                             rolling, w_min);
           const Vector3 force_c = eigen(c.force);
           springs[k] = eigen(c.spring);
           force_i += force_c;
@@ -625,8 +633,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
         const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
         Vector3& spring = wall_springs[i * wall_count + w];
-        const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i), r_i,
-                                                           mass[i], vec3(spring), spring_dt, rolling, w_min);
+        const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i), Vec3<double>{}, r_i,
+                                                           mass[i], [&] { return vec3(spring); }, spring_dt, rolling, w_min);
         const Vector3 force_c = eigen(c.force);
         spring = eigen(c.spring);
         force[i] += force_c;
