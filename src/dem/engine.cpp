@@ -10,6 +10,7 @@
 #include "quicksand/closures/contact_kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #ifdef _OPENMP
 #include <omp.h>
@@ -64,41 +65,184 @@ std::vector<Smallest> smallest_spheres(const DemSettings& settings, const Partic
   return smallest;
 }
 
-// One contact's force on sphere i and the torques on i and j (j may be a wall), from the
-// closures' kernels; the tangential spring is updated in place.
-struct ContactResponse {
-  Vector3 force;     // on i [N]; j receives -force
-  Vector3 torque_i;  // [N m]
-  Vector3 torque_j;
-};
+// What the contact loop needs of a pair's law, copied out of the table: with one material it is
+// the same for every pair and is held in local variables, which the loop's force writes cannot
+// alias (a table entry read through a pointer is reloaded after each write).
 template <class Law>
-QUICKSAND_CONTACT_KERNEL ContactResponse contact_response(const PairContactLaw& pair, const Vector3& normal, double delta,
-                                                          const Vector3& v_c, double lever_i, double lever_j,
-                                                          const Vector3& w_rel, double r_eff, double m_eff, Vector3& spring,
-                                                          double spring_dt, bool rolling, double w_min) {
-  const Law& law = law_of<Law>(pair);
+struct PairLaw {
+  Law law;
+  double friction;          // mu [-]
+  double rolling_friction;  // mu_r [-]
+};
+template <class Law> PairLaw<Law> pair_law(const PairContactLaw& pair) {
+  return {law_of<Law>(pair), pair.friction, pair.rolling_friction};
+}
+
+using closures::Vec3;
+
+// One contact's force on sphere i and the torques on i and j (j may be a wall), from the
+// closures' kernels, and its tangential spring updated; for one contact (Real = double) or two
+// in lanes (Real = DoublePair). w_i, w_j are the angular velocities (a wall's is zero).
+// `spring()` gives the spring before the update: it is read where the friction needs it, after
+// the normal law, so that it does not hold registers through it; likewise the results are kept
+// in local vectors and put together at the return (GCC kept the members of a response being
+// filled in on the stack, and the lanes' evaluation ran 10% slower).
+template <class Real>
+struct ContactResponse {
+  Vec3<Real> force;     // on i [N]; j receives -force
+  Vec3<Real> torque_i;  // [N m]
+  Vec3<Real> torque_j;
+  Vec3<Real> spring;    // xi [m]
+};
+template <class Law, class Real, class Spring>
+QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<Law>& pair, Vec3<Real> normal, Real delta,
+                                                                Vec3<Real> v_c, Real lever_i, Real lever_j,
+                                                                Vec3<Real> w_i, Vec3<Real> w_j, Real r_eff, Real m_eff,
+                                                                const Spring& spring, double spring_dt, bool rolling,
+                                                                double w_min) {
   // v_n = v_c . n > 0 while approaching
-  const double v_n = v_c.dot(normal);
-  const closures::ContactCoefficients c = law(delta, v_n, r_eff, m_eff);
+  const Real v_n = dot(v_c, normal);
+  const closures::ContactCoefficientsOf<Real> c = pair.law(delta, v_n, r_eff, m_eff);
   // The normal force pushes i back along -n.
-  ContactResponse out{-c.normal_force * normal, Vector3::Zero(), Vector3::Zero()};
+  Vec3<Real> force = -c.normal_force * normal, torque_i{}, torque_j{}, new_spring;
   if (pair.friction > 0.0) {
-    const closures::TangentialContact t =
-        closures::coulomb_tangential_kernel(spring, normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
-    spring = t.spring;
-    out.force += t.force;
+    const closures::TangentialContactOf<Real> t =
+        closures::coulomb_tangential_lanes(spring(), normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
+    new_spring = t.spring;
+    force = force + t.force;
     // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
-    const Vector3 arm_torque = normal.cross(t.force);
-    out.torque_i = lever_i * arm_torque;
-    out.torque_j = lever_j * arm_torque;
+    const Vec3<Real> arm_torque = cross(normal, t.force);
+    torque_i = lever_i * arm_torque;
+    torque_j = lever_j * arm_torque;
+  } else {
+    new_spring = spring();
   }
   if (rolling) {
-    const Vector3 m_r = closures::rolling_resistance_torque_kernel(w_rel, pair.rolling_friction, r_eff, c.normal_force, w_min);
-    out.torque_i += m_r;
-    out.torque_j -= m_r;
+    const Vec3<Real> m_r = closures::rolling_resistance_torque_lanes(w_i - w_j, pair.rolling_friction, r_eff, c.normal_force, w_min);
+    torque_i = torque_i + m_r;
+    torque_j = torque_j - m_r;
   }
-  return out;
+  return {force, torque_i, torque_j, new_spring};
 }
+using closures::eigen;
+using closures::vec3;
+
+using closures::DoublePair;
+using Vec3Pair = closures::Vec3<DoublePair>;
+
+// Sphere a's and sphere b's vector in the two lanes.
+inline Vec3Pair lanes(const Vector3& a, const Vector3& b) {
+  return {DoublePair{a[0], b[0]}, DoublePair{a[1], b[1]}, DoublePair{a[2], b[2]}};
+}
+inline Vector3 lane(const Vec3Pair& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
+
+// The sphere-sphere contacts of one thread's rows when every sphere is of one material and
+// nothing is measured (the common case): contact_response's physics, evaluated two contacts at
+// a time in the lanes of DoublePairs. The contacts are collected as the rows find them and
+// evaluated in batches; their forces are added in the row-by-row loop's order (each contact's
+// reaction on j at once, sphere i's own sum over its row when the row is done).
+template <class Law>
+class ContactPairs {
+ public:
+  struct Arrays {
+    const Vector3 *position, *velocity, *angular_velocity;
+    const double* radius;
+    const std::array<double, 2>* radius_mass;  // R*, m* of each pair
+    Vector3* springs;
+    Vector3 *force, *torque;  // this thread's sums
+  };
+  ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
+      : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
+
+  // Listed pair k (i, j), in the order of the rows, is `touching` or not; d = x_j - x_i (nearest
+  // image) and its squared length as the scan found them. Whether a listed pair touches follows
+  // no pattern a branch predictor could learn, so this takes no branch on it: the pair is
+  // written down in any case and kept if touching.
+  void consider(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Vector3& d, double distance_squared, bool touching) {
+    found_[count_] = {d, distance_squared, k, i, j};
+    count_ += touching;
+    if (count_ == capacity) evaluate();
+  }
+  // Evaluates what is left and adds the last row's sums.
+  void finish() {
+    evaluate();
+    add_row_sums();
+  }
+
+ private:
+  struct Contact {
+    Vector3 d;
+    double distance_squared;
+    std::uint32_t k, i, j;
+  };
+  // Big enough that the lanes are nearly always full, small enough to stay in L1.
+  static constexpr std::size_t capacity = 64;
+
+  void evaluate() {
+    for (std::size_t c = 0; c < count_; c += 2) {
+      // An odd last contact fills both lanes; the second is not added.
+      const Contact& p = found_[c];
+      const Contact& q = found_[c + 1 < count_ ? c + 1 : c];
+      evaluate(p, q, c + 1 < count_ ? 2 : 1);
+    }
+    count_ = 0;
+  }
+
+  QUICKSAND_CONTACT_KERNEL void evaluate(const Contact& p, const Contact& q, int used) {
+    const Arrays& a = a_;
+    const Vec3Pair d = lanes(p.d, q.d);
+    const DoublePair r_i{a.radius[p.i], a.radius[q.i]}, r_j{a.radius[p.j], a.radius[q.j]};
+    const DoublePair reach = r_i + r_j;
+    const DoublePair distance = closures::square_root(DoublePair{p.distance_squared, q.distance_squared});
+    const Vec3Pair normal = (1.0 / distance) * d;
+    const DoublePair delta = reach - distance;
+    const DoublePair lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+    const Vec3Pair w_i = lanes(a.angular_velocity[p.i], a.angular_velocity[q.i]);
+    const Vec3Pair w_j = lanes(a.angular_velocity[p.j], a.angular_velocity[q.j]);
+    // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+    const Vec3Pair v_c = (lanes(a.velocity[p.i], a.velocity[q.i]) - lanes(a.velocity[p.j], a.velocity[q.j])) +
+                         cross(lever_i * w_i + lever_j * w_j, normal);
+    const DoublePair r_eff{a.radius_mass[p.k][0], a.radius_mass[q.k][0]};
+    const DoublePair m_eff{a.radius_mass[p.k][1], a.radius_mass[q.k][1]};
+
+    const ContactResponse<DoublePair> c = contact_response(law_, normal, delta, v_c, lever_i, lever_j, w_i, w_j, r_eff, m_eff,
+                                                           [&] { return lanes(a.springs[p.k], a.springs[q.k]); }, spring_dt_,
+                                                           rolling_, w_min_);
+    add(p, lane(c.force, 0), lane(c.torque_i, 0), lane(c.torque_j, 0), lane(c.spring, 0));
+    if (used == 2) add(q, lane(c.force, 1), lane(c.torque_i, 1), lane(c.torque_j, 1), lane(c.spring, 1));
+  }
+
+  void add(const Contact& contact, const Vector3& force, const Vector3& torque_i, const Vector3& torque_j,
+           const Vector3& spring) {
+    a_.springs[contact.k] = spring;
+    if (contact.i != row_) {
+      add_row_sums();
+      row_ = contact.i;
+    }
+    row_force_ += force;
+    row_torque_ += torque_i;
+    a_.force[contact.j] -= force;
+    a_.torque[contact.j] += torque_j;
+  }
+  void add_row_sums() {
+    if (row_ == none) return;
+    a_.force[row_] += row_force_;
+    a_.torque[row_] += row_torque_;
+    row_force_.setZero();
+    row_torque_.setZero();
+  }
+
+  Arrays a_;
+  PairLaw<Law> law_;
+  double spring_dt_;
+  bool rolling_;
+  double w_min_;
+  Contact found_[capacity];
+  std::size_t count_ = 0;
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t row_ = none;  // the row whose sums these are
+  Vector3 row_force_ = Vector3::Zero(), row_torque_ = Vector3::Zero();
+};
 
 }  // namespace
 
@@ -330,20 +474,28 @@ void DemEngine::compute_forces(double spring_dt) {
     wall_forces_.assign(walls_.size(), Vector3::Zero());
     stress_moments_.assign(particles_.size(), Eigen::Matrix3d::Zero());
     if (linear)
-      compute_forces_with<closures::LinearSpringDashpotKernel, true>(spring_dt);
+      compute_forces_for<closures::LinearSpringDashpotKernel, true>(spring_dt);
     else
-      compute_forces_with<closures::HertzMindlinKernel, true>(spring_dt);
+      compute_forces_for<closures::HertzMindlinKernel, true>(spring_dt);
     measure_next_ = false;
     // The forces of the step being taken: at time_ + dt (the step's time is advanced after them).
     measured_time_ = time_ + spring_dt;
   } else if (linear) {
-    compute_forces_with<closures::LinearSpringDashpotKernel, false>(spring_dt);
+    compute_forces_for<closures::LinearSpringDashpotKernel, false>(spring_dt);
   } else {
-    compute_forces_with<closures::HertzMindlinKernel, false>(spring_dt);
+    compute_forces_for<closures::HertzMindlinKernel, false>(spring_dt);
   }
 }
 
 template <class Law, bool Measure>
+void DemEngine::compute_forces_for(double spring_dt) {
+  if (settings_.materials.size() == 1)
+    compute_forces_with<Law, Measure, true>(spring_dt);
+  else
+    compute_forces_with<Law, Measure, false>(spring_dt);
+}
+
+template <class Law, bool Measure, bool OneMaterial>
 void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
@@ -374,6 +526,10 @@ void DemEngine::compute_forces_with(double spring_dt) {
   Vector3* force = p.force.data();
   Vector3* torque = p.torque.data();
   long contacts = 0;
+  // With one material every sphere pair has the law of pair_laws_[0] and every wall contact that
+  // of pair_laws_[1].
+  const PairLaw<Law> one_law = pair_law<Law>(pair_laws_[0]);
+  const PairLaw<Law> one_wall_law = pair_law<Law>(pair_laws_[stride - 1]);
 
   QUICKSAND_OMP(omp parallel num_threads(threads) if (threads > 1) reduction(+ : contacts))
   {
@@ -393,52 +549,87 @@ void DemEngine::compute_forces_with(double spring_dt) {
       torque[i].setZero();
     }
 
-    // Row by row of the half list: sphere i's state stays in registers and its force and torque
-    // are summed locally, written once per row. A thread takes a block of rows; the pair's
-    // spring belongs to its row, so only that thread touches it.
-    QUICKSAND_OMP(omp for schedule(static))
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t row_end = row_start[i + 1];
-      if (row_start[i] == row_end) continue;
-      const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
-      const double r_i = radius[i];
-      const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
-      Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
-      for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
-        const std::uint32_t j = second[k];
-        const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
-        const double r_j = radius[j];
-        const double reach = r_i + r_j;
+    // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
+    // touches it.
+    if constexpr (OneMaterial && !Measure) {
+      ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out},
+                              one_law, spring_dt, rolling, w_min);
+      // The thread's rows as one run of pairs: a loop per row would end at a different count each
+      // time (a mispredicted branch per row).
+#ifdef _OPENMP
+      const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+#else
+      const std::size_t team = 1;
+#endif
+      const std::size_t me = static_cast<std::size_t>(thread);
+      const std::size_t rows_begin = n * me / team, rows_end = n * (me + 1) / team;
+      const std::uint32_t* first = list_.first().data();
+      for (std::uint32_t k = row_start[rows_begin], pairs_end = row_start[rows_end]; k < pairs_end; ++k) {
+        const std::uint32_t i = first[k], j = second[k];
+        const Vector3 d = position[j] + list_.image_shift(image[k]) - position[i];
+        const double reach = radius[i] + radius[j];
         const double distance_squared = d.squaredNorm();
-        if (distance_squared >= reach * reach) {
-          // Apart: the contact and its history end.
-          springs[k].setZero();
-          continue;
-        }
-        ++contacts;
-        const double distance = std::sqrt(distance_squared);
-        const Vector3 normal = (1.0 / distance) * d;
-        const double delta = reach - distance;
-        const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
-        const Vector3 w_j = angular_velocity[j];
-        // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
-        const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
-        const auto [r_eff, m_eff] = radius_mass[k];
-        const ContactResponse c = contact_response<Law>(laws_i[material[j]], normal, delta, v_c, lever_i, lever_j, w_i - w_j,
-                                                        r_eff, m_eff, springs[k], spring_dt, rolling, w_min);
-        force_i += c.force;
-        torque_i += c.torque_i;
-        force_out[j] -= c.force;
-        torque_out[j] += c.torque_j;
-        if constexpr (Measure) {
-          // The contact point lies l_i n from i and -l_j n from j, where -force acts.
-          const Eigen::Matrix3d moment = normal * c.force.transpose();
-          stress_moments_[i] += lever_i * moment;
-          stress_moments_[j] += lever_j * moment;
-        }
+        const bool touching = !(distance_squared >= reach * reach);
+        // Apart: the contact and its history end (the spring's bits cleared, without a branch).
+        const std::uint64_t keep = -static_cast<std::uint64_t>(touching);
+        double* spring = springs[k].data();
+        for (int c = 0; c < 3; ++c) spring[c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(spring[c]) & keep);
+        contacts += touching;
+        pairs.consider(k, i, j, d, distance_squared, touching);
       }
-      force_out[i] += force_i;
-      torque_out[i] += torque_i;
+      pairs.finish();
+      QUICKSAND_OMP(omp barrier)
+    } else {
+      // Row by row of the half list: sphere i's state stays in registers and its force and torque
+      // are summed locally, written once per row.
+      QUICKSAND_OMP(omp for schedule(static))
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t row_end = row_start[i + 1];
+        if (row_start[i] == row_end) continue;
+        const Vector3 x_i = position[i], v_i = velocity[i], w_i = angular_velocity[i];
+        const double r_i = radius[i];
+        const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
+        Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
+        for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
+          const std::uint32_t j = second[k];
+          const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
+          const double r_j = radius[j];
+          const double reach = r_i + r_j;
+          const double distance_squared = d.squaredNorm();
+          if (distance_squared >= reach * reach) {
+            // Apart: the contact and its history end.
+            springs[k].setZero();
+            continue;
+          }
+          ++contacts;
+          const double distance = std::sqrt(distance_squared);
+          const Vector3 normal = (1.0 / distance) * d;
+          const double delta = reach - distance;
+          const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
+          const Vector3 w_j = angular_velocity[j];
+          // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
+          const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
+          const auto [r_eff, m_eff] = radius_mass[k];
+          const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
+          const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
+                                                             vec3(w_i), vec3(w_j), r_eff, m_eff, [&] { return vec3(springs[k]); }, spring_dt,
+                                                             rolling, w_min);
+          const Vector3 force_c = eigen(c.force);
+          springs[k] = eigen(c.spring);
+          force_i += force_c;
+          torque_i += eigen(c.torque_i);
+          force_out[j] -= force_c;
+          torque_out[j] += eigen(c.torque_j);
+          if constexpr (Measure) {
+            // The contact point lies l_i n from i and -l_j n from j, where -force acts.
+            const Eigen::Matrix3d moment = normal * force_c.transpose();
+            stress_moments_[i] += lever_i * moment;
+            stress_moments_[j] += lever_j * moment;
+          }
+        }
+        force_out[i] += force_i;
+        torque_out[i] += torque_i;
+      }
     }
 
     if (threads > 1) {
@@ -470,7 +661,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double gap = side * (position[i][a] - wall_position);
         const double r_i = radius[i];
         if (gap >= r_i) {
-          wall_springs[i * wall_count + w].setZero();
+          Vector3& spring = wall_springs[i * wall_count + w];
+          if (spring[0] != 0.0 || spring[1] != 0.0 || spring[2] != 0.0) spring.setZero();
           continue;
         }
         if (has_openings && std::any_of(wall.openings.begin(), wall.openings.end(),
@@ -483,14 +675,17 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double lever = r_i - 0.5 * delta;
         const Vector3 w_i = angular_velocity[i];
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
-        const PairContactLaw& pair = pair_laws_[material[i] * stride + wall_material];
-        const ContactResponse c = contact_response<Law>(pair, normal, delta, v_c, lever, 0.0, w_i, r_i, mass[i],
-                                                        wall_springs[i * wall_count + w], spring_dt, rolling, w_min);
-        force[i] += c.force;
-        torque[i] += c.torque_i;
+        const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
+        Vector3& spring = wall_springs[i * wall_count + w];
+        const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i), Vec3<double>{}, r_i,
+                                                           mass[i], [&] { return vec3(spring); }, spring_dt, rolling, w_min);
+        const Vector3 force_c = eigen(c.force);
+        spring = eigen(c.spring);
+        force[i] += force_c;
+        torque[i] += eigen(c.torque_i);
         if constexpr (Measure) {
-          wall_forces_[w] -= c.force;
-          stress_moments_[i] += lever * normal * c.force.transpose();
+          wall_forces_[w] -= force_c;
+          stress_moments_[i] += lever * normal * force_c.transpose();
         }
       }
     }
