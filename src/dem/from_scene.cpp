@@ -94,8 +94,6 @@ DemSettings dem_settings(const scene::Scene& scene) {
 namespace quicksand::dem {
 namespace {
 
-double sphere_volume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
-
 std::string number_text(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", value);

@@ -117,7 +117,7 @@ TEST_CASE("a sphere bounces off a wall with the wall's material", "[dem][collisi
   SECTION("restitution, and Hertz's time when elastic") for (double e : {0.3, 0.6, 1.0}) {
     CAPTURE(e);
     DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(e));
-    settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+    settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
     settings.time_step = t_hertz / steps_per_contact;
     Particles p;
     p.add_sphere(Vector3(0, 0, radius + 1e-5), radius, density, 0, Vector3(0, 0, -impact_speed));
@@ -134,7 +134,7 @@ TEST_CASE("a sphere bounces off a wall with the wall's material", "[dem][collisi
     const double t_steel = 2.87 * std::pow(sphere_mass * sphere_mass / (radius * E_eff * E_eff * impact_speed), 0.2);
     DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(1.0));
     settings.wall_material = steel;
-    settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+    settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
     settings.time_step = t_steel / steps_per_contact;
     Particles p;
     p.add_sphere(Vector3(0, 0, radius + 1e-5), radius, density, 0, Vector3(0, 0, -impact_speed));

@@ -61,7 +61,7 @@ TEST_CASE("the time step: the largest stable step from the contact time, a large
   SECTION("a stiff wall shortens the Hertz contact below the Rayleigh time") {
     DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(0.6));
     settings.wall_material.youngs_modulus = 2e11;
-    settings.walls = {PlaneWall{2, false, -1e-3, 0.0}};
+    settings.walls = {PlaneWall{2, false, -1e-3, 0.0, {}}};
     settings.impact_velocity = 50.0;
     // Sphere-wall, r = 0.3 mm at 50 m/s: R* = r, m* = m, 1/E* = 0.91/8e6 + 0.91/2e11.
     const double m = density * 4.0 / 3.0 * std::numbers::pi * 2.7e-11;
@@ -162,7 +162,7 @@ TEST_CASE("a wall's tangential history follows its sphere through a reordering",
     DemSettings settings = open_box(ContactLaw::linear_spring_dashpot, sand(0.6, 0.5));
     settings.time_step = 1e-8;
     settings.sort_every = 0;
-    settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+    settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
     Particles p;
     p.add_sphere(Vector3(0, 10e-3, radius - 1e-6), radius, density, 0, Vector3(0.01, 0, 0));
     p.add_sphere(Vector3(-10e-3, -10e-3, 1e-3), radius, density, 0);
@@ -189,7 +189,7 @@ TEST_CASE("periodic positions wrap at a rebuild, and a moving wall pushes", "[de
   settings.domain.length = Vector3(5e-3, 5e-3, 5e-3);
   settings.domain.periodic = {true, false, false};
   // The ceiling comes down at 0.1 m/s onto a sphere at rest.
-  settings.walls = {PlaneWall{2, true, 2.0e-3, -0.1}};
+  settings.walls = {PlaneWall{2, true, 2.0e-3, -0.1, {}}};
   settings.time_step = 1e-6;
   Particles p;
   p.add_sphere(Vector3(4.9e-3, 2.5e-3, 1e-3), radius, density, 0, Vector3(1.0, 0, 0));
@@ -201,7 +201,7 @@ TEST_CASE("periodic positions wrap at a rebuild, and a moving wall pushes", "[de
   CHECK(engine.particles().velocity[0].z() < -0.1);  // knocked down faster than the wall moves
   CHECK_THROWS_AS(DemEngine([&] {
                     DemSettings bad = settings;
-                    bad.walls = {PlaneWall{0, false, 0.0, 0.0}};
+                    bad.walls = {PlaneWall{0, false, 0.0, 0.0, {}}};
                     return bad;
                   }(),
                             p),

@@ -28,7 +28,7 @@ double resting_overlap(double normal_gravity) {
 DemEngine sphere_on_slope(double angle, bool rotation_held, double rolling = 0.0, const Vector3& velocity = Vector3::Zero(),
                           const Vector3& spin = Vector3::Zero()) {
   DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(0.6, friction, rolling));
-  settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
   settings.gravity = Vector3(g * std::sin(angle), 0.0, -g * std::cos(angle));
   settings.rolling_resistance = rolling > 0.0;
   settings.time_step = 5e-6;  // 1/10 of the Rayleigh time's 0.2 x 5e-5 s

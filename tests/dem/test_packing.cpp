@@ -78,7 +78,7 @@ TEST_CASE("settling onto a floor under gravity comes to rest, the floor carries 
   settings.wall_material = settings.materials[0];
   settings.rolling_resistance = true;
   settings.domain = domain;
-  settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
   settings.gravity = Vector3(0, 0, -9.81);
   settings.time_step = 5e-6;
   DemEngine engine(settings, inserted);

@@ -56,7 +56,7 @@ DemSettings benchmark_settings(ContactLaw law, double dt, double linear_stiffnes
   s.domain.origin = Vector3::Zero();
   s.domain.length = Vector3(side, side, 0.1);
   s.domain.periodic = {true, true, false};
-  s.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  s.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
   s.gravity = Vector3(0, 0, -gravity);
   s.time_step = dt;
   s.skin = skin_fraction * 1.4e-3;
