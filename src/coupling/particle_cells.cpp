@@ -117,69 +117,46 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
   for (std::size_t p = 0; p < n; ++p) {
     const std::array<double, 3> centre{spheres.centre[p].x(), spheres.centre[p].y(), spheres.centre[p].z()};
     const double r = spheres.radius[p];
-    if (method == scene::VoidFraction::divided) {
+    // A share of the sphere to a cell, added to the cell's share if the sphere has one there.
+    const std::size_t start = cell_.size();
+    const auto add = [&](std::size_t cell, double share) {
+      const auto seen = std::find(cell_.begin() + static_cast<std::ptrdiff_t>(start), cell_.end(), cell);
+      if (seen != cell_.end()) {
+        share_[static_cast<std::size_t>(seen - cell_.begin())] += share;
+      } else {
+        cell_.push_back(cell);
+        share_.push_back(share);
+      }
+    };
+    if (method == scene::VoidFraction::centroid) {
+      add(layout.cell_of(centre), 1.0);
+      first_[p + 1] = cell_.size();
+      continue;
+    }
+    const std::array<CellLayout::AxisSpan, 3> span{layout.span_along(0, centre[0], r), layout.span_along(1, centre[1], r),
+                                                   layout.span_along(2, centre[2], r)};
+    if (span[0].within_neighbours && span[1].within_neighbours && span[2].within_neighbours) {
       // The common case, a sphere smaller than the cells around it: each sample point's cell by
-      // three comparisons.
-      const std::array<CellLayout::AxisSpan, 3> span{layout.span_along(0, centre[0], r), layout.span_along(1, centre[1], r),
-                                                     layout.span_along(2, centre[2], r)};
-      if (span[0].within_neighbours && span[1].within_neighbours && span[2].within_neighbours) {
-        bool inside = true;
-        for (const auto& s : span) inside = inside && s.centre - r >= s.low_face && s.centre + r < s.high_face;
-        if (inside) {
-          cell_.push_back(layout.index(span[0].home, span[1].home, span[2].home));
-          share_.push_back(1.0);
-        } else {
-          const std::size_t start = cell_.size();
-          for (const auto& offset : points) {
-            std::size_t at[3];
-            for (int a = 0; a < 3; ++a) {
-              const CellLayout::AxisSpan& s = span[static_cast<std::size_t>(a)];
-              const double q = s.centre + r * offset[static_cast<std::size_t>(a)];
-              at[a] = q < s.low_face ? s.below : q >= s.high_face ? s.above : s.home;
-            }
-            const std::size_t cell = layout.index(at[0], at[1], at[2]);
-            const auto seen = std::find(cell_.begin() + static_cast<std::ptrdiff_t>(start), cell_.end(), cell);
-            if (seen != cell_.end()) {
-              share_[static_cast<std::size_t>(seen - cell_.begin())] += point_share;
-            } else {
-              cell_.push_back(cell);
-              share_.push_back(point_share);
-            }
+      // three comparisons, and a sphere inside its centre's cell needs no sampling.
+      bool inside = true;
+      for (const auto& s : span) inside = inside && s.centre - r >= s.low_face && s.centre + r < s.high_face;
+      if (inside) {
+        add(layout.index(span[0].home, span[1].home, span[2].home), 1.0);
+      } else {
+        for (const auto& offset : points) {
+          std::size_t at[3];
+          for (int a = 0; a < 3; ++a) {
+            const CellLayout::AxisSpan& s = span[static_cast<std::size_t>(a)];
+            const double q = s.centre + r * offset[static_cast<std::size_t>(a)];
+            at[a] = q < s.low_face ? s.below : q >= s.high_face ? s.above : s.home;
           }
+          add(layout.index(at[0], at[1], at[2]), point_share);
         }
-        first_[p + 1] = cell_.size();
-        continue;
       }
-    }
-    const std::size_t home = layout.cell_of(centre);
-    bool whole = method == scene::VoidFraction::centroid;
-    if (!whole) {
-      // A sphere whose bounding box lies in its centre's cell needs no sampling.
-      whole = true;
-      for (int a = 0; a < 3 && whole; ++a)
-        for (double side : {-r, r}) {
-          std::array<double, 3> corner = centre;
-          corner[static_cast<std::size_t>(a)] += side;
-          if (layout.cell_of(corner) != home) whole = false;
-        }
-    }
-    if (whole) {
-      cell_.push_back(home);
-      share_.push_back(1.0);
     } else {
-      const std::size_t start = cell_.size();
-      for (const auto& offset : points) {
-        const std::array<double, 3> x{centre[0] + spheres.radius[p] * offset[0], centre[1] + spheres.radius[p] * offset[1],
-                                      centre[2] + spheres.radius[p] * offset[2]};
-        const std::size_t cell = layout.cell_of(x);
-        const auto seen = std::find(cell_.begin() + static_cast<std::ptrdiff_t>(start), cell_.end(), cell);
-        if (seen != cell_.end()) {
-          share_[static_cast<std::size_t>(seen - cell_.begin())] += point_share;
-        } else {
-          cell_.push_back(cell);
-          share_.push_back(point_share);
-        }
-      }
+      // A sphere reaching past the cells next to its own: each sample point looked up.
+      for (const auto& offset : points)
+        add(layout.cell_of({centre[0] + r * offset[0], centre[1] + r * offset[1], centre[2] + r * offset[2]}), point_share);
     }
     first_[p + 1] = cell_.size();
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -12,6 +11,7 @@
 #include "quicksand/coupling/cfd_dem.hpp"
 #include "quicksand/dem/from_scene.hpp"
 #include "quicksand/errors.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/io/field_writer.hpp"
 #include "quicksand/io/run_output.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
@@ -22,12 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-std::string number(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
 
 constexpr double pi = 3.14159265358979323846;
 
@@ -177,13 +171,13 @@ std::filesystem::path packing_path(const scene::Scene& scene) {
 std::string CfdDemSummary::text() const {
   return std::to_string(particles) + " particles" + (packing_loaded ? " (packing read)" : " (packing made)") +
          (removed > 0 ? ", " + std::to_string(removed) + " gone out" : std::string()) + ", " +
-         std::to_string(cells) + " fluid cells, " + std::to_string(fluid_steps) + " fluid steps of " + number("%.3g", fluid_dt) +
-         " s, " + std::to_string(dem_steps) + " DEM steps of " + number("%.3g", dem_dt) + " s (" + std::to_string(substeps) +
-         " a fluid step), " + number("%.1f", outer_iterations_per_step) + " outer iterations per fluid step, at most " +
-         std::to_string(most_capped_cells) + " capped cells, t = " + number("%g", start_time) + " -> " + number("%g", end_time) +
-         " s, wall " + number("%.3g", wall_seconds) + " s (set-up " + number("%.2g", setup_seconds) + " s; DEM " +
-         number("%.0f", wall_seconds > 0 ? 100.0 * dem_seconds / wall_seconds : 0.0) + "%), " +
-         number("%.3g", particle_steps_per_second) + " particle-steps per s, " + number("%.3g", wall_per_simulated_second) +
+         std::to_string(cells) + " fluid cells, " + std::to_string(fluid_steps) + " fluid steps of " + formatted("%.3g", fluid_dt) +
+         " s, " + std::to_string(dem_steps) + " DEM steps of " + formatted("%.3g", dem_dt) + " s (" + std::to_string(substeps) +
+         " a fluid step), " + formatted("%.1f", outer_iterations_per_step) + " outer iterations per fluid step, at most " +
+         std::to_string(most_capped_cells) + " capped cells, t = " + formatted("%g", start_time) + " -> " + formatted("%g", end_time) +
+         " s, wall " + formatted("%.3g", wall_seconds) + " s (set-up " + formatted("%.2g", setup_seconds) + " s; DEM " +
+         formatted("%.0f", wall_seconds > 0 ? 100.0 * dem_seconds / wall_seconds : 0.0) + "%), " +
+         formatted("%.3g", particle_steps_per_second) + " particle-steps per s, " + formatted("%.3g", wall_per_simulated_second) +
          " wall s per simulated s" + (protocol.empty() ? "" : ", protocol: " + protocol);
 }
 
@@ -218,15 +212,15 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   const double stable = settings.time_step_safety * contact_time;
   const double wanted = scene.dem.time_step > 0.0 ? scene.dem.time_step : stable;
   if (wanted > stable * (1.0 + 1e-12))
-    throw InputError({file}, "dem.time_step", number("%g", wanted), "above the largest stable DEM step " + number("%.4g", stable) + " s (" +
-                         number("%g", settings.time_step_safety) + " x the contact time " + number("%.4g", contact_time) + " s)",
-                     "a step of at most " + number("%.4g", stable) + " s, or 0 for that step");
+    throw InputError({file}, "dem.time_step", formatted("%g", wanted), "above the largest stable DEM step " + formatted("%.4g", stable) + " s (" +
+                         formatted("%g", settings.time_step_safety) + " x the contact time " + formatted("%.4g", contact_time) + " s)",
+                     "a step of at most " + formatted("%.4g", stable) + " s, or 0 for that step");
   const long substeps = scene.dem.substeps > 0 ? scene.dem.substeps : std::max(1L, static_cast<long>(std::ceil(time.dt / wanted * (1.0 - 1e-12))));
   settings.time_step = time.dt / static_cast<double>(substeps);
   if (settings.time_step > stable * (1.0 + 1e-12))
     throw InputError({file}, "dem.substeps", std::to_string(substeps),
-                     "time.dt / substeps = " + number("%.4g", settings.time_step) + " s is above the largest stable DEM step " +
-                         number("%.4g", stable) + " s",
+                     "time.dt / substeps = " + formatted("%.4g", settings.time_step) + " s is above the largest stable DEM step " +
+                         formatted("%.4g", stable) + " s",
                      "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
 
   // The particles at t = 0.
@@ -237,8 +231,8 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     if (packing.loaded)
       std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
     else
-      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << number("%.3g", packing.settle_time)
-                << " s (" << packing.settle_steps << " steps, " << number("%.3g", packing.settle_seconds) << " s of wall time), saved to "
+      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << formatted("%.3g", packing.settle_time)
+                << " s (" << packing.settle_steps << " steps, " << formatted("%.3g", packing.settle_seconds) << " s of wall time), saved to "
                 << packing_file.string() << "\n";
   }
 
@@ -270,9 +264,9 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   if (talk) {
     std::cout << "  CFD-DEM, " << scene.mesh.cell_count() << " fluid cells (" << scene.mesh.axes[0].cells() << " x " << scene.mesh.axes[1].cells()
               << " x " << scene.mesh.axes[2].cells() << "), " << packing.particles.size() << " spheres, bed "
-              << number("%.4g", initial_height) << " m at porosity " << number("%.3f", bed_state(coupled.dem().particles(), scene).porosity)
+              << formatted("%.4g", initial_height) << " m at porosity " << formatted("%.3f", bed_state(coupled.dem().particles(), scene).porosity)
               << "\n  t = 0 -> " << time.end << " s, fluid dt = " << time.dt << " s, " << substeps << " DEM steps of "
-              << number("%.3g", settings.time_step) << " s each (stable " << number("%.3g", stable) << " s), " << settings.threads
+              << formatted("%.3g", settings.time_step) << " s each (stable " << formatted("%.3g", stable) << " s), " << settings.threads
               << " thread" << (settings.threads == 1 ? "" : "s") << "\n  output: " << scene.output.directory.string() << ", fields every "
               << scene.output.fields_every << " s:";
     for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
@@ -307,7 +301,6 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   double last_progress = -1.0;
   long outer_iterations = 0, most_capped = 0;
   double particle_steps = 0.0;  // sum over DEM steps of the spheres stepped
-  std::string protocol_end;
   auto summarise = [&]() {
     CfdDemSummary s;
     s.particles = static_cast<long>(coupled.dem().particles().size());
@@ -329,7 +322,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     s.wall_per_simulated_second = s.end_time > 0 ? s.wall_seconds / s.end_time : 0.0;
     s.packing_loaded = packing.loaded;
     s.field_outputs = output.field_outputs();
-    s.protocol = protocol_end;
+    s.protocol = steps ? steps->outcome() : std::string();
     return s;
   };
 
@@ -342,14 +335,14 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     if (!report.converged) {
       // Nothing moved: the state of the last step is the last good one.
       if (output.last_field_time() != coupled.time()) write_state(coupled.time());
-      throw CfdDemGaveUp("the fluid step at t = " + number("%.6g", coupled.time()) + " s did not converge (" + report.failure + ")",
+      throw CfdDemGaveUp("the fluid step at t = " + formatted("%.6g", coupled.time()) + " s did not converge (" + report.failure + ")",
                          summarise());
     }
     ++step;
     if (coupled.fluid().capped_cells() > 0 && most_capped == 0)
-      std::cerr << "quicksand run: warning: at t = " << number("%.6g", coupled.time()) << " s the particles' deposit in "
+      std::cerr << "quicksand run: warning: at t = " << formatted("%.6g", coupled.time()) << " s the particles' deposit in "
                 << coupled.fluid().capped_cells() << " fluid cell" << (coupled.fluid().capped_cells() == 1 ? "" : "s")
-                << " was above a solids fraction of " << number("%g", 1.0 - ParticleFluid::least_fluid_fraction)
+                << " was above a solids fraction of " << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction)
                 << " and was held there (spheres overlapping, or cells too small for them); the summary gives the most in one step"
                 << std::endl;
     most_capped = std::max(most_capped, coupled.fluid().capped_cells());
@@ -373,18 +366,9 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
                                protocol::hydraulic_gradient(record.pressure, scene.fluid.density, std::abs(scene.domain.gravity[2]), initial_height),
                                bed.porosity,
                                {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()});
-        if (talk)
-          std::cout << "  protocol: step " << record.step << " at " << number("%g", record.pressure) << " Pa "
-                    << (record.failed ? "failed (heave above protocol.failure_heave)" : record.settled ? "settled" : "held to hold_max, not settled") << " after " << number("%.3g", record.end - record.start)
-                    << " s: discharge " << number("%.4g", seen.discharge) << " m/s, heave " << number("%.4f", seen.heave)
-                    << ", fastest " << number("%.2g", seen.fastest_speed) << " m/s" << std::endl;
-        if (decision == protocol::Decision::next_step) {
-          coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-        } else {
-          protocol_end = steps->failed() ? "the bed failed at step " + std::to_string(record.step) + " (" + number("%g", record.pressure) + " Pa)"
-                                         : "every step settled";
-          break;
-        }
+        if (talk) std::cout << "  protocol: " << steps->describe_last() << std::endl;
+        if (decision == protocol::Decision::finished) break;
+        coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
       }
     }
     if (talk) {
@@ -392,11 +376,10 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
       if (last_progress < 0.0 || wall - last_progress >= 1.0) {
         last_progress = wall;
         std::cout << progress.format(t, time.dt, report.outer_iterations, wall) << "  KE "
-                  << number("%.2e", coupled.dem().translational_kinetic_energy()) << " J" << std::endl;
+                  << formatted("%.2e", coupled.dem().translational_kinetic_energy()) << " J" << std::endl;
       }
     }
   }
-  if (steps && protocol_end.empty()) protocol_end = "stopped at time.end in step " + std::to_string(steps->step());
   if (output.last_field_time() != coupled.time()) write_state(coupled.time());
   return summarise();
 }

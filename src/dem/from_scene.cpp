@@ -9,6 +9,7 @@
 
 #include "quicksand/dem/packing.hpp"
 #include "quicksand/errors.hpp"
+#include "quicksand/format.hpp"
 
 namespace quicksand::dem {
 namespace {
@@ -94,11 +95,7 @@ DemSettings dem_settings(const scene::Scene& scene) {
 namespace quicksand::dem {
 namespace {
 
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", value);
-  return text;
-}
+std::string number_text(double value) { return formatted("%.4g", value); }
 
 // Makes the packing of scene_packing's comment.
 ScenePacking make_packing(const scene::Scene& scene) {

@@ -1,6 +1,7 @@
 #include "quicksand/protocol/stepped_pressure.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace quicksand::protocol {
@@ -31,6 +32,26 @@ void ProtocolWriter::write(const StepRecord& r, double gradient, double porosity
           r.last.discharge, porosity, r.last.heave, r.last.fastest_speed};
   row_.insert(row_.end(), extra.begin(), extra.end());
   csv_.write_row(row_);
+}
+
+std::string SteppedPressure::describe_last() const {
+  const StepRecord& r = record_;
+  char text[256];
+  std::snprintf(text, sizeof text, "step %zu at %g Pa %s after %.3g s: discharge %.4g m/s, heave %.4f, fastest %.2g m/s", r.step,
+                r.pressure, r.failed ? "failed (heave above protocol.failure_heave)" : r.settled ? "settled" : "held to hold_max, not settled",
+                r.end - r.start, r.last.discharge, r.last.heave, r.last.fastest_speed);
+  return text;
+}
+
+std::string SteppedPressure::outcome() const {
+  char text[128];
+  if (failed_)
+    std::snprintf(text, sizeof text, "the bed failed at step %zu (%g Pa)", record_.step, record_.pressure);
+  else if (finished_)
+    std::snprintf(text, sizeof text, "every step settled");
+  else
+    std::snprintf(text, sizeof text, "stopped at time.end in step %zu", step_);
+  return text;
 }
 
 Decision SteppedPressure::observe(const Observation& o) {

@@ -2,11 +2,11 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "quicksand/errors.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/protocol/stepped_pressure.hpp"
 #include "quicksand/io/run_output.hpp"
@@ -17,12 +17,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-std::string number(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
 
 // The two-fluid model as the outputs read it.
 class TwoFluidFields final : public io::FlowFields {
@@ -127,7 +121,7 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
             << scene.solids.size() << " solid phase" << (scene.solids.size() == 1 ? "" : "s") << ", " << ranks << " rank"
             << (ranks == 1 ? "" : "s") << "\n"
             << "  t = 0 -> " << time.end << " s, dt = " << time.dt << " s"
-            << (time.adaptive ? " (adaptive, " + number("%g", time.dt_min) + " .. " + number("%g", time.dt_max) + " s)"
+            << (time.adaptive ? " (adaptive, " + formatted("%g", time.dt_min) + " .. " + formatted("%g", time.dt_max) + " s)"
                               : " (fixed)")
             << "\n  output: " << scene.output.directory.string() << ", fields every " << scene.output.fields_every << " s:";
   for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
@@ -140,11 +134,11 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
 
 std::string RunSummary::text() const {
   return std::to_string(cells) + " cells, " + std::to_string(steps) + " steps (" + std::to_string(retries) + " retried), " +
-         number("%.1f", outer_iterations_per_step) + " outer and " + number("%.1f", linear_iterations_per_step) +
-         " linear iterations per step, " + std::to_string(clipped_fractions) + " solids fractions clipped at zero, dt mean " + number("%.2g", mean_dt) + " s (" + number("%.2g", min_dt) + " .. " +
-         number("%.2g", max_dt) + " s), t = " + number("%g", start_time) + " -> " + number("%g", end_time) + " s, wall " +
-         number("%.3g", wall_seconds) + " s (set-up " + number("%.2g", setup_seconds) + " s), " +
-         number("%.3g", microseconds_per_cell_step) + " us per cell per step, " + number("%.3g", wall_per_simulated_second) +
+         formatted("%.1f", outer_iterations_per_step) + " outer and " + formatted("%.1f", linear_iterations_per_step) +
+         " linear iterations per step, " + std::to_string(clipped_fractions) + " solids fractions clipped at zero, dt mean " + formatted("%.2g", mean_dt) + " s (" + formatted("%.2g", min_dt) + " .. " +
+         formatted("%.2g", max_dt) + " s), t = " + formatted("%g", start_time) + " -> " + formatted("%g", end_time) + " s, wall " +
+         formatted("%.3g", wall_seconds) + " s (set-up " + formatted("%.2g", setup_seconds) + " s), " +
+         formatted("%.3g", microseconds_per_cell_step) + " us per cell per step, " + formatted("%.3g", wall_per_simulated_second) +
          " wall s per simulated s, " + std::to_string(ranks) + (ranks == 1 ? " rank" : " ranks") +
          (protocol.empty() ? "" : ", protocol: " + protocol);
 }
@@ -162,7 +156,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   if (options.end_time) {
     const double end = *options.end_time;
     if (!std::isfinite(end) || end <= 0.0)
-      throw InputError({"command line"}, "--end", number("%g", end), "the run starts at t = 0", "a time > 0 (s)");
+      throw InputError({"command line"}, "--end", formatted("%g", end), "the run starts at t = 0", "a time > 0 (s)");
     time.end = end;
   }
   io::prepare_output_directory(scene, options.overwrite, comm);
@@ -195,7 +189,6 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
                        "an [[initial.regions]] entry with solids");
     io::on_rank_zero(comm, [&] { protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}); });
   }
-  std::string protocol_end;
   if (talk) print_header(scene, time, output, ranks);
 
   output.write_fields(model, 0.0, 0);
@@ -222,9 +215,9 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
         throw RunGaveUp(clock.give_up_message(), summary);
       }
       if (talk)
-        std::cout << "  step at t = " << number("%.5g", clock.time()) << " s with dt = " << number("%.2g", dt)
+        std::cout << "  step at t = " << formatted("%.5g", clock.time()) << " s with dt = " << formatted("%.2g", dt)
                   << " s failed after " << report.outer_iterations << " outer iterations (" << report.failure
-                  << "); retrying with dt = " << number("%.2g", clock.next_dt()) << " s" << std::endl;
+                  << "); retrying with dt = " << formatted("%.2g", clock.next_dt()) << " s" << std::endl;
       continue;
     }
     clock.accept(report.outer_iterations);
@@ -242,18 +235,9 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
         const double gradient = protocol::hydraulic_gradient(record.pressure, scene.fluid.density,
                                                              std::abs(scene.domain.gravity[static_cast<std::size_t>(vertical)]), initial_height);
         io::on_rank_zero(comm, [&] { protocol_writer->write(record, gradient, bed.porosity, {}); });
-        if (talk)
-          std::cout << "  protocol: step " << record.step << " at " << number("%g", record.pressure) << " Pa "
-                    << (record.failed ? "failed (heave above protocol.failure_heave)" : record.settled ? "settled" : "held to hold_max, not settled") << " after "
-                    << number("%.3g", record.end - record.start) << " s: discharge " << number("%.4g", seen.discharge) << " m/s, heave "
-                    << number("%.4f", seen.heave) << ", fastest " << number("%.2g", seen.fastest_speed) << " m/s" << std::endl;
-        if (decision == protocol::Decision::next_step) {
-          two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-        } else {
-          protocol_end = steps->failed() ? "the bed failed at step " + std::to_string(record.step) + " (" + number("%g", record.pressure) + " Pa)"
-                                         : "every step settled";
-          break;
-        }
+        if (talk) std::cout << "  protocol: " << steps->describe_last() << std::endl;
+        if (decision == protocol::Decision::finished) break;
+        two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
       }
     }
     if (talk) {
@@ -269,10 +253,9 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   }
   // An end between two output times (--end) still leaves its state on disk.
   if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-  if (steps && protocol_end.empty()) protocol_end = "stopped at time.end in step " + std::to_string(steps->step());
   RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
                                  seconds_since(loop_started), output.field_outputs());
-  summary.protocol = protocol_end;
+  if (steps) summary.protocol = steps->outcome();
   return summary;
 }
 

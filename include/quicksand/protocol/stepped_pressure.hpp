@@ -78,6 +78,12 @@ class SteppedPressure {
   Decision observe(const Observation& observation);
   // The step that the last next_step or finished ended.
   const StepRecord& last_record() const { return record_; }
+  // That step in words, for the run's progress lines: "step 2 at 110 Pa settled after 0.05 s:
+  // discharge 0.0062 m/s, heave 0.0010, fastest 3.1e-06 m/s".
+  std::string describe_last() const;
+  // How the protocol stands, for the run's summary: "the bed failed at step 5 (170 Pa)", "every
+  // step settled", or "stopped at time.end in step 3".
+  std::string outcome() const;
 
  private:
   scene::SteppedPressure settings_;
