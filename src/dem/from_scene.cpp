@@ -200,6 +200,52 @@ ScenePacking make_packing(const scene::Scene& scene) {
 
 }  // namespace
 
+std::string packing_provenance(const scene::Scene& scene) {
+  std::string text;
+  const auto item = [&](const std::string& key, std::initializer_list<double> values) {
+    text += key + "=";
+    bool first = true;
+    for (double v : values) {
+      text += (first ? "" : ",") + formatted("%.17g", v);
+      first = false;
+    }
+    text += ";";
+  };
+  const scene::Domain& d = scene.domain;
+  item("origin", {d.origin[0], d.origin[1], d.origin[2]});
+  item("length", {d.length[0], d.length[1], d.length[2]});
+  item("periodic", {double(d.periodic[0]), double(d.periodic[1]), double(d.periodic[2])});
+  item("gravity", {d.gravity[0], d.gravity[1], d.gravity[2]});
+  item("fluid_density", {scene.fluid.density});
+  text += "contact=" + scene.closures.contact.model + ";rolling=" + scene.closures.rolling_resistance.model + ";";
+  const auto material = [&](const std::string& key, const scene::DemMaterial& m) {
+    item(key, {m.youngs_modulus, m.poisson_ratio, m.normal_stiffness, m.tangential_stiffness, m.friction_coefficient, m.rolling_friction});
+  };
+  for (const scene::SolidPhase& phase : scene.solids) {
+    item("solid", {phase.diameter, phase.density, phase.restitution});
+    if (phase.size_distribution) {
+      text += "sieves=";
+      for (double v : phase.size_distribution->sieve_diameters) text += formatted("%.17g", v) + ",";
+      text += ";fractions=";
+      for (double v : phase.size_distribution->mass_fractions) text += formatted("%.17g", v) + ",";
+      text += ";";
+    }
+    material("material", phase.dem);
+  }
+  material("wall", scene.dem.wall);
+  for (const scene::InitialRegion& r : scene.initial.regions) {
+    item("region_min", {r.box.min[0], r.box.min[1], r.box.min[2]});
+    item("region_max", {r.box.max[0], r.box.max[1], r.box.max[2]});
+    text += "eps_s=";
+    for (double v : r.eps_s) text += formatted("%.17g", v) + ",";
+    text += ";";
+  }
+  const scene::DemPacking& pk = scene.dem.packing;
+  item("packing", {static_cast<double>(pk.seed), pk.insertion_fraction, pk.friction, pk.rest_energy, pk.max_time});
+  item("dem", {scene.dem.time_step_safety, scene.dem.skin});
+  return text;
+}
+
 ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file) {
   if (scene.solids.size() != 1)
     throw InputError({scene.file.string()}, "solids", std::to_string(scene.solids.size()) + " phases",
@@ -210,12 +256,28 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
   std::error_code error;
   if (std::filesystem::exists(file, error)) {
     ScenePacking result;
+    PackingFile read;
     try {
-      result.particles = load_packing(file);
-      result.history = load_contact_history(file);
+      read = read_packing_file(file);
     } catch (const std::runtime_error& e) {
       throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a packing file quicksand wrote");
     }
+    const std::string expected = packing_provenance(scene);
+    if (read.made_from != expected) {
+      // The first item that differs, to say what changed.
+      std::size_t at = 0;
+      while (at < expected.size() && at < read.made_from.size() && expected[at] == read.made_from[at]) ++at;
+      const std::size_t item_start = expected.rfind(';', at == 0 ? 0 : at - 1);
+      const std::size_t begin = item_start == std::string::npos ? 0 : item_start + 1;
+      const std::string item = expected.substr(begin, expected.find(';', begin) - begin);
+      throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"",
+                       "the packing was made from another scene (this scene's " +
+                           (read.made_from.empty() ? std::string("file names none") : "\"" + item.substr(0, item.find('=')) + "\" differs") +
+                           ")",
+                       "delete the file to make the packing again, or name another file in dem.packing.file");
+    }
+    result.particles = std::move(read.particles);
+    result.history = std::move(read.history);
     result.loaded = true;
     const Particles& p = result.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -234,7 +296,7 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
   ScenePacking result = make_packing(scene);
   std::filesystem::create_directories(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(), error);
   try {
-    save_packing(file, result.particles, result.history);
+    save_packing(file, result.particles, result.history, packing_provenance(scene));
   } catch (const std::runtime_error& e) {
     throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a path this user may write");
   }

@@ -127,6 +127,7 @@ namespace {
 
 constexpr const char* packing_header = "# quicksand DEM packing 2";
 constexpr const char* packing_header_v1 = "# quicksand DEM packing 1";
+constexpr const char* made_from_prefix = "# made from: ";
 
 void write_number(std::string& line, double value) {
   char buffer[64];
@@ -144,8 +145,14 @@ class PackingReader {
     if (line_ == packing_header) version_ = 2;
     else if (line_ == packing_header_v1) version_ = 1;
     else throw fail("not a quicksand DEM packing (the first line should be \"" + std::string(packing_header) + "\")");
-    next_line();  // the column names
+    next_line();
+    if (version_ >= 2) {
+      if (line_.rfind(made_from_prefix, 0) != 0) throw fail(std::string("expected \"") + made_from_prefix + "...\"");
+      made_from_ = line_.substr(std::string(made_from_prefix).size());
+      next_line();  // the column names
+    }
   }
+  const std::string& made_from() const { return made_from_; }
   int version() const { return version_; }
   std::runtime_error fail(const std::string& problem) const {
     return std::runtime_error(file_.string() + ":" + std::to_string(line_number_) + ": " + problem);
@@ -180,6 +187,7 @@ class PackingReader {
   std::string line_;
   int line_number_ = 0;
   int version_ = 0;
+  std::string made_from_;
   const char* at_ = nullptr;
   const char* end_ = nullptr;
 };
@@ -209,10 +217,11 @@ Particles read_spheres(PackingReader& in) {
 
 }  // namespace
 
-void save_packing(const std::filesystem::path& file, const Particles& p, const ContactHistory& history) {
+void save_packing(const std::filesystem::path& file, const Particles& p, const ContactHistory& history, const std::string& made_from) {
+  if (made_from.find('\n') != std::string::npos) throw std::invalid_argument("save_packing: the provenance must be one line");
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write the packing file " + file.string());
-  out << packing_header << "\n# id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]\n"
+  out << packing_header << "\n" << made_from_prefix << made_from << "\n# id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]\n"
       << p.size() << "\n";
   std::string line;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -240,16 +249,13 @@ void save_packing(const std::filesystem::path& file, const Particles& p, const C
   if (!out) throw std::runtime_error("writing the packing file " + file.string() + " failed");
 }
 
-Particles load_packing(const std::filesystem::path& file) {
+PackingFile read_packing_file(const std::filesystem::path& file) {
   PackingReader in(file);
-  return read_spheres(in);
-}
-
-ContactHistory load_contact_history(const std::filesystem::path& file) {
-  PackingReader in(file);
-  read_spheres(in);
-  ContactHistory history;
-  if (in.version() < 2) return history;
+  PackingFile result;
+  result.made_from = in.made_from();
+  result.particles = read_spheres(in);
+  if (in.version() < 2) return result;
+  ContactHistory& history = result.history;
   in.skip_comment();
   const std::size_t pairs = in.count("contact");
   for (std::size_t n = 0; n < pairs; ++n) {
@@ -270,7 +276,11 @@ ContactHistory load_contact_history(const std::filesystem::path& file) {
     for (int a = 0; a < 3; ++a) c.spring[a] = in.read<double>("3 spring components");
     history.walls.push_back(c);
   }
-  return history;
+  return result;
 }
+
+Particles load_packing(const std::filesystem::path& file) { return read_packing_file(file).particles; }
+
+ContactHistory load_contact_history(const std::filesystem::path& file) { return read_packing_file(file).history; }
 
 }  // namespace quicksand::dem

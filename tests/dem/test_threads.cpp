@@ -18,7 +18,7 @@ TEST_CASE("the contact loop on two threads moves the spheres as on one, to round
   settings.domain.origin = Vector3::Zero();
   settings.domain.length = Vector3(6e-3, 6e-3, 20e-3);
   settings.domain.periodic = {true, true, false};
-  settings.walls = {PlaneWall{2, false, 0.0, 0.0}};
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
   settings.gravity = Vector3(0, 0, -9.81);
   settings.time_step = 5e-6;
   const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});

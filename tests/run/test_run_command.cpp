@@ -526,4 +526,12 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   REQUIRE(again.exit_code == 0);
   CHECK_THAT(again.out, Contains("(packing read)"));
   CHECK(csv_column(out / "dem.csv", "wall_z-_force")[1] == floor[1]);
+
+  // A scene whose sand or regions changed does not start from the old packing.
+  std::string changed = column_scene(out);
+  changed.replace(changed.find("rest_energy = 1.0e-6"), std::string("rest_energy = 1.0e-6").size(), "rest_energy = 1.0e-5");
+  const fs::path changed_scene = write_scene(work.path(), "changed.toml", changed);
+  const testing::ProgramResult stale = testing::run_quicksand("run \"" + changed_scene.string() + "\" --overwrite");
+  CHECK(stale.exit_code == 2);
+  CHECK_THAT(stale.err, Contains("[dem.packing.file]") && Contains("made from another scene") && Contains("\"packing\" differs"));
 }

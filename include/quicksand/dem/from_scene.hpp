@@ -37,7 +37,8 @@ double scene_contact_time(const scene::Scene& scene, const DemSettings& settings
 // still fluid, until the kinetic energy is below rest_energy sum m g' d. The settled spheres
 // start at rest, with their contacts' tangential springs. One solid phase, gravity along -z. Throws InputError naming the scene key (or
 // the file) when it cannot: a bed that does not come to rest, a settled bed above the domain,
-// a file of another scene's materials or box.
+// a file made from another scene (its "made from" line, packing_provenance, differs: the box,
+// the sand, the regions or the packing settings changed since).
 struct ScenePacking {
   Particles particles;
   ContactHistory history;      // the settled contacts' tangential springs
@@ -47,5 +48,10 @@ struct ScenePacking {
   double settle_seconds = 0;   // wall time of making it
 };
 ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file);
+
+// What a scene's packing is made from, on one line of `key=value;` items: the box, gravity, the
+// fluid's density, the sand (sizes, density, contact properties), the walls' material, the
+// initial regions and the [dem.packing] settings, numbers to 17 digits.
+std::string packing_provenance(const scene::Scene& scene);
 
 }  // namespace quicksand::dem

@@ -36,6 +36,7 @@ bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check
 // back to the same double (so a saved packing reloads bit for bit), then the contacts'
 // tangential springs:
 //   # quicksand DEM packing 2
+//   # made from: <what the packing was made from, one line; may be empty>
 //   # id material radius[m] mass[kg] inertia[kg m2] x y z[m] vx vy vz[m/s] wx wy wz[rad/s]
 //   <count>
 //   <count lines of the 15 columns>
@@ -45,11 +46,17 @@ bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check
 //   # wall contacts: id wall xi_x xi_y xi_z[m]
 //   <count>
 //   <count lines>
-// Version 1 files (no contacts) are read too.
-void save_packing(const std::filesystem::path& file, const Particles& particles, const ContactHistory& history = {});
+// Version 1 files (no provenance line, no contacts) are read too.
+void save_packing(const std::filesystem::path& file, const Particles& particles, const ContactHistory& history = {},
+                  const std::string& made_from = "");
+struct PackingFile {
+  Particles particles;
+  ContactHistory history;  // none in a version 1 file
+  std::string made_from;   // empty in a version 1 file
+};
 // Throws std::runtime_error naming the file and line of anything it cannot read.
-Particles load_packing(const std::filesystem::path& file);
-// The file's springs (none for a version 1 file).
-ContactHistory load_contact_history(const std::filesystem::path& file);
+PackingFile read_packing_file(const std::filesystem::path& file);
+Particles load_packing(const std::filesystem::path& file);               // read_packing_file's particles
+ContactHistory load_contact_history(const std::filesystem::path& file);  // and its springs
 
 }  // namespace quicksand::dem
