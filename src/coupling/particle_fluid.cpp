@@ -90,12 +90,7 @@ double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles
   return beta * volume / eps_s;
 }
 
-void ParticleFluid::set_patch_pressure(int patch, double pressure) {
-  scene::Patch changed = scene_.patches.at(static_cast<std::size_t>(patch));
-  changed.pressure = pressure;
-  flow_.set_patch_pressure(patch, tfm::pressure_datum(scene_, changed));
-  flow_.apply_boundary_values(state_);
-}
+void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_patch_pressure(patch, pressure, state_); }
 
 void ParticleFluid::locate(const Spheres& spheres) {
   shares_.update(layout_, spheres, scene_.dem.void_fraction);

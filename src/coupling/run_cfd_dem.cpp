@@ -104,14 +104,19 @@ class DemMonitors {
       row_.push_back(measured ? engine.wall_forces()[w][engine.walls()[w].axis] : std::numeric_limits<double>::quiet_NaN());
     dem_->write(engine.time(), row_);
     if (!measured) return;
+    if (regions_.empty()) return;
     const dem::Particles& p = engine.particles();
+    wrapped_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const dem::Vector3 x = engine.settings().domain.wrap(p.position[i]);
+      wrapped_[i] = {x.x(), x.y(), x.z()};
+    }
     for (std::size_t r = 0; r < regions_.size(); ++r) {
       const scene::MeasurementRegion& region = scene_.dem.measurement_regions[r];
       Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
       long count = 0;
       for (std::size_t i = 0; i < p.size(); ++i) {
-        const dem::Vector3 x = coupled.dem().settings().domain.wrap(p.position[i]);
-        if (!region.contains({x.x(), x.y(), x.z()})) continue;
+        if (!region.contains(wrapped_[i])) continue;
         sum += engine.stress_moments()[i];
         ++count;
       }
@@ -126,6 +131,7 @@ class DemMonitors {
   std::optional<io::MonitorWriter> dem_;
   std::vector<io::MonitorWriter> regions_;
   std::vector<double> row_;
+  std::vector<scene::Vector> wrapped_;  // the spheres' centres in the periodic box
 };
 
 void write_particles(io::ParticleWriter& writer, const dem::Particles& p, const dem::Domain& domain, double time, long step) {
@@ -149,15 +155,6 @@ void write_particles(io::ParticleWriter& writer, const dem::Particles& p, const 
       .add_scalar_field("id", "1", id)
       .add_scalar_field("material", "1", material);
   snapshot.finish();
-}
-
-// The fluid volume flow into the domain through a patch over its area: the Darcy velocity.
-double discharge_velocity(const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
-  QS_CHECK(DMGlobalToLocal(fields.grid().phase_dm(), fields.state().fractions, INSERT_VALUES, local_fractions));
-  const std::array<double, 3> rates = io::patch_flow_rates(fields, local_fractions, patch);
-  const scene::Patch& p = scene.patches.at(static_cast<std::size_t>(patch));
-  const double area = (p.range_a[1] - p.range_a[0]) * (p.range_b[1] - p.range_b[0]);
-  return rates[1] / area;
 }
 
 std::filesystem::path packing_path(const scene::Scene& scene) {
@@ -354,9 +351,13 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     if (dem_schedule.due(t)) dem_monitors.write(coupled, initial_height);
 
     if (steps) {
+      const auto discharge = [&] {
+        QS_CHECK(DMGlobalToLocal(fields.grid().phase_dm(), fields.state().fractions, INSERT_VALUES, local_fractions));
+        return io::discharge_velocity(fields, local_fractions, scene.protocol.patch_index);
+      };
       const BedState bed = bed_state(coupled.dem().particles(), scene);
       const protocol::Observation seen{t, bed.fastest_speed,
-                                       discharge_velocity(fields, local_fractions, scene, scene.protocol.patch_index),
+                                       discharge(),
                                        bed.height / initial_height - 1.0};
       const protocol::Decision decision = steps->observe(seen);
       if (decision != protocol::Decision::hold) {

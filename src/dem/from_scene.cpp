@@ -132,11 +132,14 @@ ScenePacking make_packing(const scene::Scene& scene) {
   if (boxes.empty())
     throw InputError({file}, "initial.regions", "", "no region holds solids: a CFD-DEM run has no particles to start from",
                      "an [[initial.regions]] entry with eps_s > 0");
-  // The settling box: the scene's, as tall as the insertion needs.
+  // The settling box: the scene's, as tall as the insertion needs, and closed on every
+  // non-periodic side (the bed is made on a closed floor; the scene's openings open for the run).
   Domain box = settings.domain;
   box.length.z() = insertion_top - box.origin.z();
-  for (PlaneWall& wall : settings.walls)
-    if (wall.axis == 2 && wall.high_side) wall.position = insertion_top;
+  settings.walls.clear();
+  for (int a = 0; a < 3; ++a)
+    if (!box.periodic[static_cast<std::size_t>(a)])
+      for (bool high : {false, true}) settings.walls.push_back(PlaneWall{a, high, box.origin[a] + (high ? box.length[a] : 0.0), 0.0, {}});
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const double fraction = scene.dem.packing.insertion_fraction;
     Particles inserted;
@@ -176,6 +179,19 @@ ScenePacking make_packing(const scene::Scene& scene) {
                        "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
     result.particles = engine.particles();
     result.history = engine.contact_history();
+    // The springs on the settling box's walls, by the run's wall indices (the run has no wall
+    // where its scene opens a whole side, and those springs go).
+    const std::vector<PlaneWall> run_walls = dem_settings(scene).walls;
+    std::vector<ContactHistory::WallSpring> kept;
+    for (ContactHistory::WallSpring spring : result.history.walls) {
+      const PlaneWall& settling_wall = engine.walls().at(static_cast<std::size_t>(spring.wall));
+      for (std::size_t w = 0; w < run_walls.size(); ++w)
+        if (run_walls[w].axis == settling_wall.axis && run_walls[w].high_side == settling_wall.high_side) {
+          spring.wall = static_cast<int>(w);
+          kept.push_back(spring);
+        }
+    }
+    result.history.walls = std::move(kept);
   } catch (const std::runtime_error& error) {
     if (dynamic_cast<const InputError*>(&error) != nullptr) throw;
     throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");

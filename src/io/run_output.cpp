@@ -356,6 +356,14 @@ void RunOutput::write_monitors(const FlowFields& model, double time, bool force)
   }
 }
 
+double discharge_velocity(const FlowFields& model, Vec local_fractions, int patch) {
+  const std::array<double, 3> rates = patch_flow_rates(model, local_fractions, patch);
+  double volume_flow = 0.0;
+  QS_CHECK(MPI_Allreduce(&rates[1], &volume_flow, 1, MPI_DOUBLE, MPI_SUM, model.grid().comm()));
+  const scene::Patch& p = model.grid().scene().patches.at(static_cast<std::size_t>(patch));
+  return volume_flow / ((p.range_a[1] - p.range_a[0]) * (p.range_b[1] - p.range_b[0]));
+}
+
 std::array<double, 3> patch_flow_rates(const FlowFields& model, Vec local_fractions, int patch) {
   const StaggeredGrid& grid = model.grid();
   const scene::Scene& scene = grid.scene();

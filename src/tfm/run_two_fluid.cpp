@@ -41,15 +41,15 @@ class TwoFluidFields final : public io::FlowFields {
 struct BedState {
   double height = 0, porosity = 0, fastest_speed = 0, discharge = 0;
 };
-BedState bed_state(const TwoFluidModel& model, const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
-  const StaggeredGrid& grid = model.grid();
+BedState bed_state(const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
+  const StaggeredGrid& grid = fields.grid();
   const int dimension = grid.dimension(), vertical = dimension - 1, phases = grid.phases();
   std::array<double, 3> local{0.0, 0.0, 0.0};  // solids volume, its moment, fastest speed
-  QS_CHECK(DMGlobalToLocal(grid.phase_dm(), model.state().fractions, INSERT_VALUES, local_fractions));
+  QS_CHECK(DMGlobalToLocal(grid.phase_dm(), fields.state().fractions, INSERT_VALUES, local_fractions));
   {
     FieldView eps(grid.phase_dm(), local_fractions, true);
     std::array<std::optional<FieldView>, 3> u;
-    for (int a = 0; a < dimension; ++a) u[static_cast<std::size_t>(a)].emplace(grid.phase_dm(), model.state().velocity[a], false);
+    for (int a = 0; a < dimension; ++a) u[static_cast<std::size_t>(a)].emplace(grid.phase_dm(), fields.state().velocity[a], false);
     for_each_owned(grid, [&](const GridIndex& c) {
       if (!grid.is_cell(c)) return;
       double solids = 0.0;
@@ -80,11 +80,7 @@ BedState bed_state(const TwoFluidModel& model, const io::FlowFields& fields, Vec
   bed.height = sums[0] > 0.0 ? protocol::bed_height(scene.domain.origin[static_cast<std::size_t>(vertical)], sums[1] / sums[0]) : 0.0;
   bed.porosity = bed.height > 0.0 ? protocol::bed_porosity(sums[0], area, bed.height) : 1.0;
   bed.fastest_speed = fastest;
-  const std::array<double, 3> rates = io::patch_flow_rates(fields, local_fractions, patch);
-  double volume_flow = 0.0;
-  QS_CHECK(MPI_Allreduce(&rates[1], &volume_flow, 1, MPI_DOUBLE, MPI_SUM, grid.comm()));
-  const scene::Patch& p = scene.patches.at(static_cast<std::size_t>(patch));
-  bed.discharge = volume_flow / ((p.range_a[1] - p.range_a[0]) * (p.range_b[1] - p.range_b[0]));
+  bed.discharge = io::discharge_velocity(fields, local_fractions, patch);  // the fractions scattered above
   return bed;
 }
 
@@ -183,7 +179,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
     QS_CHECK(DMCreateLocalVector(two_fluid.grid().phase_dm(), local_fractions.out()));
     steps.emplace(scene.protocol, 0.0);
     two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-    initial_height = bed_state(two_fluid, model, local_fractions, scene, scene.protocol.patch_index).height;
+    initial_height = bed_state(model, local_fractions, scene, scene.protocol.patch_index).height;
     if (!(initial_height > 0.0))
       throw InputError({scene.file.string()}, "protocol", "", "the protocol watches a bed, and the initial regions hold no solids",
                        "an [[initial.regions]] entry with solids");
@@ -227,7 +223,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       if (clock.output_due(probe_schedules[p])) output.write_probe(model, p, clock.time());
     output.write_monitors(model, clock.time());
     if (steps) {
-      const BedState bed = bed_state(two_fluid, model, local_fractions, scene, scene.protocol.patch_index);
+      const BedState bed = bed_state(model, local_fractions, scene, scene.protocol.patch_index);
       const protocol::Observation seen{clock.time(), bed.fastest_speed, bed.discharge, bed.height / initial_height - 1.0};
       const protocol::Decision decision = steps->observe(seen);
       if (decision != protocol::Decision::hold) {

@@ -494,12 +494,7 @@ StepReport TwoFluidModel::advance(double dt) {
   return report;
 }
 
-void TwoFluidModel::set_patch_pressure(int patch, double pressure) {
-  scene::Patch changed = scene_.patches.at(static_cast<std::size_t>(patch));
-  changed.pressure = pressure;
-  flow_.set_patch_pressure(patch, pressure_datum(scene_, changed));
-  flow_.apply_boundary_values(state_);
-}
+void TwoFluidModel::set_patch_pressure(int patch, double pressure) { flow_.set_patch_pressure(patch, pressure, state_); }
 
 double TwoFluidModel::mass(int phase) const {
   const double rho = phase == 0 ? scene_.fluid.density : scene_.solids[static_cast<std::size_t>(phase - 1)].density;

@@ -62,3 +62,73 @@ TEST_CASE("a patch that lets sand through is an opening in its wall", "[dem][sce
   CHECK_FALSE(slot.over(Vector3(0.001, 0.004, 0.0), 2));
   CHECK_FALSE(slot.over(Vector3(0.004, 0.0055, 0.0), 2));
 }
+
+TEST_CASE("a scene's packing keeps its wall springs on the run's walls, which an open side does not have", "[dem][scene][packing]") {
+  // The x- side is an outflow: the bed settles in a closed box (walls x-, x+, z-, z+), and the
+  // run's walls are x+, z-, z+, numbered from 0. The springs on x- go; the others are renumbered.
+  const scene::Scene scene = scene::parse_scene(R"(
+model = "cfd-dem"
+[domain]
+dimension = 3
+length = [0.004, 0.004, 0.008]
+periodic = ["y"]
+[mesh]
+cells = [2, 2, 4]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[solids.dem]
+youngs_modulus = 8.0e6
+poisson_ratio = 0.3
+friction_coefficient = 0.5
+[closures]
+contact = "hertz-mindlin"
+eps_star = 0.4
+[[initial.regions]]
+min = [0.0, 0.0, 0.0]
+max = [0.004, 0.004, 0.004]
+eps_s = [0.6]
+[[boundaries]]
+name = "outlet"
+type = "pressure-outflow"
+side = "x-"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 0.01
+dt = 1.0e-4
+[dem.packing]
+rest_energy = 1.0e-6
+insertion_fraction = 0.2   # the x walls keep whole spheres inside: less room than periodic sides
+)",
+                                                "walls.toml");
+  const std::vector<PlaneWall> walls = dem_settings(scene).walls;
+  REQUIRE(walls.size() == 3);
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "quicksand_test_wall_springs.txt";
+  std::filesystem::remove(file);
+  const ScenePacking packing = scene_packing(scene, file);
+  std::filesystem::remove(file);
+  REQUIRE(packing.history.walls.size() > 5);
+  std::array<int, 3> on_wall{};
+  bool each_on_its_wall = true;
+  for (const ContactHistory::WallSpring& spring : packing.history.walls) {
+    REQUIRE(spring.wall >= 0);
+    REQUIRE(spring.wall < 3);
+    std::size_t i = 0;
+    while (packing.particles.id[i] != spring.sphere) ++i;
+    const PlaneWall& wall = walls[static_cast<std::size_t>(spring.wall)];
+    // A sphere with a wall spring touches that wall: its centre within its radius of the plane.
+    each_on_its_wall = each_on_its_wall && std::abs(packing.particles.position[i][wall.axis] - wall.position) < packing.particles.radius[i];
+    ++on_wall[static_cast<std::size_t>(spring.wall)];
+  }
+  CHECK(each_on_its_wall);
+  CHECK((walls[0].axis == 0 && walls[0].high_side));
+  CHECK(on_wall[0] > 0);   // x+
+  CHECK(on_wall[1] > 0);   // the floor
+  CHECK(on_wall[2] == 0);  // the lid, far above the bed
+}

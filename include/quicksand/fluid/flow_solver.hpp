@@ -101,9 +101,9 @@ class FlowSolver {
   void begin_step() { rebuild_pressure_preconditioner_ = true; }
 
   const FlowSettings& settings() const { return settings_; }
-  // A pressure patch's datum from now on (a stepped inlet pressure); the boundary cells take it
-  // at the next apply_boundary_values.
-  void set_patch_pressure(int patch, double datum) { settings_.patch_pressure.at(static_cast<std::size_t>(patch)) = datum; }
+  // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the
+  // patch says): a stepped inlet pressure. The boundary cells of `state` take it at once.
+  void set_patch_pressure(int patch, double pressure, FlowState& state);
   // Per face and solid phase, the velocity change per unit difference of that solid's own
   // pressure across the face, from the last momentum assembly [m/(s Pa)]: what the solids
   // volume-fraction correction builds on.

@@ -137,6 +137,10 @@ class RunOutput {
 // The flow rates into the domain through one patch (rank-local sums; see run_two_fluid.hpp):
 // fluid mass [kg/s], fluid volume [m3/s], solids mass [kg/s].
 std::array<double, 3> patch_flow_rates(const FlowFields& model, Vec local_fractions, int patch);
+// The fluid's volume flow into the domain through a patch over the patch's area: the Darcy
+// (superficial) velocity there [m/s]. Collective; `local_fractions` holds the state's fractions,
+// scattered to the ghosted vector.
+double discharge_velocity(const FlowFields& model, Vec local_fractions, int patch);
 
 // A file-name-safe form of a name: letters, digits, '_', '-' and '.'; anything else becomes '_'.
 std::string file_name_safe(const std::string& name);
