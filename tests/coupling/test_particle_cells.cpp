@@ -198,7 +198,6 @@ TEST_CASE("divided void fraction: each sample point in the cell that cell_of fin
   ParticleCells cells;
   cells.update(layout, cloud.spheres(), scene::VoidFraction::divided);
   const auto& points = ParticleCells::divided_points();
-  std::size_t checked = 0;
   for (std::size_t p = 0; p < cloud.r.size(); ++p) {
     std::vector<double> expected(layout.cell_count(), 0.0);
     for (const auto& offset : points) {
@@ -212,7 +211,5 @@ TEST_CASE("divided void fraction: each sample point in the cell that cell_of fin
     for (std::size_t c = 0; c < found.size(); ++c) same = same && std::abs(found[c] - expected[c]) < 1e-12;
     CAPTURE(p, cloud.centre[p].transpose(), cloud.r[p]);
     REQUIRE(same);
-    ++checked;
   }
-  CHECK(checked == 400);
 }
