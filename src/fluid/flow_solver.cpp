@@ -477,8 +477,10 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         }
         // TVD by deferred correction: what the limited face value adds to the upwind flux, from
         // the previous iterate, on the right-hand side (the east CV face takes it out of this
-        // control volume, the west one brings it in).
-        if (tvd) correction += deferred[a]->at(P0 - step_a, m) - deferred[a]->at(P0, m);
+        // control volume, the west one brings it in). An open low boundary face has no control
+        // volume below it (its west CV face is the boundary cell's centre, zero gradient), and
+        // the point below it is not in the local arrays.
+        if (tvd) correction += (open_low ? 0.0 : deferred[a]->at(P0 - step_a, m)) - deferred[a]->at(P0, m);
       }
       // Across: for each other axis b, the control volume's faces lie on the b-faces of cells g
       // and g+1, half of each.

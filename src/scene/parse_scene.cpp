@@ -449,6 +449,15 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));
   scene.numerics.extrapolate_first_iterate = nu.boolean_or("extrapolate_first_iterate", true);
+  const std::string coupling = nu.choice_or("coupling", "anderson", {"segregated", "anderson"});
+  scene.numerics.coupling = coupling == "segregated" ? OuterCoupling::segregated : OuterCoupling::anderson;
+  // Kept sweeps: 5 converges the packed leaking pipe in as few outer iterations as 8 or 10 (see
+  // validation/benchmark_tfm_coupling), and each one kept costs two vectors of the state's size.
+  scene.numerics.anderson_depth = static_cast<int>(nu.integer_or("anderson_depth", 5, 1, 10));
+  if (scene.numerics.coupling == OuterCoupling::segregated && nu.has("anderson_depth"))
+    nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
+            "is a setting of the anderson coupling, and this scene's coupling is segregated",
+            "no anderson_depth with coupling = \"segregated\" (or coupling = \"anderson\")");
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).

@@ -100,6 +100,14 @@ std::string_view to_string(PatchType v) {
   return "";
 }
 std::string_view to_string(PressureReference v) { return v == PressureReference::excess ? "excess" : "gauge"; }
+std::string_view to_string(OuterCoupling v) {
+  switch (v) {
+    case OuterCoupling::segregated: return "segregated";
+    case OuterCoupling::anderson: return "anderson";
+  }
+  return "";
+}
+
 std::string_view to_string(Convection v) {
   switch (v) {
     case Convection::upwind: return "upwind";
@@ -229,6 +237,8 @@ std::string to_toml(const Scene& s) {
   w.key("linear_tolerance", s.numerics.linear_tolerance);
   w.key("max_outer_iterations", s.numerics.max_outer_iterations);
   w.key("extrapolate_first_iterate", s.numerics.extrapolate_first_iterate);
+  w.text("coupling", to_string(s.numerics.coupling));
+  if (s.numerics.coupling == OuterCoupling::anderson) w.key("anderson_depth", s.numerics.anderson_depth);
   w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
                                 number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
                                 number(s.numerics.under_relaxation.solids_fraction) + ", frictional_viscosity = " +

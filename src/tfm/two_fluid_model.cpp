@@ -97,6 +97,150 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   }
   flow_.apply_boundary_values(state_);
   update_coefficients();
+
+  if (scene.numerics.coupling == scene::OuterCoupling::anderson) {
+    PetscInt size = 0, part = 0;
+    QS_CHECK(VecGetLocalSize(state_.pressure, &part));
+    size += part;
+    QS_CHECK(VecGetLocalSize(state_.fractions, &part));
+    size += part;
+    for (int a = 0; a < grid_.dimension(); ++a) {
+      QS_CHECK(VecGetLocalSize(state_.velocity[a], &part));
+      size += part;
+    }
+    QS_CHECK(VecCreateMPI(comm, size, PETSC_DETERMINE, iterate_.out()));
+    QS_CHECK(VecDuplicate(iterate_, swept_.out()));
+    QS_CHECK(VecDuplicate(iterate_, weights_.out()));
+    QS_CHECK(VecDuplicate(iterate_, previous_swept_.out()));
+    anderson_.emplace(iterate_, scene.numerics.anderson_depth);
+  }
+}
+
+namespace {
+
+// The packed state's pieces in order: the pressure, the fractions, the velocity along each axis.
+template <class Visit>
+void for_each_piece(const FlowState& state, int dimension, Visit&& visit) {
+  visit(state.pressure.get(), false);
+  visit(state.fractions.get(), true);
+  for (int a = 0; a < dimension; ++a) visit(state.velocity[static_cast<std::size_t>(a)].get(), true);
+}
+
+}  // namespace
+
+void TwoFluidModel::pack(const FlowState& state, Vec packed) const {
+  PetscScalar* out = nullptr;
+  QS_CHECK(VecGetArray(packed, &out));
+  PetscInt offset = 0;
+  for_each_piece(state, grid_.dimension(), [&](Vec piece, bool) {
+    const PetscScalar* in = nullptr;
+    PetscInt n = 0;
+    QS_CHECK(VecGetLocalSize(piece, &n));
+    QS_CHECK(VecGetArrayRead(piece, &in));
+    std::copy(in, in + n, out + offset);
+    QS_CHECK(VecRestoreArrayRead(piece, &in));
+    offset += n;
+  });
+  QS_CHECK(VecRestoreArray(packed, &out));
+}
+
+void TwoFluidModel::unpack(Vec packed, FlowState& state) const {
+  const PetscScalar* in = nullptr;
+  QS_CHECK(VecGetArrayRead(packed, &in));
+  PetscInt offset = 0;
+  for_each_piece(state, grid_.dimension(), [&](Vec piece, bool) {
+    PetscScalar* out = nullptr;
+    PetscInt n = 0;
+    QS_CHECK(VecGetLocalSize(piece, &n));
+    QS_CHECK(VecGetArray(piece, &out));
+    std::copy(in + offset, in + offset + n, out);
+    QS_CHECK(VecRestoreArray(piece, &out));
+    offset += n;
+  });
+  QS_CHECK(VecRestoreArrayRead(packed, &in));
+}
+
+void TwoFluidModel::weigh_sweep(Vec iterate, Vec swept) {
+  // The least-squares norm of Anderson's combination weighs every entry alike, but a pressure
+  // changes by kPa where a packed bed's solids velocity changes by um/s: each block (the
+  // pressure; per phase, its fraction and its velocity on every axis) is weighed by the inverse
+  // of its change in the step's first sweep, so that each counts as much as the others.
+  const int phases = grid_.phases();
+  const std::size_t blocks = 1 + 2 * static_cast<std::size_t>(phases);
+  std::array<double, 1 + 2 * FlowSolver::max_phases> change{}, global{};
+  auto block_of = [&](int piece, PetscInt entry) {
+    return piece == 0 ? std::size_t{0} : piece == 1 ? 1 + static_cast<std::size_t>(entry % phases)
+                                                    : 1 + static_cast<std::size_t>(phases + entry % phases);
+  };
+  const PetscScalar *x = nullptr, *g = nullptr;
+  QS_CHECK(VecGetArrayRead(iterate, &x));
+  QS_CHECK(VecGetArrayRead(swept, &g));
+  PetscInt offset = 0;
+  int piece = 0;
+  for_each_piece(state_, grid_.dimension(), [&](Vec part, bool) {
+    PetscInt n = 0;
+    QS_CHECK(VecGetLocalSize(part, &n));
+    for (PetscInt i = 0; i < n; ++i) {
+      const double difference = g[offset + i] - x[offset + i];
+      change[block_of(piece, i)] += difference * difference;
+    }
+    offset += n;
+    ++piece;
+  });
+  QS_CHECK(MPI_Allreduce(change.data(), global.data(), static_cast<int>(blocks), MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  PetscScalar* w = nullptr;
+  QS_CHECK(VecGetArray(weights_, &w));
+  offset = 0;
+  piece = 0;
+  for_each_piece(state_, grid_.dimension(), [&](Vec part, bool) {
+    PetscInt n = 0;
+    QS_CHECK(VecGetLocalSize(part, &n));
+    for (PetscInt i = 0; i < n; ++i) {
+      const double norm = std::sqrt(global[block_of(piece, i)]);
+      // A block the first sweep left unchanged (a fixed bed's solids) keeps weight one.
+      w[offset + i] = norm > 0.0 ? 1.0 / norm : 1.0;
+    }
+    offset += n;
+    ++piece;
+  });
+  QS_CHECK(VecRestoreArray(weights_, &w));
+  QS_CHECK(VecRestoreArrayRead(iterate, &x));
+  QS_CHECK(VecRestoreArrayRead(swept, &g));
+}
+
+void TwoFluidModel::accelerate(bool first_sweep, bool residual_grew) {
+  if (residual_grew && combined_) {
+    // The last combination made the residual worse than at the iterate before it (a least-
+    // squares fit on differences that round-off or a change of regime has spoiled): it is
+    // dropped for the plain sweep it replaced, and the history starts anew.
+    unpack(previous_swept_, state_);
+    anderson_->restart();
+    combined_ = false;
+    if (monitor_) QS_CHECK(PetscPrintf(grid_.comm(), "    anderson: the last combination raised the residual; restarted from the sweep before it\n"));
+    return;
+  }
+  pack(state_, swept_);
+  QS_CHECK(VecCopy(swept_, previous_swept_));
+  if (first_sweep) weigh_sweep(iterate_, swept_);
+  QS_CHECK(VecPointwiseMult(iterate_, iterate_, weights_));
+  QS_CHECK(VecPointwiseMult(swept_, swept_, weights_));
+  anderson_->next(iterate_, swept_);
+  combined_ = anderson_->used() > 0;
+  if (!combined_) return;  // a plain step: state_ is the sweep's result already
+  QS_CHECK(VecPointwiseDivide(swept_, swept_, weights_));
+  unpack(swept_, state_);
+  flow_.apply_boundary_values(state_);
+  const bool admissible = fractions_in_bounds();
+  if (monitor_)
+    QS_CHECK(PetscPrintf(grid_.comm(), admissible ? "    anderson: %d sweeps combined\n"
+                                                  : "    anderson: the combination of %d sweeps left a fraction's bounds; the sweep's own result taken\n",
+                         anderson_->used() + 1));
+  if (admissible) return;
+  // A combination is extrapolation, and may take a fraction past its bounds where the sweep's
+  // own clipping kept it in: the sweep's result is the next iterate, and the history starts anew.
+  unpack(previous_swept_, state_);
+  anderson_->restart();
+  combined_ = false;
 }
 
 void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation) {
@@ -437,9 +581,13 @@ StepReport TwoFluidModel::advance(double dt) {
   const bool solids_move = !physics_.fluid_only;
   const double tolerance = scene_.numerics.tolerance;
   numerics::OuterConvergenceWatch watch(scene_.numerics.max_outer_iterations);
+  if (anderson_) anderson_->restart();
+  combined_ = false;
+  double previous_worst = 0;
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
       report.outer_iterations = outer;
+      if (anderson_) pack(state_, iterate_);
       // The solids stress relaxed from the second iteration on: Schaeffer's mu ~ 1/sqrt(I2D), and
       // the algebraic Theta ~ D:D, fed back through the strain rate they produce make the lagged
       // coefficients flip between high and low on alternate iterations where a bed yields or
@@ -477,12 +625,16 @@ StepReport TwoFluidModel::advance(double dt) {
         previous_dt_ = dt;
         return report;
       }
-      watch.record(std::max({report.momentum_residual, report.continuity_residual, report.solids_residual}) / tolerance);
+      const double worst = std::max({report.momentum_residual, report.continuity_residual, report.solids_residual});
+      watch.record(worst / tolerance);
       if (watch.hopeless()) {
         report.failure = watch.explanation();
         report.failure_kind = numerics::StepFailure::outer_not_converged;
         break;
       }
+      // The next iterate: the sweep's result, or Anderson's combination of the last sweeps.
+      if (anderson_) accelerate(outer == 1, outer > 1 && worst > previous_worst);
+      previous_worst = worst;
     }
     if (report.failure.empty()) report.failure = "the outer iteration did not converge in " +
                                                  std::to_string(scene_.numerics.max_outer_iterations) + " iterations";

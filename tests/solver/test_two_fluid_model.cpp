@@ -12,6 +12,7 @@
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/scene/scene.hpp"
 #include "quicksand/tfm/two_fluid_model.hpp"
+#include "../support/coupling_option.hpp"
 
 using namespace quicksand;
 
@@ -62,7 +63,7 @@ double max_abs(Vec v) {
 }  // namespace
 
 TEST_CASE("a packed bed at rest stays at rest, its solids pressure carrying its buoyant weight", "[tfm][verification]") {
-  const scene::Scene s = scene::parse_scene(packed_bed_scene, "packed_bed.toml");
+  const scene::Scene s = testing::parse_test_scene(packed_bed_scene, "packed_bed.toml");
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   for (int step = 0; step < 100; ++step) {
     const tfm::StepReport r = model.advance(1e-3);
@@ -100,7 +101,7 @@ TEST_CASE("a layered bed of two mixtures rests on the packing limit of each cell
   // state packs each layer against its own limit. With one eps_star for the whole bed (the lower
   // mixture's 0.290) the coarse layer at 0.64 would lie below its plastic limit and carry no
   // solids pressure: it would fall into the mixture.
-  const scene::Scene s = scene::parse_scene(R"(
+  const scene::Scene s = testing::parse_test_scene(R"(
 [domain]
 dimension = 2
 length = [0.03, 0.15]
@@ -161,7 +162,7 @@ linear_tolerance = 1.0e-8
 TEST_CASE("a closed box conserves the mass of every phase while a loose bed settles", "[tfm][verification]") {
   // A bed filled loose (eps_s = 0.5, below the packing 0.64) settles: sand falls, water rises,
   // nothing crosses the walls, and the discrete continuity equations are conservative.
-  const scene::Scene s = scene::parse_scene(R"(
+  const scene::Scene s = testing::parse_test_scene(R"(
 [domain]
 dimension = 2
 length = [0.04, 0.08]
@@ -222,7 +223,7 @@ TEST_CASE("homogeneous fluidization: the bed expands to the porosity its drag la
     (excess > 0 ? low : high) = eps_f;
   }
   const double expected = 0.5 * (low + high);
-  const scene::Scene s = scene::parse_scene(R"(
+  const scene::Scene s = testing::parse_test_scene(R"(
 [domain]
 dimension = 2
 length = [0.01, 0.2]
@@ -368,7 +369,7 @@ dt = 2.0e-3
 tolerance = 1.0e-6
 max_outer_iterations = 100
 )";
-  const scene::Scene s = scene::parse_scene(text, "seepage.toml");
+  const scene::Scene s = testing::parse_test_scene(text, "seepage.toml");
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   double porosity = 0;
   int bed_cells = 0;
@@ -421,7 +422,7 @@ TEST_CASE("upward seepage: a free bed starts to move at Terzaghi's critical grad
 TEST_CASE("a run on several MPI ranks matches the serial run to the solver tolerance", "[tfm][mpi]") {
   // The same settling box on all ranks (PETSC_COMM_WORLD) and on each rank alone
   // (PETSC_COMM_SELF); ctest runs this case on two ranks. Norms do not depend on the layout.
-  const scene::Scene s = scene::parse_scene(R"(
+  const scene::Scene s = testing::parse_test_scene(R"(
 [domain]
 dimension = 2
 length = [0.04, 0.08]
@@ -533,8 +534,8 @@ max_outer_iterations = 200
   };
   const std::string sand = "[[solids]]\nname = \"sand\"\ndiameter = 0.9e-3\ndensity = 2680.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
   const std::string other = "[[solids]]\nname = \"same sand\"\ndiameter = 0.9e-3\ndensity = 2680.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
-  const scene::Scene one = scene::parse_scene(column(sand, "[0.6]"), "one.toml");
-  const scene::Scene two = scene::parse_scene(column(sand + other, "[0.3, 0.3]"), "two.toml");
+  const scene::Scene one = testing::parse_test_scene(column(sand, "[0.6]"), "one.toml");
+  const scene::Scene two = testing::parse_test_scene(column(sand + other, "[0.3, 0.3]"), "two.toml");
   tfm::TwoFluidModel single(PETSC_COMM_WORLD, one), split(PETSC_COMM_WORLD, two);
   CHECK(split.physics().solids_drag);
   double t = 0, dt = 2e-3;
@@ -571,7 +572,7 @@ max_outer_iterations = 200
 TEST_CASE("a closed box conserves the mass of each of two solid phases while they segregate", "[tfm][verification][polydisperse]") {
   // Fine (0.5 mm) and coarse (1.2 mm) sand, mixed loose: they settle at different speeds and the
   // solids-solids drag couples them. Each phase's mass stays what it was.
-  const scene::Scene s = scene::parse_scene(R"(
+  const scene::Scene s = testing::parse_test_scene(R"(
 [domain]
 dimension = 2
 length = [0.04, 0.08]
@@ -682,7 +683,7 @@ fraction_convection = ")" + fraction_convection + R"("
 tolerance = 1.0e-10
 max_outer_iterations = 200
 )";
-  const scene::Scene s = scene::parse_scene(text, "advected_wave.toml");
+  const scene::Scene s = testing::parse_test_scene(text, "advected_wave.toml");
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   const StaggeredGrid& grid = model.grid();
   {
@@ -819,7 +820,7 @@ end = 1.0
 dt = 1.0e-3
 )";
 }
-scene::Scene sheared_suspension() { return scene::parse_scene(sheared_suspension_text(), "sheared_suspension.toml"); }
+scene::Scene sheared_suspension() { return testing::parse_test_scene(sheared_suspension_text(), "sheared_suspension.toml"); }
 
 // Simple shear u_x = gamma y of the solids on every x-face point.
 void shear_solids(tfm::TwoFluidModel& model, double gamma) {
@@ -957,7 +958,7 @@ linear_tolerance = 1.0e-12
 under_relaxation = { pressure = 1.0, momentum = 1.0, solids_fraction = 1.0 }
 )";
   for (const bool extrapolate : {true, false}) {
-    scene::Scene s = scene::parse_scene(text, "falling_suspension.toml");
+    scene::Scene s = testing::parse_test_scene(text, "falling_suspension.toml");
     s.numerics.extrapolate_first_iterate = extrapolate;
     tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
     // The start-up's hydrostatic pressure follows gravity along x, which a periodic axis cannot
@@ -1006,7 +1007,7 @@ TEST_CASE("a relaxed frictional viscosity moves the set fraction of the way", "[
   replace("eps_s = [0.3]", "eps_s = [0.645]");
   replace("friction = \"none\"", "friction = \"schaeffer\"");
   replace("granular_temperature = \"algebraic\"", "granular_temperature = \"none\"");
-  const scene::Scene s = scene::parse_scene(text, "sheared_dense_bed.toml");
+  const scene::Scene s = testing::parse_test_scene(text, "sheared_dense_bed.toml");
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   const auto& grid = model.grid();
   auto solids_viscosity = [&]() {
@@ -1089,7 +1090,7 @@ linear_tolerance = 1.0e-12
   auto speed_after = [&](const std::string& kind, double seconds) {
     std::string scene_text = text;
     scene_text.replace(scene_text.find("KIND"), 4, kind);
-    const scene::Scene s = scene::parse_scene(scene_text, "channel_" + kind + ".toml");
+    const scene::Scene s = testing::parse_test_scene(scene_text, "channel_" + kind + ".toml");
     tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
     const double dt = 0.05;
     for (int step = 0; step < static_cast<int>(std::lround(seconds / dt)); ++step) {

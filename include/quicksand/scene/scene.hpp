@@ -158,6 +158,8 @@ struct UnderRelaxation {
   double granular_temperature;
 };
 
+enum class OuterCoupling { segregated, anderson };
+
 struct Numerics {
   Convection convection;           // momentum
   // The volume fractions in the continuity equations (MFiX's DISCRETIZE(1) and (2)). Upwind by
@@ -173,6 +175,12 @@ struct Numerics {
   // Start each step's outer iteration from the velocities extrapolated linearly from the last
   // two steps instead of the last step's: only the first iterate changes, not the answer.
   bool extrapolate_first_iterate = true;
+  // How each step's outer iterates follow one another: `segregated`, each the last sweep's
+  // result (MFiX's loop); `anderson`, each the combination of the last sweeps' results whose
+  // linearised residual is least (Anderson acceleration of the same sweep, `anderson_depth`
+  // sweeps kept). Both converge to the same solution of the same discrete equations.
+  OuterCoupling coupling = OuterCoupling::anderson;
+  int anderson_depth = 5;
 };
 
 struct Probe {
@@ -297,6 +305,7 @@ std::string_view to_string(Slip);
 std::string_view to_string(PatchType);
 std::string_view to_string(PressureReference);
 std::string_view to_string(Convection);
+std::string_view to_string(OuterCoupling);
 std::string_view to_string(VoidFraction);
 
 }  // namespace quicksand::scene

@@ -19,6 +19,7 @@
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/fluid/flow_solver.hpp"
 #include "quicksand/grid.hpp"
+#include "quicksand/numerics/anderson_acceleration.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -77,6 +78,16 @@ class TwoFluidModel {
   };
   SolidsCorrection correct_solids_fractions(double dt);
   bool fractions_in_bounds();
+  // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector,
+  // each phase's fractions and velocities, and the pressure, weighed by their own scale.
+  void pack(const FlowState& state, Vec packed) const;
+  void unpack(Vec packed, FlowState& state) const;
+  void weigh_sweep(Vec iterate, Vec swept);
+  // The next iterate after a sweep that began at iterate_ and left its result in state_:
+  // Anderson's combination of the last sweeps, or the sweep's own result where the combination
+  // leaves a fraction's bounds; or, when the last combination raised the worst residual, the
+  // plain sweep result that combination replaced.
+  void accelerate(bool first_sweep, bool residual_grew);
 
   const scene::Scene& scene_;
   Physics physics_;
@@ -99,6 +110,12 @@ class TwoFluidModel {
   OwnedVec solids_rhs_, solids_correction_, local_solids_correction_;
   OwnedKsp solids_ksp_;
   bool monitor_ = false;  // -tfm_monitor: print the residuals of every outer iteration
+  // The Anderson coupling (none with the segregated one): its history, the iterate a sweep
+  // started from, and the weights (the inverse scale of each block's first change in a step).
+  std::optional<numerics::AndersonAcceleration> anderson_;
+  OwnedVec iterate_, swept_, weights_;
+  OwnedVec previous_swept_;  // the last sweep's own result (unweighted)
+  bool combined_ = false;    // the current iterate is a combination, not a sweep's result
 
   std::unique_ptr<const closures::DragLaw> drag_;
   std::unique_ptr<const closures::FrictionLaw> friction_;

@@ -1,0 +1,36 @@
+#pragma once
+// The solver tests run once with each scene's own outer coupling, and once more with the PETSc
+// option `-test_coupling segregated` (or anderson) after `--`, which overrides it in every scene
+// they parse: each verification holds for both couplings (tests/CMakeLists.txt registers both runs).
+#include <petscsys.h>
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "quicksand/scene/scene.hpp"
+
+namespace quicksand::testing {
+
+inline scene::Scene with_test_coupling(scene::Scene s) {
+  char name[64] = "";
+  PetscBool given = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, "-test_coupling", name, sizeof name, &given);
+  if (given == PETSC_TRUE) {
+    const std::string coupling(name);
+    if (coupling == "segregated")
+      s.numerics.coupling = scene::OuterCoupling::segregated;
+    else if (coupling == "anderson")
+      s.numerics.coupling = scene::OuterCoupling::anderson;
+    else
+      throw std::invalid_argument("-test_coupling " + coupling + ": segregated or anderson");
+  }
+  return s;
+}
+
+// parse_scene, with the test run's coupling.
+inline scene::Scene parse_test_scene(std::string_view text, const std::string& file_name) {
+  return with_test_coupling(scene::parse_scene(text, file_name));
+}
+
+}  // namespace quicksand::testing
