@@ -341,8 +341,13 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   k.radial_distribution = read_closure(c, "radial_distribution", Family::radial_distribution,
                                        phases > 1 ? "lebowitz" : "carnahan-starling", false);
   k.kinetic_theory = read_closure(c, "kinetic_theory", Family::kinetic_theory, "syamlal-1993", false);
-  const std::string theta = c.choice_or("granular_temperature", "algebraic", {"none", "algebraic", "pde"});
-  k.granular_temperature = theta == "none" ? GranularTemperature::none : theta == "algebraic" ? GranularTemperature::algebraic : GranularTemperature::pde;
+  // The granular energy transport equation is not solved: a scene that asks for it is refused,
+  // not run with the algebraic form in its place.
+  if (const toml::node* theta_node = c.node("granular_temperature"); theta_node && theta_node->value<std::string>() == "pde")
+    c.fail("granular_temperature", "\"pde\"", "the granular energy transport equation is not implemented",
+           "one of \"none\", \"algebraic\" (local equilibrium)");
+  const std::string theta = c.choice_or("granular_temperature", "algebraic", {"none", "algebraic"});
+  k.granular_temperature = theta == "none" ? GranularTemperature::none : GranularTemperature::algebraic;
   k.friction = read_closure(c, "friction", Family::friction, "schaeffer", true);
   // The packing: a constant eps_star, or a model of the size distribution.
   {
@@ -456,8 +461,8 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.anderson_depth = static_cast<int>(nu.integer_or("anderson_depth", 5, 1, 10));
   if (scene.numerics.coupling == OuterCoupling::segregated && nu.has("anderson_depth"))
     nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
-            "is a setting of the anderson coupling, and this scene's coupling is segregated",
-            "no anderson_depth with coupling = \"segregated\" (or coupling = \"anderson\")");
+            "a setting of the anderson coupling, and this scene's coupling is \"segregated\"",
+            "no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"");
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).

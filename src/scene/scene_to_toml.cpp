@@ -86,7 +86,7 @@ std::string walls(const Walls& w) {
 
 std::string_view to_string(Model v) { return v == Model::tfm ? "tfm" : "cfd-dem"; }
 std::string_view to_string(GranularTemperature v) {
-  return v == GranularTemperature::none ? "none" : v == GranularTemperature::algebraic ? "algebraic" : "pde";
+  return v == GranularTemperature::none ? "none" : "algebraic";
 }
 std::string_view to_string(BedState v) { return v == BedState::equilibrium ? "equilibrium" : "as-filled"; }
 std::string_view to_string(Slip v) { return v == Slip::no_slip ? "no-slip" : "free-slip"; }

@@ -62,6 +62,12 @@ const BrokenScene broken_scenes[] = {
     {"bad_protocol_patch.toml",
      "bad_protocol_patch.toml:55:9 [protocol.patch] \"top\": the protocol's gradient is the excess pressure across the bed, and this patch's "
      "pressure is a gauge pressure. Allowed: a patch with pressure_reference = \"excess\"."},
+    {"bad_granular_temperature_pde.toml",
+     "bad_granular_temperature_pde.toml:23:24 [closures.granular_temperature] \"pde\": the granular energy transport equation is not "
+     "implemented. Allowed: one of \"none\", \"algebraic\" (local equilibrium)."},
+    {"bad_anderson_depth.toml",
+     "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
+     "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };

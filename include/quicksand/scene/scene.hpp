@@ -16,7 +16,7 @@ namespace quicksand::scene {
 using Vector = std::array<double, 3>;  // x, y, z; z unused in 2D
 
 enum class Model { tfm, cfd_dem };
-enum class GranularTemperature { none, algebraic, pde };
+enum class GranularTemperature { none, algebraic };
 enum class BedState { equilibrium, as_filled };
 enum class Slip { no_slip, free_slip };
 enum class PatchType { wall, pressure_inflow, velocity_inflow, pressure_outflow };
