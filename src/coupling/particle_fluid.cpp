@@ -244,7 +244,8 @@ void ParticleFluid::update_cell_fields() {
         const GridIndex across = shifted(g, a, sign);
         const bool beyond = !grid_.periodic(a) && (across[a] < grid_.first_cell(a) || across[a] > grid_.last_cell(a));
         if (beyond && grid_.boundary(a, sign > 0 ? g : across) != BoundaryKind::pressure) continue;
-        const double gap = grid_.centre_distance(a, sign > 0 ? g[a] : across[a]);
+        // A pressure patch's boundary cell holds its pressure at the patch, half a cell away.
+        const double gap = beyond ? 0.5 * grid_.width(a, g[a]) : grid_.centre_distance(a, sign > 0 ? g[a] : across[a]);
         sum += sign * (p(across) - p(g)) / gap;
         ++faces;
       }

@@ -197,10 +197,14 @@ void FlowSolver::apply_boundary_values(FlowState& state) const {
     for (int m = 0; m < phases; ++m) eps(g, m) = eps(inner, m);
     p(g) = p(inner);
     if (patch != nullptr && (patch->type == scene::PatchType::pressure_inflow || patch->type == scene::PatchType::pressure_outflow)) {
-      // p = datum + rho_f g . x at the boundary cell's centre: the patch's pressure extended
-      // hydrostatically the half cell beyond the box, so that a fluid at rest stays at rest.
+      // p = datum + rho_f g . x on the patch, at the face between this boundary cell and the
+      // inner one: the pressure acts where the patch is (the face's momentum control volume is
+      // the inner half cell, see assemble_momentum).
       double hydrostatic = 0;
-      for (int a = 0; a < dim; ++a) hydrostatic += settings_.density[0] * settings_.gravity[a] * grid_.centre(a, g[a]);
+      for (int a = 0; a < dim; ++a) {
+        const double x = a == axis ? grid_.centre(a, inner[a]) + (low ? -0.5 : 0.5) * grid_.width(a, inner[a]) : grid_.centre(a, g[a]);
+        hydrostatic += settings_.density[0] * settings_.gravity[a] * x;
+      }
       p(g) = settings_.patch_pressure.at(static_cast<std::size_t>(patch_index)) + hydrostatic;
     }
     if (patch != nullptr && patch->type == scene::PatchType::velocity_inflow) {
@@ -369,8 +373,13 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     }
     const scene::Patch* open_patch = (open_low || open_high) ? grid_.patch(a, g) : nullptr;
     const PetscInt cell0 = p.position(g), cell1 = cell0 + p.step(a);
-    const double w0 = grid_.width(a, g[a]), w1 = grid_.width(a, g[a] + 1);
-    const double delta = grid_.centre_distance(a, g[a]);
+    // A face on an open side of the box is the patch itself: its boundary cell holds the patch's
+    // pressure at the face (apply_boundary_values), and its control volume is the half of the
+    // inner cell between the face and that cell's centre. (Over the boundary cell's half as well,
+    // the patch's pressure would act half a cell outside the box, and a bed on the patch would
+    // carry that half cell's drag too: a Terzaghi onset 1 + dy / (2 h) too high.)
+    const double w0 = open_low ? 0.0 : grid_.width(a, g[a]), w1 = open_high ? 0.0 : grid_.width(a, g[a] + 1);
+    const double delta = open_low || open_high ? 0.5 * (w0 + w1) : grid_.centre_distance(a, g[a]);
     const double area = grid_.face_area(a, g);
     const double volume = delta * area;
     diagonal.setZero();

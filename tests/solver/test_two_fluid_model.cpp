@@ -321,15 +321,17 @@ double solids_centroid(const tfm::TwoFluidModel& model) {
 // A packed bed 0.1 m deep under 0.05 m of water, seeping upwards under the excess inlet pressure
 // of a hydraulic gradient i across the bed. Returns the rate at which the solids' centre of mass
 // rises over the last third of `duration` seconds, and the bed's mean porosity at the start.
-std::pair<double, double> seepage_column(double gradient, double duration) {
-  const double rho_f = 1000.0, g = 9.81, depth = 0.1;
+// The bed is `depth` deep in a column `height` tall on `cells` rows (by default 0.1 m of bed under
+// 0.05 m of water on 5 mm rows).
+std::pair<double, double> seepage_column(double gradient, double duration, double depth = 0.1, double height = 0.15, int cells = 30) {
+  const double rho_f = 1000.0, g = 9.81;
   const double excess = gradient * rho_f * g * depth;
   const std::string text = R"(
 [domain]
 dimension = 2
-length = [0.01, 0.15]
+length = [0.01, )" + std::to_string(height) + R"(]
 [mesh]
-cells = [1, 30]
+cells = [1, )" + std::to_string(cells) + R"(]
 [fluid]
 density = 1000.0
 viscosity = 1.0e-3
@@ -345,7 +347,7 @@ eps_star = 0.4
 bed_state = "equilibrium"
 [[initial.regions]]
 min = [0.0, 0.0]
-max = [0.01, 0.1]
+max = [0.01, )" + std::to_string(depth) + R"(]
 eps_s = [0.6]
 [walls]
 fluid = "free-slip"
@@ -417,6 +419,23 @@ TEST_CASE("upward seepage: a free bed starts to move at Terzaghi's critical grad
   CAPTURE(below, above);
   CHECK(std::abs(below) < 2e-4);  // m/s: a bed at rest after its unloading
   CHECK(above > 2e-3);            // m/s: a heaving bed
+}
+
+TEST_CASE("upward seepage on coarse cells: the inlet's pressure acts at the screen, and the onset is Terzaghi's", "[tfm][verification][boundaries]") {
+  // A 30 mm bed on 5 mm rows: had the inlet's pressure acted half a row below the screen, the
+  // bed would also carry that half row's drag and fail at i_c (1 + dy / (2 h)) = 1.083 i_c.
+  const double depth = 0.03, height = 0.045;
+  const int cells = 9;
+  const double n = seepage_column(0.0, 0.0, depth, height, cells).second;
+  const double critical = (2.65 - 1.0) * (1.0 - n);
+  CAPTURE(n, critical);
+  const double below = seepage_column(0.995 * critical, 0.3, depth, height, cells).first;
+  const double above = seepage_column(1.005 * critical, 0.3, depth, height, cells).first;
+  CAPTURE(below, above);
+  // At rest once it has unloaded (found: 1.5e-6 m/s), and heaving at 0.5% above (found: 7.9e-4
+  // m/s; with the pressure half a row below the screen the bed rests there too, at 5e-10 m/s).
+  CHECK(std::abs(below) < 2e-5);
+  CHECK(above > 2e-4);
 }
 
 TEST_CASE("a run on several MPI ranks matches the serial run to the solver tolerance", "[tfm][mpi]") {
@@ -1042,9 +1061,10 @@ TEST_CASE("a total-pressure inflow drives water at Bernoulli's speed, a static o
   // at p0 = 50 Pa and an outflow at 0. With p0 the total pressure of water at rest upstream, the
   // steady flow has the outflow's static pressure everywhere and p0 = rho u^2 / 2 at the inlet:
   // u = sqrt(2 p0 / rho) = 0.3162 m/s. Taken as the static pressure at the inlet, p0 keeps
-  // accelerating the water: u = p0 t / (rho L'), with L' = L + dx = 0.105 m the distance between
-  // the two pressures (held in the boundary cells, half a cell beyond each end): 2.381 m/s after
-  // 5 s, exact for backward Euler, and no steady state.
+  // accelerating the water: u = p0 t / (rho L), with L = 0.1 m the distance between the two
+  // pressures (each acting at its patch, the box's end): 2.5 m/s after 5 s, exact for backward
+  // Euler, and no steady state. (Held half a cell beyond each end, the pressures would be
+  // L + dx = 0.105 m apart, and the water reach 2.381 m/s.)
   const std::string text = R"(
 [domain]
 dimension = 2
@@ -1105,5 +1125,5 @@ linear_tolerance = 1.0e-12
   const double bernoulli = std::sqrt(2.0 * 50.0 / 1000.0);
   // e^(-t u / L) of the start-up left after 5 s: the flow is steady to round-off.
   CHECK(speed_after("total", 5.0) == Approx(bernoulli).epsilon(1e-5));
-  CHECK(speed_after("static", 5.0) == Approx(50.0 * 5.0 / (1000.0 * 0.105)).epsilon(1e-6));
+  CHECK(speed_after("static", 5.0) == Approx(50.0 * 5.0 / (1000.0 * 0.1)).epsilon(1e-6));
 }

@@ -51,7 +51,7 @@ struct FlowSettings {
   std::vector<double> density;        // per phase, fluid first [kg/m3]
   std::array<double, 3> gravity{};    // [m/s2]
   // Per scene patch, the pressure datum of a pressure patch [Pa]: its boundary cells hold
-  // p = datum + rho_f g . x at their centres.
+  // p = datum + rho_f g . x at the patch (the face between them and the box), where it acts.
   std::vector<double> patch_pressure;
   // The solver's own defaults are MFiX's; a scene's (numerics.under_relaxation.momentum 0.7,
   // numerics.linear_tolerance 1e-3) are set where the two-fluid model builds these settings.
