@@ -48,3 +48,13 @@ add_test(NAME "solver: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]")
 add_test(NAME "solver, segregated: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling segregated)
+
+# A mesh that cannot be split over the ranks is refused on every rank alike (before, the ranks
+# with too few points failed in DMSetUp while the others waited for them for ever).
+add_test(NAME "run: a mesh too small for two MPI ranks is refused, not left hanging"
+         COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:quicksand> run
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/too_few_cells_for_two_ranks.toml --overwrite
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties("run: a mesh too small for two MPI ranks is refused, not left hanging" PROPERTIES
+  TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "too_few_cells_for_two_ranks.toml:8:9 \\[mesh.cells\\] \\[1, 1\\]: the mesh cannot be split over 2 MPI ranks")

@@ -1,16 +1,69 @@
 #include "quicksand/grid.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "quicksand/errors.hpp"
 
 namespace quicksand {
 namespace {
 
+// Every rank holds at least this many grid points along every axis: the stencil width, and what
+// apply_boundary_values relies on (a boundary cell and its inner neighbour on one rank).
+constexpr PetscInt least_points_per_rank = 2;
+
+// The ranks along each axis, m x n (x p) = size, for which every rank holds at least
+// least_points_per_rank points: PETSc's own choice in 2D where it fits (its "squarish" split,
+// DMSetUp_DA_2D), else the fitting split with the fewest points on the ranks' interfaces; none
+// (an empty optional) when no split fits. All ranks compute the same, so all refuse alike:
+// left to DMSetUp, the ranks with too few points fail while the others wait for them for ever.
+std::optional<std::array<PetscInt, 3>> decomposition(int dimension, const std::array<PetscInt, 3>& points, int size) {
+  auto fits = [&](const std::array<PetscInt, 3>& ranks) {
+    for (int a = 0; a < dimension; ++a)
+      if (points[a] / ranks[a] < least_points_per_rank) return false;
+    return true;
+  };
+  if (dimension == 2) {
+    const PetscInt M = points[0], N = points[1];
+    auto m = static_cast<PetscInt>(0.5 + std::sqrt(static_cast<double>(M) * size / static_cast<double>(N)));
+    if (m == 0) m = 1;
+    PetscInt n = 1;
+    while (m > 0) {
+      n = size / m;
+      if (m * n == size) break;
+      --m;
+    }
+    if (M > N && m < n) std::swap(m, n);
+    if (fits({m, n, 1})) return std::array<PetscInt, 3>{PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE};
+  }
+  std::optional<std::array<PetscInt, 3>> best;
+  double best_interface = 0;
+  for (int m = 1; m <= size; ++m) {
+    if (size % m) continue;
+    for (int n = 1; n <= size / m; ++n) {
+      if ((size / m) % n) continue;
+      const int p = size / m / n;
+      if (dimension == 2 && p != 1) continue;
+      const std::array<PetscInt, 3> ranks{m, n, p};
+      if (!fits(ranks)) continue;
+      const double interface = static_cast<double>(m - 1) * points[1] * points[2] + static_cast<double>(n - 1) * points[0] * points[2] +
+                               static_cast<double>(p - 1) * points[0] * points[1];
+      if (!best || interface < best_interface) {
+        best = ranks;
+        best_interface = interface;
+      }
+    }
+  }
+  return best;
+}
+
 // Create a DMDA of the given points, dof, stencil; `like` (when given) fixes the ownership so
-// that every DM of the grid lays its vectors out the same way.
+// that every DM of the grid lays its vectors out the same way, and `ranks` otherwise.
 DM create_dmda(MPI_Comm comm, int dimension, const std::array<PetscInt, 3>& points, const std::array<bool, 3>& periodic,
-               PetscInt dof, DMDAStencilType stencil, PetscInt width, DM like) {
+               PetscInt dof, DMDAStencilType stencil, PetscInt width, DM like, std::array<PetscInt, 3> ranks) {
   const PetscInt* ownership[3] = {nullptr, nullptr, nullptr};
-  std::array<PetscInt, 3> ranks{PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE};
   if (like != nullptr) {
     QS_CHECK(DMDAGetOwnershipRanges(like, &ownership[0], &ownership[1], &ownership[2]));
     PetscInt m = 0, n = 0, p = 0;
@@ -75,10 +128,27 @@ StaggeredGrid::StaggeredGrid(MPI_Comm comm, const scene::Scene& scene, int phase
     for (PetscInt s = 0; s + 1 < size; ++s) centre_gap_[a][s] = centre_[a][s + 1] - centre_[a][s];
     centre_gap_[a][size - 1] = centre_gap_[a][size - 2];
   }
-  cell_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, 1, DMDA_STENCIL_BOX, 2, nullptr));
-  phase_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, phases_, DMDA_STENCIL_BOX, 2, cell_dm_));
-  cell_matrix_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, 1, DMDA_STENCIL_STAR, 1, cell_dm_));
-  phase_matrix_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, phases_, DMDA_STENCIL_STAR, 1, cell_dm_));
+  int size = 1;
+  QS_CHECK(MPI_Comm_size(comm, &size));
+  const auto ranks = decomposition(dimension_, points_, size);
+  if (!ranks) {
+    std::string cells = "[", points = "";
+    PetscInt most = 1;
+    for (int a = 0; a < dimension_; ++a) {
+      cells += (a ? ", " : "") + std::to_string(cells_[a]);
+      most *= std::max<PetscInt>(points_[a] / least_points_per_rank, 1);
+    }
+    throw InputError(scene.mesh.location, "mesh.cells", cells + "]",
+                     "the mesh cannot be split over " + std::to_string(size) + " MPI ranks: each rank needs at least " +
+                         std::to_string(least_points_per_rank) +
+                         " grid points along every axis (an axis has its cells, and two boundary cells unless it is periodic)",
+                     "a run on at most " + std::to_string(most) + (most == 1 ? " rank" : " ranks") + ", or more cells");
+  }
+  const std::array<PetscInt, 3> unset{PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE};
+  cell_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, 1, DMDA_STENCIL_BOX, 2, nullptr, *ranks));
+  phase_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, phases_, DMDA_STENCIL_BOX, 2, cell_dm_, unset));
+  cell_matrix_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, 1, DMDA_STENCIL_STAR, 1, cell_dm_, unset));
+  phase_matrix_dm_ = OwnedDm(create_dmda(comm, dimension_, points_, periodic_, phases_, DMDA_STENCIL_STAR, 1, cell_dm_, unset));
   PetscInt xs = 0, ys = 0, zs = 0, xm = 0, ym = 0, zm = 0;
   QS_CHECK(DMDAGetCorners(cell_dm_, &xs, &ys, &zs, &xm, &ym, &zm));
   begin_ = {xs, ys, zs};

@@ -303,6 +303,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   // mesh
   auto mesh = top.table("mesh");
   const auto cells = mesh.numbers_if("cells", n, Range{1.0, 100000.0, false, false, "cells"});
+  scene.mesh.location = mesh.where("cells");
   for (int a = 0; a < 3; ++a) {
     std::optional<long> uniform;
     if (a >= d.dimension) uniform = 1;
@@ -487,7 +488,16 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   auto output_table = top.table_if("output");
   TableReader o = output_table ? *output_table : TableReader(empty, "output", file);
   scene.output.directory = o.text_or("directory", "out/" + std::filesystem::path(file).stem().string());
-  scene.output.fields_every = o.number_or("fields_every", scene.time.end / 20.0, positive("s"));
+  // An output interval shorter than the shortest step cannot be kept (and would spin the output
+  // schedule through an astronomical count of output times before the first step).
+  const double dt_min = scene.time.dt_min;
+  auto at_least_a_step = [&](TableReader& table, std::string_view key, double every) {
+    if (every < dt_min)
+      table.fail(key, format_number(every), "shorter than the shortest time step time.dt_min: the run cannot write more often than it steps",
+                 "at least dt_min = " + format_number(dt_min) + " s");
+  };
+  scene.output.fields_every = o.number_or("fields_every", std::max(scene.time.end / 20.0, dt_min), positive("s"));
+  at_least_a_step(o, "fields_every", scene.output.fields_every);
   scene.output.fields = o.texts_or("fields", output_field_names(), output_field_names());
   for (auto& probe : o.tables("probes")) {
     Probe p;
@@ -497,6 +507,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     p.points = static_cast<int>(probe.integer("points", 2, 100000));
     p.fields = probe.texts_or("fields", {"p_excess", "eps_f"}, output_field_names());
     p.every = probe.number_or("every", scene.output.fields_every, positive("s"));
+    at_least_a_step(probe, "every", p.every);
     probe.finish();
     for (const auto& other : scene.output.probes)
       if (other.name == p.name) probe.fail("name", "\"" + p.name + "\"", "two probes share a name", "distinct names");
@@ -514,7 +525,8 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
       throw InputError(monitor.where("patch"), monitor.key_path("patch"), "\"" + m.patch + "\"", "no boundary patch of that name",
                        allowed.empty() ? "the name of a [[boundaries]] entry (there are none)" : allowed, nearest_name(m.patch, patch_names));
     }
-    m.every = monitor.number_or("every", 0.0, non_negative("s"));
+    m.every = monitor.number_or("every", 0.0, non_negative("s"));  // 0: every step
+    if (m.every > 0.0) at_least_a_step(monitor, "every", m.every);
     monitor.finish();
     scene.output.monitors.push_back(m);
   }
@@ -675,7 +687,83 @@ std::optional<Model> model_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// The TOML reader descends recursively into dotted keys, table headers and nested arrays and
+// inline tables: a key of tens of thousands of parts overflows the stack. No scene comes near
+// these bounds; a text beyond them is refused before it is parsed.
+constexpr int most_key_parts = 64;
+constexpr int most_nesting = 32;
+
+void check_nesting(std::string_view text, const std::string& file_name) {
+  enum class In { code, comment, basic, literal, multi_basic, multi_literal };
+  In in = In::code;
+  int line = 1, column = 0, depth = 0, parts = 1;
+  bool key_context = true;  // before a key's '=' (or inside a table header)
+  std::vector<char> open;   // the brackets open at this point, '[' or '{'
+  auto refuse = [&](const std::string& problem, const std::string& allowed) {
+    throw InputError({file_name, line, column}, "", "", problem, allowed);
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    ++column;
+    auto starts = [&](std::string_view token) { return text.substr(i, token.size()) == token; };
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      if (in == In::comment || in == In::code) {
+        in = In::code;
+        if (depth == 0) key_context = true, parts = 1;
+      }
+      continue;
+    }
+    switch (in) {
+      case In::comment: continue;
+      case In::basic:
+        if (c == '\\') ++i, ++column;
+        else if (c == '"') in = In::code;
+        continue;
+      case In::literal:
+        if (c == '\'') in = In::code;
+        continue;
+      case In::multi_basic:
+        if (c == '\\') ++i, ++column;
+        else if (starts("\"\"\"")) in = In::code, i += 2, column += 2;
+        continue;
+      case In::multi_literal:
+        if (starts("'''")) in = In::code, i += 2, column += 2;
+        continue;
+      case In::code: break;
+    }
+    if (c == '#') in = In::comment;
+    else if (starts("\"\"\"")) in = In::multi_basic, i += 2, column += 2;
+    else if (starts("'''")) in = In::multi_literal, i += 2, column += 2;
+    else if (c == '"') in = In::basic;
+    else if (c == '\'') in = In::literal;
+    else if (c == '[' || c == '{') {
+      if (++depth > most_nesting)
+        refuse("arrays, inline tables or table headers nested deeper than " + std::to_string(most_nesting), "at most " +
+               std::to_string(most_nesting) + " levels");
+      open.push_back(c);
+      if (c == '{') key_context = true, parts = 1;
+    } else if (c == ']' || c == '}') {
+      if (depth > 0) --depth;
+      if (!open.empty()) open.pop_back();
+    } else if (c == '=') {
+      key_context = false;
+    } else if (c == ',' && !open.empty() && open.back() == '{') {
+      key_context = true, parts = 1;
+    } else if (c == '.' && key_context && ++parts > most_key_parts) {
+      refuse("a key or table name of more than " + std::to_string(most_key_parts) + " dotted parts",
+             "at most " + std::to_string(most_key_parts) + " parts");
+    }
+  }
+}
+
+}  // namespace
+
 Scene parse_scene(std::string_view text, const std::string& file_name, std::optional<Model> model) {
+  check_nesting(text, file_name);
   toml::table root;
   try {
     root = toml::parse(text, file_name);

@@ -68,6 +68,9 @@ const BrokenScene broken_scenes[] = {
     {"bad_anderson_depth.toml",
      "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
      "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},
+    {"bad_fields_every.toml",
+     "bad_fields_every.toml:52:16 [output.fields_every] 1e-300: shorter than the shortest time step time.dt_min: the run cannot "
+     "write more often than it steps. Allowed: at least dt_min = 1e-07 s."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };
@@ -116,4 +119,21 @@ TEST_CASE("quicksand check exits 2 on a broken scene, prints the message and wri
 TEST_CASE("the minimal scene the broken ones derive from is valid", "[scene]") {
   // Otherwise a broken scene could fail for a reason other than the one it was made for.
   CHECK_NOTHROW(quicksand::scene::load_scene(std::filesystem::path(QUICKSAND_TEST_DATA) / "minimal.toml"));
+}
+
+TEST_CASE("a key or a nesting too deep for the TOML reader's stack is refused before it is read", "[scene][errors]") {
+  // 50,000 dotted parts, or 50,000 nested arrays, overflowed the stack of the recursive reader
+  // (exit 139); they are refused with the place where the bound is passed.
+  std::string dotted = "a";
+  for (int i = 0; i < 50000; ++i) dotted += ".a";
+  CHECK_THROWS_WITH(quicksand::scene::parse_scene(dotted + " = 1\n", "deep.toml"),
+                    "deep.toml:1:128: a key or table name of more than 64 dotted parts. Allowed: at most 64 parts.");
+  CHECK_THROWS_WITH(quicksand::scene::parse_scene("[" + dotted + "]\n", "deep.toml"),
+                    "deep.toml:1:129: a key or table name of more than 64 dotted parts. Allowed: at most 64 parts.");
+  CHECK_THROWS_WITH(quicksand::scene::parse_scene("x = " + std::string(50000, '[') + std::string(50000, ']') + "\n", "deep.toml"),
+                    "deep.toml:1:37: arrays, inline tables or table headers nested deeper than 32. Allowed: at most 32 levels.");
+  // Dots in strings and comments are not key parts: past the bound check, this text is refused
+  // only for what the scene lacks.
+  CHECK_THROWS_WITH(quicksand::scene::parse_scene("title = \"" + dotted + "\" # " + dotted + "\n[domain]\ndimension = 2\n", "fine.toml"),
+                    Catch::Contains("[domain.length]: missing required key"));
 }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "quicksand/errors.hpp"
+
 #include "quicksand/closures/arguments.hpp"
 
 namespace quicksand::scene {
@@ -99,6 +101,9 @@ struct AxisMesh {
 struct Mesh {
   std::array<AxisMesh, 3> axes;  // the third has one cell in 2D
   long cell_count() const;
+  // Where the scene gives the mesh: `mesh.cells`, or the [mesh] table (errors found when the grid
+  // is laid out over the MPI ranks point there).
+  SourceLocation location;
 };
 
 struct Box {
