@@ -131,11 +131,23 @@ DemMaterial read_dem_material(std::optional<TableReader> table) {
   return m;
 }
 
+// Densities and gravity beyond any material's or any centrifuge's: a typing slip, and numbers whose
+// products (a bed's weight, its Schaeffer pressure) overflow.
+constexpr double densest = 1e5;             // kg/m3; osmium, the densest element, is 22,590
+constexpr double strongest_gravity = 1e5;   // m/s2; 10,000 g, beyond geotechnical centrifuges
+
+void check_density(TableReader& t, double density) {
+  if (density > densest)
+    t.fail("density", format_number(density), "denser than any solid or liquid (osmium: 22,590 kg/m3)",
+           "a density of at most " + format_number(densest) + " kg/m3");
+}
+
 SolidPhase read_solid(TableReader& t, std::size_t index) {
   SolidPhase s;
   s.name = t.text_or("name", "s" + std::to_string(index + 1));
   s.diameter = t.number("diameter", Range{0.0, 1.0, true, false, "m"});
   s.density = t.number("density", positive("kg/m3"));
+  check_density(t, s.density);
   s.restitution = t.number("restitution", fraction_closed());
   s.friction_angle = t.number("friction_angle", Range{0.0, 90.0, false, true, "deg"}) * pi / 180.0;
   s.max_packing = t.number_or("max_packing", 0.63, fraction_open());
@@ -287,6 +299,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   std::vector<double> gravity_default(n, 0.0);
   gravity_default[n - 1] = -9.81;
   const auto gravity = domain.numbers_if("gravity", n, any_number("m/s2")).value_or(gravity_default);
+  for (int a = 0; a < n; ++a)
+    if (std::abs(gravity[static_cast<std::size_t>(a)]) > strongest_gravity)
+      domain.fail("gravity", value_list(gravity), "stronger than any centrifuge's (a component above 10,000 g)",
+                  "components of at most " + format_number(strongest_gravity) + " m/s2");
   d.origin = {0, 0, 0};
   d.length = {1, 1, 1};
   d.gravity = {0, 0, 0};
@@ -320,6 +336,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   // materials
   auto fluid = top.table("fluid");
   scene.fluid.density = fluid.number("density", positive("kg/m3"));
+  check_density(fluid, scene.fluid.density);
   scene.fluid.viscosity = fluid.number("viscosity", positive("Pa s"));
   fluid.finish();
   auto solids = top.tables("solids");
@@ -629,7 +646,39 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
                    " s (up to " + format_number(end) + " s if every step holds hold_max)");
   }
 
+  // PETSc here indexes with 32 bits: the grid's points (cells and boundary cells) times the unknowns
+  // of each (the phases) must stay below 2^31.
+  {
+    double points = 1.0 + static_cast<double>(phases);
+    for (int a = 0; a < d.dimension; ++a)
+      points *= static_cast<double>(scene.mesh.axes[static_cast<std::size_t>(a)].cells()) + (d.periodic[static_cast<std::size_t>(a)] ? 0.0 : 2.0);
+    if (points >= 2147483647.0) {
+      std::string cells;
+      for (int a = 0; a < d.dimension; ++a) cells += (a ? ", " : "[") + std::to_string(scene.mesh.axes[static_cast<std::size_t>(a)].cells());
+      throw InputError(scene.mesh.location, "mesh.cells", cells + "]",
+                       "too many grid points for PETSc's 32-bit indices (" + format_number(points) +
+                           " unknowns per field: points with their boundary cells, times the phases)",
+                       "fewer than 2^31 = 2147483648");
+    }
+  }
+
   // What the chosen engine needs of the materials.
+  if (scene.model == Model::tfm) {
+    for (std::size_t i = 0; i < phases; ++i) {
+      const SolidPhase& solid = scene.solids[i];
+      if (scene.closures.granular_temperature == GranularTemperature::algebraic && solid.restitution >= 1.0)
+        solids[i].fail("restitution", format_number(solid.restitution),
+                       "elastic collisions dissipate nothing, and the algebraic granular temperature has no finite balance without dissipation",
+                       "a number in [0, 1) with granular_temperature = \"algebraic\"");
+      const bool in_the_bed = std::any_of(scene.initial.regions.begin(), scene.initial.regions.end(),
+                                          [&](const InitialRegion& r) { return r.eps_s.at(i) > 0.0; });
+      if (scene.initial.bed_state == BedState::equilibrium && in_the_bed && solid.density <= scene.fluid.density)
+        solids[i].fail("density", format_number(solid.density),
+                       "not heavier than the fluid (" + format_number(scene.fluid.density) +
+                           " kg/m3): it floats, and there is no bed at rest to start from",
+                       "a density above fluid.density, or initial.bed_state = \"as-filled\"");
+    }
+  }
   if (scene.model == Model::cfd_dem) {
     if (phases == 0) top.fail("solids", "", "a CFD-DEM scene needs at least one solid phase", "one or more [[solids]] entries");
     for (std::size_t i = 0; i < phases; ++i) {

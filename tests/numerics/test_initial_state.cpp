@@ -441,7 +441,8 @@ TEST_CASE("refused: gravity on two axes, floating solids, a periodic gravity axi
   }
   SECTION("solids lighter than water in an equilibrium bed") {
     text.solids = "[[solids]]\nname = \"cork\"\ndiameter = 1e-3\ndensity = 240.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
-    CHECK_THROWS_WITH(tfm::initial_state(text.parse()), Contains("\"bed\"") && Contains("lighter than the fluid"));
+    // Refused with the scene, before any run (quicksand check says so too).
+    CHECK_THROWS_WITH(text.parse(), Contains("[solids[0].density] 240: not heavier than the fluid"));
     text.initial = "bed_state = \"as-filled\"\n[[initial.regions]]\nname = \"bed\"\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.6]\n";
     CHECK_NOTHROW(tfm::initial_state(text.parse()));
   }

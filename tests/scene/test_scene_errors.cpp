@@ -71,6 +71,16 @@ const BrokenScene broken_scenes[] = {
     {"bad_fields_every.toml",
      "bad_fields_every.toml:52:16 [output.fields_every] 1e-300: shorter than the shortest time step time.dt_min: the run cannot "
      "write more often than it steps. Allowed: at least dt_min = 1e-07 s."},
+    {"bad_light_solids.toml",
+     "bad_light_solids.toml:16:11 [solids[0].density] 900: not heavier than the fluid (1000 kg/m3): it floats, and there is no bed at rest to start from. Allowed: a density above fluid.density, or initial.bed_state = \"as-filled\"."},
+    {"bad_elastic_restitution.toml",
+     "bad_elastic_restitution.toml:17:15 [solids[0].restitution] 1: elastic collisions dissipate nothing, and the algebraic granular temperature has no finite balance without dissipation. Allowed: a number in [0, 1) with granular_temperature = \"algebraic\"."},
+    {"bad_huge_density.toml",
+     "bad_huge_density.toml:16:11 [solids[0].density] 1e+300: denser than any solid or liquid (osmium: 22,590 kg/m3). Allowed: a density of at most 100000 kg/m3."},
+    {"bad_huge_gravity.toml",
+     "bad_huge_gravity.toml:5:11 [domain.gravity] [0, -1e+300]: stronger than any centrifuge's (a component above 10,000 g). Allowed: components of at most 100000 m/s2."},
+    {"bad_too_many_cells.toml",
+     "bad_too_many_cells.toml:7:9 [mesh.cells] [100000, 100000]: too many grid points for PETSc's 32-bit indices (2.000080001e+10 unknowns per field: points with their boundary cells, times the phases). Allowed: fewer than 2^31 = 2147483648."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };
