@@ -210,7 +210,25 @@ std::vector<double> read_fractions(TableReader& t, std::string_view key, std::si
   return *values;
 }
 
-Patch read_patch(TableReader& t, const Domain& domain, std::size_t phases, const Walls& walls) {
+// A patch covers whole faces: each end of its range must be a face of the mesh (to a millionth of
+// the cells' width there), or the faces it opens would not be what it says.
+void check_on_faces(TableReader& t, const std::string& key, const std::vector<double>& values, const AxisMesh& axis) {
+  const auto& nodes = axis.nodes;
+  for (const double end : values) {
+    const auto above = std::lower_bound(nodes.begin(), nodes.end(), end);
+    const double upper = above == nodes.end() ? nodes.back() : *above;
+    const double lower = above == nodes.begin() ? nodes.front() : *(above - 1);
+    const double width = std::max(upper - lower, 0.0);
+    const double tolerance = 1e-6 * (width > 0.0 ? width : nodes.back() - nodes.front());
+    if (std::abs(end - lower) <= tolerance || std::abs(end - upper) <= tolerance) continue;
+    t.fail(key, value_list(values),
+           "the end " + format_number(end) + " m falls between the mesh faces at " + format_number(lower) + " and " +
+               format_number(upper) + " m, and the patch would open the faces whose centres it covers, not what it says",
+           "ends on mesh faces; or mesh zones that put a face at each end");
+  }
+}
+
+Patch read_patch(TableReader& t, const Domain& domain, const Mesh& mesh, std::size_t phases, const Walls& walls) {
   Patch p;
   p.name = t.text("name");
   const std::string type = t.choice("type", {"wall", "pressure-inflow", "velocity-inflow", "pressure-outflow"});
@@ -244,6 +262,7 @@ Patch read_patch(TableReader& t, const Domain& domain, std::size_t phases, const
         if ((*values)[0] < lo - tol || (*values)[1] > hi + tol)
           t.fail(key, value_list(*values), "the patch reaches outside the domain",
                  "a range inside [" + format_number(lo) + ", " + format_number(hi) + "] m");
+        check_on_faces(t, key, *values, mesh.axes[static_cast<std::size_t>(a)]);
         range = {(*values)[0], (*values)[1]};
       }
     }
@@ -430,7 +449,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.walls = read_walls(top.table_if("walls"), Walls{Slip::no_slip, Slip::free_slip});
   auto boundaries = top.tables("boundaries");
   for (auto& b : boundaries) {
-    Patch p = read_patch(b, d, phases, scene.walls);
+    Patch p = read_patch(b, d, scene.mesh, phases, scene.walls);
     for (const auto& other : scene.patches) {
       if (other.name == p.name) b.fail("name", "\"" + p.name + "\"", "two boundary patches share a name", "distinct names");
       if (overlap(other, p, d.dimension))

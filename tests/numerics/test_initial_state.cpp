@@ -385,7 +385,9 @@ TEST_CASE("two solid phases: the total is compressed, the shares are kept", "[in
 
 TEST_CASE("the pressure is referenced to the pressure-outflow patch", "[initial-state]") {
   SceneText text;
-  text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.3, cells = 30, grading = 2.0 }]\n";
+  // Graded rows, with faces at 0.1 and 0.2 m where the side patch below ends.
+  text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.1, cells = 10, grading = 1.3 },"
+              " { length = 0.1, cells = 10, grading = 1.2 }, { length = 0.1, cells = 10, grading = 1.1 }]\n";
   auto check_profile = [&](double reference_y, double hydrostatic_there, double excess) {
     const scene::Scene s = text.parse();
     const tfm::InitialState state = tfm::initial_state(s);

@@ -81,6 +81,8 @@ const BrokenScene broken_scenes[] = {
      "bad_huge_gravity.toml:5:11 [domain.gravity] [0, -1e+300]: stronger than any centrifuge's (a component above 10,000 g). Allowed: components of at most 100000 m/s2."},
     {"bad_too_many_cells.toml",
      "bad_too_many_cells.toml:7:9 [mesh.cells] [100000, 100000]: too many grid points for PETSc's 32-bit indices (2.000080001e+10 unknowns per field: points with their boundary cells, times the phases). Allowed: fewer than 2^31 = 2147483648."},
+    {"bad_patch_between_faces.toml",
+     "bad_patch_between_faces.toml:33:11 [boundaries[0].x_range] [0.045, 0.055]: the end 0.045 m falls between the mesh faces at 0.04 and 0.05 m, and the patch would open the faces whose centres it covers, not what it says. Allowed: ends on mesh faces; or mesh zones that put a face at each end."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };

@@ -4,7 +4,7 @@ pressures, 10, 27, 60 and 190 kPa: the centreline excess pore pressure (the pape
 the centreline porosity (Fig. 4) and the steady slot flowrate (Fig. 6).
 
 Each run is examples/leaking_pipe_2d.toml (the paper's 324 x 60 cells) or, with --coarse,
-examples/leaking_pipe_2d_coarse.toml (96 x 45, rows graded to 0.73 mm at the slot), with the slot pressure and the end time set.
+examples/leaking_pipe_2d_coarse.toml (97 x 45, rows graded to 0.73 mm at the slot), with the slot pressure and the end time set.
 
 Usage:
   python3 validation/leaking_pipe/run.py [--coarse] [--end SECONDS] [--ranks N] [--pressures 10,27,60,190]
