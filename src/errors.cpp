@@ -1,5 +1,7 @@
 #include "quicksand/errors.hpp"
 
+#include <cstdio>
+
 namespace quicksand {
 namespace {
 
@@ -11,7 +13,23 @@ std::string format(const SourceLocation& where, const std::string& key, const st
     text.append(":").append(std::to_string(where.column));
   }
   if (!key.empty()) text += " [" + key + "]";
-  if (!value.empty()) text += " " + value;
+  // A value as the file holds it, but on one line: control characters (a newline inside a
+  // string) are written as escapes, so that the message stays one line.
+  if (!value.empty()) {
+    text += " ";
+    for (const char c : value) {
+      if (c == '\n') text += "\\n";
+      else if (c == '\r') text += "\\r";
+      else if (c == '\t') text += "\\t";
+      else if (static_cast<unsigned char>(c) < 0x20) {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned char>(c));
+        text += escaped;
+      } else {
+        text += c;
+      }
+    }
+  }
   text += ": " + problem + ".";
   if (!allowed.empty()) text += " Allowed: " + allowed + ".";
   if (!suggestion.empty()) text += " Did you mean \"" + suggestion + "\"?";

@@ -242,6 +242,9 @@ Patch read_patch(TableReader& t, const Domain& domain, const Mesh& mesh, std::si
       sides.push_back(std::string(axis_names[a]) + "-");
       sides.push_back(std::string(axis_names[a]) + "+");
     }
+  if (sides.empty())
+    t.fail("side", "\"" + t.text_or("side", "") + "\"", "every side of this domain is periodic, and a patch needs a side of the box",
+           "no [[boundaries]] in a domain periodic along every axis, or an axis that is not periodic");
   const std::string side = t.choice("side", sides);
   p.axis = side[0] - 'x';
   p.high_side = side[1] == '+';
@@ -572,6 +575,11 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   auto dem_table = top.table_if("dem");
   TableReader de = dem_table ? *dem_table : TableReader(empty, "dem", file);
   scene.dem.time_step = de.number_or("time_step", 0.0, non_negative("s"));
+  // One fluid step holds at most 100,000 DEM steps (dem.substeps' bound).
+  if (scene.dem.time_step > 0.0 && scene.time.dt / scene.dem.time_step > 100000.0)
+    de.fail("time_step", format_number(scene.dem.time_step),
+            "so short that one fluid step of time.dt = " + format_number(scene.time.dt) + " s would hold more than 100,000 DEM steps",
+            "a DEM step of at least time.dt / 100000 = " + format_number(scene.time.dt / 100000.0) + " s, or 0 to choose");
   scene.dem.time_step_safety = de.number_or("time_step_safety", 0.2, Range{0.0, 1.0, true, false, "-"});
   scene.dem.skin = de.number_or("skin", 0.3, positive("-, fraction of the largest diameter"));
   scene.dem.void_fraction = de.choice_or("void_fraction", "divided", {"divided", "centroid"}) == "divided" ? VoidFraction::divided : VoidFraction::centroid;
@@ -842,6 +850,9 @@ Scene parse_scene(std::string_view text, const std::string& file_name, std::opti
 }
 
 Scene load_scene(const std::filesystem::path& file, std::optional<Model> model) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error))
+    throw InputError({file.string()}, "", "", "is a directory, not a scene file", "a TOML scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError({file.string()}, "", "", "cannot open the scene file", "a readable TOML file");
   std::ostringstream text;

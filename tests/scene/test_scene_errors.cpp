@@ -83,6 +83,10 @@ const BrokenScene broken_scenes[] = {
      "bad_too_many_cells.toml:7:9 [mesh.cells] [100000, 100000]: too many grid points for PETSc's 32-bit indices (2.000080001e+10 unknowns per field: points with their boundary cells, times the phases). Allowed: fewer than 2^31 = 2147483648."},
     {"bad_patch_between_faces.toml",
      "bad_patch_between_faces.toml:33:11 [boundaries[0].x_range] [0.045, 0.055]: the end 0.045 m falls between the mesh faces at 0.04 and 0.05 m, and the patch would open the faces whose centres it covers, not what it says. Allowed: ends on mesh faces; or mesh zones that put a face at each end."},
+    {"bad_dem_time_step.toml",
+     "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
+    {"bad_periodic_patch.toml",
+     "bad_periodic_patch.toml:17:8 [boundaries[0].side] \"x-\": every side of this domain is periodic, and a patch needs a side of the box. Allowed: no [[boundaries]] in a domain periodic along every axis, or an axis that is not periodic."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };
@@ -148,4 +152,19 @@ TEST_CASE("a key or a nesting too deep for the TOML reader's stack is refused be
   // only for what the scene lacks.
   CHECK_THROWS_WITH(quicksand::scene::parse_scene("title = \"" + dotted + "\" # " + dotted + "\n[domain]\ndimension = 2\n", "fine.toml"),
                     Catch::Contains("[domain.length]: missing required key"));
+}
+
+TEST_CASE("a directory given as the scene, and a value holding a newline, are refused in one clear line", "[scene][errors]") {
+  CHECK_THROWS_WITH(quicksand::scene::load_scene(QUICKSAND_TEST_DATA), Catch::EndsWith(": is a directory, not a scene file. Allowed: a TOML scene file."));
+  // The newline inside the string is written as \n: the message stays on one line.
+  const std::string text = "[domain]\ndimension = 2\nlength = [0.1, 0.1]\n[mesh]\ncells = [4, 4]\n[fluid]\ndensity = 1000.0\n"
+                           "viscosity = 1e-3\n[closures]\ndrag = \"\"\"syamlal\nobrien\"\"\"\n[time]\nend = 1.0\ndt = 0.1\n";
+  try {
+    quicksand::scene::parse_scene(text, "newline.toml");
+    FAIL("the scene was accepted");
+  } catch (const quicksand::InputError& error) {
+    const std::string message = error.what();
+    CHECK(message.find('\n') == std::string::npos);
+    CHECK_THAT(message, Catch::StartsWith("newline.toml:10:8 [closures.drag] \"syamlal\\nobrien\": unknown choice."));
+  }
 }
