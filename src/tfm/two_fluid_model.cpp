@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
+#include <string>
 
 #include "quicksand/fluid/field_view.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
@@ -532,18 +535,25 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
   return {global[1] > 0 ? global[0] / global[1] : global[0], static_cast<long>(global[2])};
 }
 
-bool TwoFluidModel::fractions_in_bounds() {
+bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
   const int phases = grid_.phases();
   int bad = 0;
+  // The first offending fraction on this rank: its phase, cell and value.
+  int bad_phase = -1;
+  GridIndex bad_cell{0, 0, 0};
+  double bad_value = 0;
   {
     FieldView eps(grid_.phase_dm(), state_.fractions, false, true);
     for_each_owned(grid_, [&](const GridIndex& c) {
       if (!grid_.is_cell(c)) return;
+      auto note = [&](int phase, double value) {
+        if (bad++ == 0) bad_phase = phase, bad_cell = c, bad_value = value;
+      };
       bool clipped = false;
       double solids = 0;
       for (int m = 1; m < phases; ++m) {
         const double value = eps(c, m);
-        if (!std::isfinite(value) || value < -negative_fraction_clip) ++bad;
+        if (!std::isfinite(value) || value < -negative_fraction_clip) note(m, value);
         // Round-off below zero is clipped, and the fluid fraction follows; a real excursion
         // fails the step.
         if (value < 0.0 && value >= -negative_fraction_clip) {
@@ -554,12 +564,34 @@ bool TwoFluidModel::fractions_in_bounds() {
       }
       if (clipped) eps(c, 0) = 1.0 - solids;
       const double fluid = eps(c, 0);
-      if (!std::isfinite(fluid) || fluid < 0.0 || fluid > 1.0 + 1e-12) ++bad;
+      if (!std::isfinite(fluid) || fluid < 0.0 || fluid > 1.0 + 1e-12) note(0, fluid);
     });
   }
   int global = 0;
   QS_CHECK(MPI_Allreduce(&bad, &global, 1, MPI_INT, MPI_SUM, grid_.comm()));
-  return global == 0;
+  if (global == 0 || failure == nullptr) return global == 0;
+  // The lowest rank with an offender describes it, and every rank gets its words.
+  int rank = 0, first = 0;
+  QS_CHECK(MPI_Comm_rank(grid_.comm(), &rank));
+  const int candidate = bad > 0 ? rank : std::numeric_limits<int>::max();
+  QS_CHECK(MPI_Allreduce(&candidate, &first, 1, MPI_INT, MPI_MIN, grid_.comm()));
+  std::array<double, 6> description{};
+  if (rank == first) {
+    description = {static_cast<double>(bad_phase), bad_value, static_cast<double>(bad_cell[0] - grid_.first_cell(0)),
+                   static_cast<double>(bad_cell[1] - grid_.first_cell(1)), static_cast<double>(bad_cell[2] - grid_.first_cell(2)), 0.0};
+  }
+  QS_CHECK(MPI_Bcast(description.data(), 6, MPI_DOUBLE, first, grid_.comm()));
+  const int phase = static_cast<int>(description[0]);
+  const std::string name = phase == 0 ? std::string("the fluid") : "solid \"" + scene_.solids.at(static_cast<std::size_t>(phase - 1)).name + "\"";
+  std::string where = "cell (", at = "(";
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto index = static_cast<PetscInt>(description[static_cast<std::size_t>(2 + a)]);
+    where += (a ? ", " : "") + std::to_string(index);
+    at += (a ? ", " : "") + formatted("%.6g", grid_.centre(a, index + grid_.first_cell(a)));
+  }
+  *failure = "a volume fraction left [0, 1]: " + name + " at " + formatted("%.6g", description[1]) + " in " + where + ") at " + at +
+             ") m, " + std::to_string(global) + " fraction" + (global == 1 ? "" : "s") + " out of bounds in all";
+  return false;
 }
 
 StepReport TwoFluidModel::advance(double dt) {
@@ -609,8 +641,7 @@ StepReport TwoFluidModel::advance(double dt) {
       if (monitor_)
         QS_CHECK(PetscPrintf(grid_.comm(), "  outer %d: momentum %.3e continuity %.3e solids %.3e\n", outer,
                              report.momentum_residual, report.continuity_residual, report.solids_residual));
-      if (!fractions_in_bounds()) {
-        report.failure = "a volume fraction left [0, 1]";
+      if (!fractions_in_bounds(&report.failure)) {
         report.failure_kind = numerics::StepFailure::fraction_out_of_bounds;
         break;
       }

@@ -1127,3 +1127,25 @@ linear_tolerance = 1.0e-12
   CHECK(speed_after("total", 5.0) == Approx(bernoulli).epsilon(1e-5));
   CHECK(speed_after("static", 5.0) == Approx(50.0 * 5.0 / (1000.0 * 0.1)).epsilon(1e-6));
 }
+
+TEST_CASE("a volume fraction out of bounds is reported with its phase, cell and value", "[tfm][numerics]") {
+  // advance() fails a step whose iterate leaves the bounds with this message; here a cell of a
+  // packed bed is given more solids than there is room for.
+  const scene::Scene s = testing::parse_test_scene(packed_bed_scene, "packed_bed.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  std::string failure;
+  CHECK(model.fractions_in_bounds(&failure));
+  CHECK(failure.empty());
+  {
+    FieldView eps(model.grid().phase_dm(), model.state().fractions, false, true);
+    const GridIndex cell{model.grid().first_cell(0) + 2, model.grid().first_cell(1) + 3, 0};
+    if (eps.contains(cell)) {
+      eps(cell, 1) = 1.25;
+      eps(cell, 0) = -0.25;
+    }
+  }
+  REQUIRE_FALSE(model.fractions_in_bounds(&failure));
+  // Cell (2, 3) of 10 mm x 5 mm cells is centred at (0.025, 0.0175) m; the fluid's fraction is
+  // the one out of [0, 1] (the solids' 1.25 is not below zero).
+  CHECK(failure == "a volume fraction left [0, 1]: the fluid at -0.25 in cell (2, 3) at (0.025, 0.0175) m, 1 fraction out of bounds in all");
+}

@@ -55,6 +55,10 @@ class TwoFluidModel {
   Vec granular_temperature() const { return granular_temperature_; }
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;
+  // Are all fractions of the current state in [0, 1] (round-off below zero is clipped)? If not and
+  // `failure` is given, it gets the first offender: its phase, cell (index and centre) and value,
+  // and the count (advance's failure message for such a step). Collective.
+  bool fractions_in_bounds(std::string* failure = nullptr);
   // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the patch
   // says): a stepped inlet pressure.
   void set_patch_pressure(int patch, double pressure);  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
@@ -77,7 +81,6 @@ class TwoFluidModel {
     long clipped_fractions;  // fractions set to zero from below (all ranks)
   };
   SolidsCorrection correct_solids_fractions(double dt);
-  bool fractions_in_bounds();
   // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector,
   // each phase's fractions and velocities, and the pressure, weighed by their own scale.
   void pack(const FlowState& state, Vec packed) const;
