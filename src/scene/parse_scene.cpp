@@ -51,6 +51,13 @@ AxisMesh read_axis(TableReader& mesh, int axis, double origin, double length, st
       z.length = zone.number("length", positive("m"));
       z.cells = static_cast<int>(zone.integer("cells", 1, 100000));
       z.grading = zone.number_or("grading", 1.0, positive("-, last cell width over first"));
+      // A grading so extreme that a cell's width vanishes next to the zone's (or overflows) leaves
+      // no spacing to divide by.
+      const std::vector<double> widths = zone_widths(z);
+      const auto [narrowest, widest] = std::minmax_element(widths.begin(), widths.end());
+      if (!std::isfinite(*narrowest) || !std::isfinite(*widest) || !(*narrowest > 1e-9 * z.length))
+        zone.fail("grading", format_number(z.grading), "so extreme that the zone's narrowest cell is below a billionth of its length",
+                  "a grading whose cells are at least 1e-9 of the zone's length (about 1e-9 to 1e9 with few cells)");
       zone.finish();
       result.zones.push_back(z);
     }
@@ -369,6 +376,11 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
         solids[i].fail("name", "\"" + scene.solids[i].name + "\"", "two solid phases share a name", "distinct names");
   }
   const std::size_t phases = scene.solids.size();
+  if (phases > static_cast<std::size_t>(max_solid_phases))
+    solids[static_cast<std::size_t>(max_solid_phases)].fail(
+        "name", "\"" + scene.solids[static_cast<std::size_t>(max_solid_phases)].name + "\"",
+        "an " + std::to_string(max_solid_phases + 1) + "th solid phase: the solvers hold at most " + std::to_string(max_solid_phases),
+        "at most " + std::to_string(max_solid_phases) + " [[solids]] entries");
 
   // closures
   auto closures_table = top.table_if("closures");

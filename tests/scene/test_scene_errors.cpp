@@ -87,6 +87,10 @@ const BrokenScene broken_scenes[] = {
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_periodic_patch.toml",
      "bad_periodic_patch.toml:17:8 [boundaries[0].side] \"x-\": every side of this domain is periodic, and a patch needs a side of the box. Allowed: no [[boundaries]] in a domain periodic along every axis, or an axis that is not periodic."},
+    {"bad_eight_solids.toml",
+     "bad_eight_solids.toml:56:8 [solids[7].name] \"s8\": an 8th solid phase: the solvers hold at most 7. Allowed: at most 7 [[solids]] entries."},
+    {"bad_grading.toml",
+     "bad_grading.toml:9:48 [mesh.y.zones[0].grading] 1e-300: so extreme that the zone's narrowest cell is below a billionth of its length. Allowed: a grading whose cells are at least 1e-9 of the zone's length (about 1e-9 to 1e9 with few cells)."},
     {"bad_region_empty.toml",
      "bad_region_empty.toml:26:7 [initial.regions[0].max]: the box is empty along y. Allowed: max > min on every axis."},
 };

@@ -81,7 +81,7 @@ class FlowSolver {
  public:
   // The fluid and up to seven solids: what the fixed-size scratch of the kernels holds (a grid
   // with more phases is refused), so that no assembly allocates.
-  static constexpr int max_phases = 8;
+  static constexpr int max_phases = scene::max_solid_phases + 1;
   static constexpr int max_solids_pairs = (max_phases - 1) * (max_phases - 2) / 2;
 
   FlowSolver(const StaggeredGrid& grid, FlowSettings settings);

@@ -270,6 +270,10 @@ struct SteppedPressure {
   double failure_heave = 0;           // [-] of the initial bed height
 };
 
+// The two-fluid solver's kernels hold the phases of a face in fixed-size scratch (no allocation in
+// the time loop): at most this many solid phases, the fluid besides.
+inline constexpr int max_solid_phases = 7;
+
 struct Scene {
   std::filesystem::path file;
   std::string title;
