@@ -124,9 +124,9 @@ namespace {
 // The packed state's pieces in order: the pressure, the fractions, the velocity along each axis.
 template <class Visit>
 void for_each_piece(const FlowState& state, int dimension, Visit&& visit) {
-  visit(state.pressure.get(), false);
-  visit(state.fractions.get(), true);
-  for (int a = 0; a < dimension; ++a) visit(state.velocity[static_cast<std::size_t>(a)].get(), true);
+  visit(state.pressure.get());
+  visit(state.fractions.get());
+  for (int a = 0; a < dimension; ++a) visit(state.velocity[static_cast<std::size_t>(a)].get());
 }
 
 }  // namespace
@@ -135,7 +135,7 @@ void TwoFluidModel::pack(const FlowState& state, Vec packed) const {
   PetscScalar* out = nullptr;
   QS_CHECK(VecGetArray(packed, &out));
   PetscInt offset = 0;
-  for_each_piece(state, grid_.dimension(), [&](Vec piece, bool) {
+  for_each_piece(state, grid_.dimension(), [&](Vec piece) {
     const PetscScalar* in = nullptr;
     PetscInt n = 0;
     QS_CHECK(VecGetLocalSize(piece, &n));
@@ -151,7 +151,7 @@ void TwoFluidModel::unpack(Vec packed, FlowState& state) const {
   const PetscScalar* in = nullptr;
   QS_CHECK(VecGetArrayRead(packed, &in));
   PetscInt offset = 0;
-  for_each_piece(state, grid_.dimension(), [&](Vec piece, bool) {
+  for_each_piece(state, grid_.dimension(), [&](Vec piece) {
     PetscScalar* out = nullptr;
     PetscInt n = 0;
     QS_CHECK(VecGetLocalSize(piece, &n));
@@ -180,7 +180,7 @@ void TwoFluidModel::weigh_sweep(Vec iterate, Vec swept) {
   QS_CHECK(VecGetArrayRead(swept, &g));
   PetscInt offset = 0;
   int piece = 0;
-  for_each_piece(state_, grid_.dimension(), [&](Vec part, bool) {
+  for_each_piece(state_, grid_.dimension(), [&](Vec part) {
     PetscInt n = 0;
     QS_CHECK(VecGetLocalSize(part, &n));
     for (PetscInt i = 0; i < n; ++i) {
@@ -195,7 +195,7 @@ void TwoFluidModel::weigh_sweep(Vec iterate, Vec swept) {
   QS_CHECK(VecGetArray(weights_, &w));
   offset = 0;
   piece = 0;
-  for_each_piece(state_, grid_.dimension(), [&](Vec part, bool) {
+  for_each_piece(state_, grid_.dimension(), [&](Vec part) {
     PetscInt n = 0;
     QS_CHECK(VecGetLocalSize(part, &n));
     for (PetscInt i = 0; i < n; ++i) {
