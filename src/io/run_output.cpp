@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <cstdio>
 #include <regex>
 #include <stdexcept>
 #include <system_error>
@@ -45,12 +46,15 @@ void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Com
   int rank = 0;
   QS_CHECK(MPI_Comm_rank(comm, &rank));
   const fs::path& directory = scene.output.directory;
-  // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned.
+  // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned; 4: cannot
+  // be made or written in; 5: empty.
   int verdict = 0;
   std::string detail;
   if (rank == 0) {
     std::error_code error;
-    if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
+    if (directory.empty()) {
+      verdict = 5;
+    } else if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
       verdict = 2;
     } else if (fs::is_directory(directory, error)) {
       std::vector<fs::path> xmf;
@@ -68,6 +72,26 @@ void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Com
           }
       }
     }
+    if (verdict == 0) {
+      // Made now, and written in once, so that a directory the run cannot use is refused before
+      // the first step rather than failing at the first output.
+      error.clear();
+      fs::create_directories(directory, error);
+      if (error) {
+        verdict = 4;
+        detail = error.message();
+      } else {
+        const fs::path probe = directory / ".quicksand_write_check";
+        std::FILE* file = std::fopen(probe.c_str(), "w");
+        const bool written = file != nullptr && std::fputs("quicksand\n", file) >= 0;
+        const bool closed = file != nullptr && std::fclose(file) == 0;
+        fs::remove(probe, error);
+        if (!written || !closed) {
+          verdict = 4;
+          detail = "cannot write a file in it";
+        }
+      }
+    }
   }
   QS_CHECK(MPI_Bcast(&verdict, 1, MPI_INT, 0, comm));
   if (verdict == 0) return;
@@ -82,6 +106,10 @@ void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Com
                      "a new directory, one without .xmf files, or `quicksand run --overwrite` to replace them");
   if (verdict == 2)
     throw InputError({scene.file.string()}, "output.directory", value, "exists and is not a directory", "a directory");
+  if (verdict == 4)
+    throw InputError({scene.file.string()}, "output.directory", value, "cannot be made or written in (" + detail + ")",
+                     "a directory this user may create and write");
+  if (verdict == 5) throw InputError({scene.file.string()}, "output.directory", value, "is empty", "a directory's path");
   throw InputError({scene.file.string()}, "output.directory", value,
                    "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
 }

@@ -539,6 +539,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   auto output_table = top.table_if("output");
   TableReader o = output_table ? *output_table : TableReader(empty, "output", file);
   scene.output.directory = o.text_or("directory", "out/" + std::filesystem::path(file).stem().string());
+  if (scene.output.directory.empty()) o.fail("directory", "\"\"", "empty", "a directory's path (out/SCENE when the key is left out)");
   // An output interval shorter than the shortest step cannot be kept (and would spin the output
   // schedule through an astronomical count of output times before the first step).
   const double dt_min = scene.time.dt_min;

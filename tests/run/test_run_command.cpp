@@ -254,6 +254,15 @@ TEST_CASE("quicksand run refuses bad input with exit code 2, writing nothing", "
   CHECK_THAT(missing.err, Contains("usage: quicksand run SCENE.toml"));
 
   CHECK_FALSE(fs::exists(out));
+
+  // An output directory the run cannot make (through a file) is refused before the first step,
+  // naming output.directory, with exit code 2.
+  const fs::path a_file = work.path() / "a_file";
+  { std::ofstream(a_file) << "not a directory\n"; }
+  const fs::path through_file = write_scene(work.path(), "through.toml", bed_scene(a_file / "out", bed_time));
+  const testing::ProgramResult blocked = testing::run_quicksand("run \"" + through_file.string() + "\"");
+  CHECK(blocked.exit_code == 2);
+  CHECK_THAT(blocked.err, Contains("[output.directory]") && Contains("cannot be made or written in"));
 }
 
 TEST_CASE("quicksand run passes the options after -- to PETSc", "[run]") {
