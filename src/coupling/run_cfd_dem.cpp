@@ -194,7 +194,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
 
   scene::TimeControl time = scene.time;
   if (options.end_time) time.end = *options.end_time;
-  io::prepare_output_directory(scene, options.overwrite, comm);
+  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options.overwrite, comm);
 
   // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
   // stable one of the smallest sphere the sizes allow (what quicksand check prints).

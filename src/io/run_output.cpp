@@ -4,10 +4,15 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <regex>
 #include <stdexcept>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "quicksand/errors.hpp"
 #include "quicksand/fluid/field_view.hpp"
@@ -41,22 +46,45 @@ void on_rank_zero(MPI_Comm comm, const std::function<void()>& work) {
   throw std::runtime_error(error);
 }
 
-void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm) {
+OutputDirectoryLock::~OutputDirectoryLock() {
+  if (descriptor_ >= 0) ::close(descriptor_);  // closing releases the flock
+}
+
+OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm) {
   namespace fs = std::filesystem;
   int rank = 0;
   QS_CHECK(MPI_Comm_rank(comm, &rank));
   const fs::path& directory = scene.output.directory;
   // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned; 4: cannot
-  // be made or written in; 5: empty.
+  // be made or written in; 5: empty; 6: another run holds it.
   int verdict = 0;
   std::string detail;
+  int descriptor = -1;
   if (rank == 0) {
     std::error_code error;
     if (directory.empty()) {
       verdict = 5;
     } else if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
       verdict = 2;
-    } else if (fs::is_directory(directory, error)) {
+    } else if (fs::create_directories(directory, error); error) {
+      verdict = 4;
+      detail = error.message();
+    } else {
+      // The lock, before anything of an earlier run is looked at or removed.
+      const fs::path lock = directory / ".quicksand.lock";
+      descriptor = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (descriptor < 0) {
+        verdict = 4;
+        detail = std::string("cannot write a file in it: ") + std::strerror(errno);
+      } else if (::flock(descriptor, LOCK_EX | LOCK_NB) != 0) {
+        verdict = 6;
+        char holder[32] = "";
+        const ssize_t read = ::pread(descriptor, holder, sizeof holder - 1, 0);
+        detail = read > 0 ? "process " + std::string(holder, static_cast<std::size_t>(read)) : "another process";
+        while (!detail.empty() && (detail.back() == '\n' || detail.back() == ' ')) detail.pop_back();
+      }
+    }
+    if (verdict == 0) {
       std::vector<fs::path> xmf;
       for (const auto& entry : fs::directory_iterator(directory, error))
         if (entry.path().extension() == ".xmf") xmf.push_back(entry.path());
@@ -73,45 +101,42 @@ void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Com
       }
     }
     if (verdict == 0) {
-      // Made now, and written in once, so that a directory the run cannot use is refused before
-      // the first step rather than failing at the first output.
-      error.clear();
-      fs::create_directories(directory, error);
-      if (error) {
+      // This run's process id in the lock file, for the message of a run refused while it lasts;
+      // written only once the directory is this run's (a refused run writes nothing), and the
+      // check that the directory takes what the run will write.
+      const std::string pid = std::to_string(::getpid()) + "\n";
+      if (::ftruncate(descriptor, 0) != 0 || ::pwrite(descriptor, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
         verdict = 4;
-        detail = error.message();
-      } else {
-        const fs::path probe = directory / ".quicksand_write_check";
-        std::FILE* file = std::fopen(probe.c_str(), "w");
-        const bool written = file != nullptr && std::fputs("quicksand\n", file) >= 0;
-        const bool closed = file != nullptr && std::fclose(file) == 0;
-        fs::remove(probe, error);
-        if (!written || !closed) {
-          verdict = 4;
-          detail = "cannot write a file in it";
-        }
+        detail = std::string("cannot write a file in it: ") + std::strerror(errno);
       }
     }
   }
+  OutputDirectoryLock held(verdict == 0 ? descriptor : -1);
+  if (verdict != 0 && descriptor >= 0) ::close(descriptor);
   QS_CHECK(MPI_Bcast(&verdict, 1, MPI_INT, 0, comm));
-  if (verdict == 0) return;
+  if (verdict == 0) return held;
   int length = static_cast<int>(detail.size());
   QS_CHECK(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
   detail.resize(static_cast<std::size_t>(length));
   QS_CHECK(MPI_Bcast(detail.data(), length, MPI_CHAR, 0, comm));
   const std::string value = "\"" + directory.string() + "\"";
-  if (verdict == 1)
-    throw InputError({scene.file.string()}, "output.directory", value,
-                     "holds the outputs of an earlier run (" + detail + "); refusing to write over them",
-                     "a new directory, one without .xmf files, or `quicksand run --overwrite` to replace them");
-  if (verdict == 2)
-    throw InputError({scene.file.string()}, "output.directory", value, "exists and is not a directory", "a directory");
-  if (verdict == 4)
-    throw InputError({scene.file.string()}, "output.directory", value, "cannot be made or written in (" + detail + ")",
-                     "a directory this user may create and write");
-  if (verdict == 5) throw InputError({scene.file.string()}, "output.directory", value, "is empty", "a directory's path");
-  throw InputError({scene.file.string()}, "output.directory", value,
-                   "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
+  switch (verdict) {
+    case 1:
+      throw InputError({scene.file.string()}, "output.directory", value,
+                       "holds the outputs of an earlier run (" + detail + "); refusing to write over them",
+                       "a new directory, one without .xmf files, or `quicksand run --overwrite` to replace them");
+    case 2: throw InputError({scene.file.string()}, "output.directory", value, "exists and is not a directory", "a directory");
+    case 4:
+      throw InputError({scene.file.string()}, "output.directory", value, "cannot be made or written in (" + detail + ")",
+                       "a directory this user may create and write");
+    case 5: throw InputError({scene.file.string()}, "output.directory", value, "is empty", "a directory's path");
+    case 6:
+      throw InputError({scene.file.string()}, "output.directory", value,
+                       "another quicksand run is writing into it (" + detail + ")", "a directory no other run is using");
+    default:
+      throw InputError({scene.file.string()}, "output.directory", value,
+                       "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
+  }
 }
 
 std::string file_name_safe(const std::string& name) {

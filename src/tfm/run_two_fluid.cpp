@@ -155,7 +155,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       throw InputError({"command line"}, "--end", formatted("%g", end), "the run starts at t = 0", "a time > 0 (s)");
     time.end = end;
   }
-  io::prepare_output_directory(scene, options.overwrite, comm);
+  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options.overwrite, comm);
 
   TwoFluidModel two_fluid(comm, scene);
   TwoFluidFields model(two_fluid);

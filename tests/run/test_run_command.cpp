@@ -263,6 +263,20 @@ TEST_CASE("quicksand run refuses bad input with exit code 2, writing nothing", "
   const testing::ProgramResult blocked = testing::run_quicksand("run \"" + through_file.string() + "\"");
   CHECK(blocked.exit_code == 2);
   CHECK_THAT(blocked.err, Contains("[output.directory]") && Contains("cannot be made or written in"));
+
+  // A directory another run holds (its lock taken here by flock(1) for as long as the command
+  // lasts) is refused, and nothing is written into it.
+  const fs::path busy = work.path() / "busy";
+  fs::create_directories(busy);
+  const fs::path busy_scene = write_scene(work.path(), "busy.toml", bed_scene(busy, bed_time));
+  const fs::path err = work.path() / "busy.err";
+  const std::string command = "flock \"" + (busy / ".quicksand.lock").string() + "\" \"" + QUICKSAND_EXECUTABLE + "\" run \"" +
+                              busy_scene.string() + "\" > /dev/null 2> \"" + err.string() + "\" < /dev/null";
+  const int status = std::system(command.c_str());
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK_THAT(testing::read_text(err), Contains("[output.directory]") && Contains("another quicksand run is writing into it"));
+  CHECK_FALSE(fs::exists(busy / "fields.xmf"));
 }
 
 TEST_CASE("quicksand run passes the options after -- to PETSc", "[run]") {

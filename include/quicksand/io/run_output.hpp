@@ -145,11 +145,30 @@ double discharge_velocity(const FlowFields& model, Vec local_fractions, int patc
 // A file-name-safe form of a name: letters, digits, '_', '-' and '.'; anything else becomes '_'.
 std::string file_name_safe(const std::string& name);
 
-// Refuses (on every rank alike) an output directory that holds an earlier run's .xmf, unless
-// `overwrite`; then removes that run's series (fields_*.h5, particles_*.h5 and their .xmf),
-// which a shorter new run would not replace. Collective; decided on rank 0, which writes.
-// Throws InputError naming output.directory.
-void prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm);
+// An exclusive lock on a run's output directory for as long as the run lasts: flock(2) on
+// DIRECTORY/.quicksand.lock, held by rank 0 (the other ranks hold nothing). It goes with the object,
+// or with the process: a killed run leaves no lock behind.
+class OutputDirectoryLock {
+ public:
+  OutputDirectoryLock() = default;
+  explicit OutputDirectoryLock(int descriptor) : descriptor_(descriptor) {}
+  ~OutputDirectoryLock();
+  OutputDirectoryLock(OutputDirectoryLock&& other) noexcept : descriptor_(other.descriptor_) { other.descriptor_ = -1; }
+  OutputDirectoryLock& operator=(OutputDirectoryLock&&) = delete;
+  OutputDirectoryLock(const OutputDirectoryLock&) = delete;
+  OutputDirectoryLock& operator=(const OutputDirectoryLock&) = delete;
+
+ private:
+  int descriptor_ = -1;
+};
+
+// Makes the output directory and locks it against a second run writing into it at the same
+// time; refuses (on every rank alike) one that cannot be made or written in, one another run
+// holds, and one that holds an earlier run's .xmf unless `overwrite`; then removes that run's
+// series (fields_*.h5, particles_*.h5 and their .xmf), which a shorter new run would not
+// replace. Collective; decided on rank 0, which writes. Throws InputError naming
+// output.directory. Keep the lock for the whole run.
+[[nodiscard]] OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm);
 
 // Runs `work` on rank 0 and makes its failure every rank's failure (a std::runtime_error with
 // its message), so that a writer that throws on rank 0 does not leave the other ranks waiting
