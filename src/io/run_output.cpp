@@ -56,15 +56,13 @@ OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool ove
   QS_CHECK(MPI_Comm_rank(comm, &rank));
   const fs::path& directory = scene.output.directory;
   // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned; 4: cannot
-  // be made or written in; 5: empty; 6: another run holds it.
+  // be made or written in; 6: another run holds it. (An empty name is refused with the scene.)
   int verdict = 0;
   std::string detail;
   int descriptor = -1;
   if (rank == 0) {
     std::error_code error;
-    if (directory.empty()) {
-      verdict = 5;
-    } else if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
+    if (fs::exists(directory, error) && !fs::is_directory(directory, error)) {
       verdict = 2;
     } else if (fs::create_directories(directory, error); error) {
       verdict = 4;
@@ -129,7 +127,6 @@ OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool ove
     case 4:
       throw InputError({scene.file.string()}, "output.directory", value, "cannot be made or written in (" + detail + ")",
                        "a directory this user may create and write");
-    case 5: throw InputError({scene.file.string()}, "output.directory", value, "is empty", "a directory's path");
     case 6:
       throw InputError({scene.file.string()}, "output.directory", value,
                        "another quicksand run is writing into it (" + detail + ")", "a directory no other run is using");

@@ -508,8 +508,9 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.extrapolate_first_iterate = nu.boolean_or("extrapolate_first_iterate", true);
   const std::string coupling = nu.choice_or("coupling", "anderson", {"segregated", "anderson"});
   scene.numerics.coupling = coupling == "segregated" ? OuterCoupling::segregated : OuterCoupling::anderson;
-  // Kept sweeps: 5 converges the packed leaking pipe in as few outer iterations as 8 or 10 (see
-  // validation/benchmark_tfm_coupling), and each one kept costs two vectors of the state's size.
+  // Kept sweeps: with 10 the first 2 ms of the coarse leaking pipe took about as many outer
+  // iterations as with 5 (12.0 against 12.2 a step, momentum relaxation 1), and each one kept
+  // costs two vectors of the state's size.
   scene.numerics.anderson_depth = static_cast<int>(nu.integer_or("anderson_depth", 5, 1, 10));
   if (scene.numerics.coupling == OuterCoupling::segregated && nu.has("anderson_depth"))
     nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
@@ -787,7 +788,7 @@ constexpr int most_nesting = 32;
 void check_nesting(std::string_view text, const std::string& file_name) {
   enum class In { code, comment, basic, literal, multi_basic, multi_literal };
   In in = In::code;
-  int line = 1, column = 0, depth = 0, parts = 1;
+  int line = 1, column = 0, parts = 1;
   bool key_context = true;  // before a key's '=' (or inside a table header)
   std::vector<char> open;   // the brackets open at this point, '[' or '{'
   auto refuse = [&](const std::string& problem, const std::string& allowed) {
@@ -802,7 +803,7 @@ void check_nesting(std::string_view text, const std::string& file_name) {
       column = 0;
       if (in == In::comment || in == In::code) {
         in = In::code;
-        if (depth == 0) key_context = true, parts = 1;
+        if (open.empty()) key_context = true, parts = 1;
       }
       continue;
     }
@@ -830,13 +831,12 @@ void check_nesting(std::string_view text, const std::string& file_name) {
     else if (c == '"') in = In::basic;
     else if (c == '\'') in = In::literal;
     else if (c == '[' || c == '{') {
-      if (++depth > most_nesting)
+      open.push_back(c);
+      if (open.size() > static_cast<std::size_t>(most_nesting))
         refuse("arrays, inline tables or table headers nested deeper than " + std::to_string(most_nesting), "at most " +
                std::to_string(most_nesting) + " levels");
-      open.push_back(c);
       if (c == '{') key_context = true, parts = 1;
     } else if (c == ']' || c == '}') {
-      if (depth > 0) --depth;
       if (!open.empty()) open.pop_back();
     } else if (c == '=') {
       key_context = false;

@@ -575,12 +575,12 @@ bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
   QS_CHECK(MPI_Comm_rank(grid_.comm(), &rank));
   const int candidate = bad > 0 ? rank : std::numeric_limits<int>::max();
   QS_CHECK(MPI_Allreduce(&candidate, &first, 1, MPI_INT, MPI_MIN, grid_.comm()));
-  std::array<double, 6> description{};
+  std::array<double, 5> description{};  // phase, value, cell index per axis
   if (rank == first) {
     description = {static_cast<double>(bad_phase), bad_value, static_cast<double>(bad_cell[0] - grid_.first_cell(0)),
-                   static_cast<double>(bad_cell[1] - grid_.first_cell(1)), static_cast<double>(bad_cell[2] - grid_.first_cell(2)), 0.0};
+                   static_cast<double>(bad_cell[1] - grid_.first_cell(1)), static_cast<double>(bad_cell[2] - grid_.first_cell(2))};
   }
-  QS_CHECK(MPI_Bcast(description.data(), 6, MPI_DOUBLE, first, grid_.comm()));
+  QS_CHECK(MPI_Bcast(description.data(), static_cast<int>(description.size()), MPI_DOUBLE, first, grid_.comm()));
   const int phase = static_cast<int>(description[0]);
   const std::string name = phase == 0 ? std::string("the fluid") : "solid \"" + scene_.solids.at(static_cast<std::size_t>(phase - 1)).name + "\"";
   std::string where = "cell (", at = "(";

@@ -33,7 +33,6 @@ class AndersonAcceleration {
   void next(Vec x, Vec g);
   // The differences used by the last `next` (0: it was a plain step).
   int used() const { return used_; }
-  int depth() const { return depth_; }
 
  private:
   int depth_;

@@ -81,10 +81,11 @@ class TwoFluidModel {
     long clipped_fractions;  // fractions set to zero from below (all ranks)
   };
   SolidsCorrection correct_solids_fractions(double dt);
-  // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector,
-  // each phase's fractions and velocities, and the pressure, weighed by their own scale.
+  // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector.
   void pack(const FlowState& state, Vec packed) const;
   void unpack(Vec packed, FlowState& state) const;
+  // weights_ from a step's first sweep: per block (the pressure; each phase's fractions; each
+  // phase's velocities) the inverse of its change, so that the blocks count alike.
   void weigh_sweep(Vec iterate, Vec swept);
   // The next iterate after a sweep that began at iterate_ and left its result in state_:
   // Anderson's combination of the last sweeps, or the sweep's own result where the combination
