@@ -324,10 +324,17 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   };
 
   while (coupled.time() < time.end * (1.0 - 1e-12)) {
-    const double t_next = coupled.time() + time.dt;
+    // The last fluid step takes only the DEM steps that reach the end (at most one DEM step past
+    // it, where time.dt does not divide the run): a run stops at --end, not a fluid step later.
+    const double remaining = time.end - coupled.time();
+    const long dem_steps =
+        remaining < time.dt * (1.0 - 1e-12)
+            ? std::clamp(static_cast<long>(std::ceil(remaining / settings.time_step * (1.0 - 1e-9))), 1L, substeps)
+            : substeps;
+    const double t_next = coupled.time() + static_cast<double>(dem_steps) * settings.time_step;
     const bool measure = t_next + 1e-9 * dem_schedule.every >= dem_schedule.next;
-    particle_steps += static_cast<double>(coupled.dem().particles().size()) * static_cast<double>(substeps);
-    const FluidStepReport report = coupled.advance(substeps, measure);
+    particle_steps += static_cast<double>(coupled.dem().particles().size()) * static_cast<double>(dem_steps);
+    const FluidStepReport report = coupled.advance(dem_steps, measure);
     outer_iterations += report.outer_iterations;
     if (!report.converged) {
       // Nothing moved: the state of the last step is the last good one.

@@ -90,7 +90,12 @@ OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool ove
         verdict = 1;
         detail = xmf.front().filename().string();
       } else if (overwrite) {
-        static const std::regex series(R"((fields|particles)(\.xmf|_[0-9]{6,}\.h5(\.part)?))");
+        // Every file a run of either engine writes, and nothing else (a saved DEM packing,
+        // packing.txt, is an input the next run may reuse; a user's own files stay): the field and
+        // particle series, and the probes', monitors', measurement regions', DEM and protocol
+        // CSVs, whose stale copies would otherwise sit beside the new run's as if it wrote them.
+        static const std::regex series(
+            R"(((fields|particles)(\.xmf|_[0-9]{6,}\.h5)|(probe|monitor|region)_.+\.csv|dem\.csv|protocol\.csv)(\.part)?)");
         for (const auto& entry : fs::directory_iterator(directory, error))
           if (std::regex_match(entry.path().filename().string(), series) && !fs::remove(entry.path(), error)) {
             verdict = 3;

@@ -125,15 +125,19 @@ ClosureChoice read_closure(TableReader& closures, std::string_view key, closures
 }
 
 // ------------------------------------------------------------------ materials
-DemMaterial read_dem_material(std::optional<TableReader> table) {
-  DemMaterial m;
+// A DEM material from its table; a key the table leaves out takes its value in `defaults` (the
+// wall's: the first solid's material, so that [dem.wall] need name only what differs).
+DemMaterial read_dem_material(std::optional<TableReader> table, const DemMaterial& defaults = DemMaterial{}) {
+  DemMaterial m = defaults;
   if (!table) return m;
-  m.youngs_modulus = table->number_or("youngs_modulus", 0.0, positive("Pa"));
-  m.poisson_ratio = table->number_or("poisson_ratio", 0.0, Range{-1.0, 0.5, true, true, "-"});
-  m.normal_stiffness = table->number_or("normal_stiffness", 0.0, positive("N/m"));
-  m.tangential_stiffness = table->number_or("tangential_stiffness", m.normal_stiffness, positive("N/m"));
-  m.friction_coefficient = table->number_or("friction_coefficient", 0.0, non_negative("-"));
-  m.rolling_friction = table->number_or("rolling_friction", 0.0, non_negative("-"));
+  m.youngs_modulus = table->number_or("youngs_modulus", defaults.youngs_modulus, positive("Pa"));
+  m.poisson_ratio = table->number_or("poisson_ratio", defaults.poisson_ratio, Range{-1.0, 0.5, true, true, "-"});
+  m.normal_stiffness = table->number_or("normal_stiffness", defaults.normal_stiffness, positive("N/m"));
+  // The tangential stiffness follows the normal one given beside it (as for a particle's own material).
+  m.tangential_stiffness = table->number_or(
+      "tangential_stiffness", table->has("normal_stiffness") ? m.normal_stiffness : defaults.tangential_stiffness, positive("N/m"));
+  m.friction_coefficient = table->number_or("friction_coefficient", defaults.friction_coefficient, non_negative("-"));
+  m.rolling_friction = table->number_or("rolling_friction", defaults.rolling_friction, non_negative("-"));
   table->finish();
   return m;
 }
@@ -599,7 +603,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.dem.void_fraction = de.choice_or("void_fraction", "divided", {"divided", "centroid"}) == "divided" ? VoidFraction::divided : VoidFraction::centroid;
   scene.dem.substeps = static_cast<int>(de.integer_or("substeps", 0, 0, 100000));
   scene.dem.wall = phases > 0 ? scene.solids.front().dem : DemMaterial{};
-  if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"));
+  if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"), scene.dem.wall);
   {
     auto packing_table = de.table_if("packing");
     TableReader pk = packing_table ? *packing_table : TableReader(empty, "dem.packing", file);

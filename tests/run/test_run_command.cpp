@@ -205,7 +205,11 @@ TEST_CASE("quicksand run writes the fields, probes and monitors of a packed bed 
     }
     CHECK(count == before.size());
 
-    // A shorter run: the earlier run's later fields go; an end between outputs is written too.
+    // A shorter run: the earlier run's later fields go, and so do its CSVs the new run does not
+    // write (a probe since removed from the scene); a file of the user's stays. An end between
+    // outputs is written too.
+    { std::ofstream(out / "probe_removed_eps_f.csv") << "time [s]\n0\n"; }
+    { std::ofstream(out / "notes.txt") << "the user's\n"; }
     const testing::ProgramResult replaced =
         testing::run_quicksand("run \"" + scene.string() + "\" --overwrite --end 0.015 --quiet");
     INFO(replaced.err);
@@ -216,6 +220,8 @@ TEST_CASE("quicksand run writes the fields, probes and monitors of a packed bed 
     REQUIRE(h5.size() == 3);
     CHECK(io::read_attribute_double(h5.back(), "time") == Approx(0.015));
     CHECK(csv_rows(out / "monitor_outflow.csv").size() == 4);
+    CHECK_FALSE(fs::exists(out / "probe_removed_eps_f.csv"));
+    CHECK(fs::exists(out / "notes.txt"));
   }
 }
 
@@ -549,6 +555,14 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   REQUIRE(again.exit_code == 0);
   CHECK_THAT(again.out, Contains("(packing read)"));
   CHECK(csv_column(out / "dem.csv", "wall_z-_force")[1] == floor[1]);
+
+  // An end between two fluid steps (dt = 1e-4 s of 11 DEM steps, 9.09e-6 s each): the last one is
+  // shortened to the 6 DEM steps that reach 2.5e-4 s, 28 in all, so the run stops there, at
+  // 2.545e-4 s, not a fluid step later (it went on to 3e-4 s).
+  const testing::ProgramResult short_run = testing::run_quicksand("run \"" + scene.string() + "\" --overwrite --end 0.00025 --quiet");
+  INFO(short_run.out << short_run.err);
+  REQUIRE(short_run.exit_code == 0);
+  CHECK_THAT(short_run.out, Contains("3 fluid steps") && Contains("28 DEM steps") && Contains("-> 0.000254545 s"));
 
   // A scene whose sand or regions changed does not start from the old packing.
   std::string changed = column_scene(out);

@@ -180,3 +180,49 @@ TEST_CASE("every example scene passes quicksand check", "[scene][examples][cli]"
   CHECK_THAT(column.out, Contains("2.22222 of the largest particle diameter") && Contains("contact time 2.839") &&
                              Contains("18 DEM steps of 5.55556e-06 s per fluid step"));
 }
+
+TEST_CASE("the DEM wall's material is the first solid's, with the keys [dem.wall] gives replaced", "[scene][dem]") {
+  auto scene_with = [](const std::string& wall) {
+    return scene::parse_scene(R"(
+model = "cfd-dem"
+[domain]
+dimension = 2
+length = [0.01, 0.02]
+[mesh]
+cells = [2, 4]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[solids.dem]
+youngs_modulus = 8.0e6
+poisson_ratio = 0.3
+friction_coefficient = 0.5
+[closures]
+contact = "hertz-mindlin"
+eps_star = 0.4
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.01, 0.01]
+eps_s = [0.6]
+[time]
+end = 0.01
+dt = 1.0e-4
+)" + wall,
+                              "wall.toml");
+  };
+  // An empty table is no table: every property the particles' (it used to leave the wall with a
+  // Young's modulus of zero, and the run failed with an internal error).
+  const scene::DemMaterial empty = scene_with("[dem.wall]\n").dem.wall;
+  CHECK(empty.youngs_modulus == 8.0e6);
+  CHECK(empty.poisson_ratio == 0.3);
+  CHECK(empty.friction_coefficient == 0.5);
+  const scene::DemMaterial steel = scene_with("[dem.wall]\nyoungs_modulus = 2.0e11\nfriction_coefficient = 0.2\n").dem.wall;
+  CHECK(steel.youngs_modulus == 2.0e11);
+  CHECK(steel.poisson_ratio == 0.3);
+  CHECK(steel.friction_coefficient == 0.2);
+}
