@@ -40,14 +40,18 @@ quicksand_test_folder(dem quicksand_core)
 quicksand_test_folder(protocol quicksand_core)
 
 # The two-fluid cases once more with the segregated outer coupling in every scene (the scenes'
-# own is anderson): each verification holds for both (tests/support/coupling_option.hpp).
+# own is anderson): each verification holds for every coupling (tests/support/coupling_option.hpp).
 catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, segregated: " EXTRA_ARGS -- -test_coupling segregated)
+# And with the coupled iteration (every equation of a sweep solved as one system).
+catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled: " EXTRA_ARGS -- -test_coupling coupled)
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]")
 add_test(NAME "solver, segregated: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling segregated)
+add_test(NAME "solver, coupled: two MPI ranks match the serial run"
+         COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling coupled)
 
 # A mesh that cannot be split over the ranks is refused on every rank alike (before, the ranks
 # with too few points failed in DMSetUp while the others waited for them for ever).

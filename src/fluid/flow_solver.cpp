@@ -158,6 +158,7 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
     QS_CHECK(MatNullSpaceCreate(grid.comm(), PETSC_FALSE, 1, &constant, &pressure_null_space_));
     QS_CHECK(VecDestroy(&constant));
   }
+  if (settings_.coupled) create_coupled_system();
 }
 
 FlowSolver::~FlowSolver() {
@@ -244,7 +245,8 @@ void FlowSolver::apply_boundary_values(FlowState& state) const {
 void FlowSolver::assemble_momentum(int a, double dt) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   const auto& scene = grid_.scene();
-  const double relax = settings_.momentum_relaxation;
+  // The coupled iteration takes the whole correction: its momentum rows are not relaxed.
+  const double relax = settings_.coupled ? 1.0 : settings_.momentum_relaxation;
   DM dm = grid_.phase_dm();
   // Every local vector of the phase DM shares one layout, and every local vector of the cell DM
   // another: a point's position is found once per face and serves all the fields (P0 and P1 for
@@ -340,6 +342,8 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     return total > least_fraction ? std::max(eps.at(P, m), 0.0) / total : 0.0;
   };
 
+  std::optional<FieldView> coupled_stiffness;
+  if (assembling_coupled_) coupled_stiffness.emplace(dm, local_stiffness_, true);
   StencilMatrix::Assembly matrix(*momentum_entries_);
   const double gravity_magnitude = std::sqrt(settings_.gravity[0] * settings_.gravity[0] + settings_.gravity[1] * settings_.gravity[1] +
                                              settings_.gravity[2] * settings_.gravity[2]);
@@ -368,6 +372,11 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         rhs.at(out, m) = ua.at(P0, m);
         d.at(out, m) = 0.0;
         e.at(out, m) = 0.0;
+        if (assembling_coupled_) {
+          coupled_row_begin(g, coupled_velocity(m, a));
+          coupled_row_add(g, coupled_velocity(m, a), 1.0);
+          coupled_row_end();
+        }
       }
       return;
     }
@@ -442,6 +451,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)] = value;
     };
     Column a_p = Column::Zero(phases);
+    Column share_faces = Column::Zero(phases);  // each solid's share of the face's solids volume
     std::array<bool, max_phases> fixed_row{};
 
     for (int m = 0; m < phases; ++m) {
@@ -552,6 +562,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         double solids_face = 0;
         for (int l = 1; l < phases; ++l) solids_face += std::max(to_face(eps.at(P0, l), eps.at(P1, l), w0, w1), 0.0);
         const double share_face = solids_face > least_fraction ? std::max(eps_face, 0.0) / solids_face : 0.0;
+        share_faces(m) = share_face;
         const double kinetic0 = p_s.at(P0, m) - solids_share(P0, m) * p_s.at(P0, 0);
         const double kinetic1 = p_s.at(P1, m) - solids_share(P1, m) * p_s.at(P1, 0);
         source -= area * ((kinetic1 - kinetic0) + share_face * (p_s.at(P1, 0) - p_s.at(P0, 0)));
@@ -625,6 +636,43 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     for (int m = 0; m < phases; ++m) d.at(out, m) = response(m);
     e.at(out, 0) = 0.0;
     for (int m = 1; m < phases; ++m) e.at(out, m) = fixed_row[static_cast<std::size_t>(m)] ? 0.0 : inverse(m, m) * area;
+    if (assembling_coupled_) {
+      // The same rows in the coupled system, with the pressure and the solids' own pressure
+      // (p_s,m + K_m eps'_m, K from the closures) as unknowns beside the velocities:
+      //   M u' + eps A (p'_1 - p'_0) + A (K_1 eps'_1 - K_0 eps'_0) = -(M u - b).
+      const GridIndex above = shifted(g, a, 1);
+      const FieldView& K = *coupled_stiffness;
+      for (int m = 0; m < phases; ++m) {
+        coupled_row_begin(g, coupled_velocity(m, a));
+        for (int q = 0; q < phases; ++q)
+          if (diagonal(m, q) != 0.0) coupled_row_add(g, coupled_velocity(q, a), diagonal(m, q));
+        for (int slot = 0; slot < 6; ++slot) {
+          if (!used[static_cast<std::size_t>(slot)]) continue;
+          const double coefficient = neighbour_coefficient[static_cast<std::size_t>(slot)][static_cast<std::size_t>(m)];
+          if (coefficient == 0.0) continue;
+          coupled_row_add(shifted(g, slot / 2, slot % 2 == 0 ? 1 : -1), coupled_velocity(m, a), -coefficient);
+        }
+        if (!fixed_row[static_cast<std::size_t>(m)]) {
+          coupled_row_add(g, coupled_pressure(), -d_rhs(m));
+          coupled_row_add(above, coupled_pressure(), d_rhs(m));
+          // A (p_s,m(1) - p_s,m(0)) with p_s,m = kinetic_m + share P(eps_s): the kinetic part in
+          // the solid's own fraction, the mixture's frictional P in every solid's (K slot 0:
+          // dP/d eps_s; slot m: share dP/d eps_s plus the kinetic dp/d eps_m).
+          if (m > 0) {
+            for (int l = 1; l < phases; ++l) {
+              double k0 = share_faces(m) * K.at(P0, 0), k1 = share_faces(m) * K.at(P1, 0);
+              if (l == m) {
+                k0 += K.at(P0, m) - solids_share(P0, m) * K.at(P0, 0);
+                k1 += K.at(P1, m) - solids_share(P1, m) * K.at(P1, 0);
+              }
+              if (k0 != 0.0) coupled_row_add(g, coupled_fraction(l), -area * k0);
+              if (k1 != 0.0) coupled_row_add(above, coupled_fraction(l), area * k1);
+            }
+          }
+        }
+        coupled_row_end();
+      }
+    }
   });
   matrix.finish();
 }

@@ -17,6 +17,7 @@ FlowSettings flow_settings(const scene::Scene& scene, std::vector<double> phase_
   settings.linear_tolerance = scene.numerics.linear_tolerance;
   settings.convection = scene.numerics.convection;
   settings.fraction_convection = scene.numerics.fraction_convection;
+  settings.coupled = scene.numerics.coupling == scene::OuterCoupling::coupled;
   return settings;
 }
 

@@ -510,16 +510,18 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.numerics.linear_tolerance = nu.number_or("linear_tolerance", 1e-3, Range{0.0, 1.0, true, true, "-"});
   scene.numerics.max_outer_iterations = static_cast<int>(nu.integer_or("max_outer_iterations", 50, 1, 10000));
   scene.numerics.extrapolate_first_iterate = nu.boolean_or("extrapolate_first_iterate", true);
-  const std::string coupling = nu.choice_or("coupling", "anderson", {"segregated", "anderson"});
-  scene.numerics.coupling = coupling == "segregated" ? OuterCoupling::segregated : OuterCoupling::anderson;
+  const std::string coupling = nu.choice_or("coupling", "anderson", {"segregated", "anderson", "coupled"});
+  scene.numerics.coupling = coupling == "segregated" ? OuterCoupling::segregated
+                          : coupling == "coupled"    ? OuterCoupling::coupled
+                                                     : OuterCoupling::anderson;
   // Kept sweeps: with 10 the first 2 ms of the coarse leaking pipe took about as many outer
   // iterations as with 5 (12.0 against 12.2 a step, momentum relaxation 1), and each one kept
   // costs two vectors of the state's size.
   scene.numerics.anderson_depth = static_cast<int>(nu.integer_or("anderson_depth", 5, 1, 10));
-  if (scene.numerics.coupling == OuterCoupling::segregated && nu.has("anderson_depth"))
+  if (scene.numerics.coupling != OuterCoupling::anderson && nu.has("anderson_depth"))
     nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
-            "a setting of the anderson coupling, and this scene's coupling is \"segregated\"",
-            "no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"");
+            "a setting of the anderson coupling, and this scene's coupling is \"" + coupling + "\"",
+            "no anderson_depth with coupling = \"" + coupling + "\", or coupling = \"anderson\"");
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).
@@ -536,6 +538,14 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     scene.numerics.under_relaxation.solids_fraction = ur->number_or("solids_fraction", defaults.solids_fraction, factor);
     scene.numerics.under_relaxation.frictional_viscosity = ur->number_or("frictional_viscosity", defaults.frictional_viscosity, factor);
     scene.numerics.under_relaxation.granular_temperature = ur->number_or("granular_temperature", defaults.granular_temperature, factor);
+    // The coupled iteration takes its whole correction: the factors of the segregated sweep's
+    // three solves have nothing to act on there (the closures' two still do).
+    if (scene.numerics.coupling == OuterCoupling::coupled)
+      for (const char* key : {"pressure", "momentum", "solids_fraction"})
+        if (ur->has(key))
+          ur->fail(key, format_number(ur->number_or(key, 0.0, factor)),
+                   "a factor of the segregated sweep's solves, and the coupled iteration solves them together, unrelaxed",
+                   "frictional_viscosity and granular_temperature only with coupling = \"coupled\", or coupling = \"anderson\" or \"segregated\"");
     ur->finish();
   }
   nu.finish();

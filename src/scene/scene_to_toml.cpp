@@ -104,6 +104,7 @@ std::string_view to_string(OuterCoupling v) {
   switch (v) {
     case OuterCoupling::segregated: return "segregated";
     case OuterCoupling::anderson: return "anderson";
+    case OuterCoupling::coupled: return "coupled";
   }
   return "";
 }
@@ -239,11 +240,14 @@ std::string to_toml(const Scene& s) {
   w.key("extrapolate_first_iterate", s.numerics.extrapolate_first_iterate);
   w.text("coupling", to_string(s.numerics.coupling));
   if (s.numerics.coupling == OuterCoupling::anderson) w.key("anderson_depth", s.numerics.anderson_depth);
-  w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
-                                number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
-                                number(s.numerics.under_relaxation.solids_fraction) + ", frictional_viscosity = " +
-                                number(s.numerics.under_relaxation.frictional_viscosity) + ", granular_temperature = " +
-                                number(s.numerics.under_relaxation.granular_temperature) + " }");
+  const std::string closure_factors = "frictional_viscosity = " + number(s.numerics.under_relaxation.frictional_viscosity) +
+                                      ", granular_temperature = " + number(s.numerics.under_relaxation.granular_temperature) + " }";
+  if (s.numerics.coupling == OuterCoupling::coupled)
+    w.key("under_relaxation", "{ " + closure_factors);
+  else
+    w.key("under_relaxation", "{ pressure = " + number(s.numerics.under_relaxation.pressure) + ", momentum = " +
+                                  number(s.numerics.under_relaxation.momentum) + ", solids_fraction = " +
+                                  number(s.numerics.under_relaxation.solids_fraction) + ", " + closure_factors);
 
   w.section("output");
   w.text("directory", s.output.directory.string());

@@ -351,6 +351,9 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
       plastic = friction_->stress({eps_f, eps_star, scene.solids.front().friction_angle, i2d});
     }
     p_s(g, 0) = plastic.p_s;
+    // Slot 0: dP/d eps_s of the mixture's frictional pressure, which each solid feels by its share
+    // (the coupled iteration linearises P in every solid's fraction with it).
+    stiffness(g, 0) = plastic.dp_s_deps_s;
     for (int m = 1; m < phases; ++m) {
       const auto& solid = scene.solids[static_cast<std::size_t>(m - 1)];
       const double eps_m = solids_fractions[static_cast<std::size_t>(m - 1)];
@@ -616,6 +619,7 @@ StepReport TwoFluidModel::advance(double dt) {
   if (anderson_) anderson_->restart();
   combined_ = false;
   double previous_worst = 0;
+  double damping = 1.0;  // the coupled iteration's fraction of the correction taken
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
       report.outer_iterations = outer;
@@ -628,11 +632,16 @@ StepReport TwoFluidModel::advance(double dt) {
       const auto& factors = scene_.numerics.under_relaxation;
       update_coefficients(outer == 1 ? CoefficientRelaxation{}
                                      : CoefficientRelaxation{factors.frictional_viscosity, factors.granular_temperature});
-      const OuterIterationReport flow = flow_.iterate(state_, old_, coefficients_, dt);
+      const bool coupled = scene_.numerics.coupling == scene::OuterCoupling::coupled;
+      const OuterIterationReport flow = coupled ? flow_.iterate_coupled(state_, old_, coefficients_, solids_stiffness_, dt, damping)
+                                                : flow_.iterate(state_, old_, coefficients_, dt);
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;
-      report.linear_iterations += flow.momentum_iterations + flow.pressure_iterations;
-      if (solids_move) {
+      report.linear_iterations += flow.momentum_iterations + flow.pressure_iterations + flow.coupled_iterations;
+      if (coupled) {
+        report.solids_residual = flow.solids_residual;
+        report.clipped_fractions += flow.clipped_fractions;
+      } else if (solids_move) {
         const SolidsCorrection solids = correct_solids_fractions(dt);
         report.solids_residual = solids.residual;
         report.clipped_fractions += solids.clipped_fractions;
@@ -665,6 +674,11 @@ StepReport TwoFluidModel::advance(double dt) {
       }
       // The next iterate: the sweep's result, or Anderson's combination of the last sweeps.
       if (anderson_) accelerate(outer == 1, outer > 1 && worst > previous_worst);
+      // The coupled iteration is Newton's on the frozen coefficients; where a coefficient or an
+      // upwind direction switches between iterates (a bed at its yield, a flux reversing) the full
+      // correction can cycle: after an iteration whose worst residual rose, half of it is taken,
+      // and the fraction grows back while the residual falls.
+      if (coupled && outer > 1) damping = worst > previous_worst ? std::max(0.5 * damping, 1.0 / 64.0) : std::min(1.0, 1.5 * damping);
       previous_worst = worst;
     }
     if (report.failure.empty()) report.failure = "the outer iteration did not converge in " +

@@ -68,6 +68,10 @@ const BrokenScene broken_scenes[] = {
     {"bad_anderson_depth.toml",
      "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
      "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},
+    {"bad_coupled_relaxation.toml",
+     "bad_coupled_relaxation.toml:47:33 [numerics.under_relaxation.momentum] 0.7: a factor of the segregated sweep's solves, and the "
+     "coupled iteration solves them together, unrelaxed. Allowed: frictional_viscosity and granular_temperature only with coupling = "
+     "\"coupled\", or coupling = \"anderson\" or \"segregated\"."},
     {"bad_fields_every.toml",
      "bad_fields_every.toml:52:16 [output.fields_every] 1e-300: shorter than the shortest time step time.dt_min: the run cannot "
      "write more often than it steps. Allowed: at least dt_min = 1e-07 s."},

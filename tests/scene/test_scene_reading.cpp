@@ -226,3 +226,19 @@ dt = 1.0e-4
   CHECK(steel.poisson_ratio == 0.3);
   CHECK(steel.friction_coefficient == 0.2);
 }
+
+TEST_CASE("a coupled scene's printed resolved scene reads back, without the factors it refuses", "[scene]") {
+  // The coupled iteration refuses the segregated sweep's three relaxation factors; the printed
+  // scene must leave them out to read back.
+  const scene::Scene first = scene::load_scene(data / "minimal.toml");
+  scene::Scene coupled = first;
+  coupled.numerics.coupling = scene::OuterCoupling::coupled;
+  coupled.numerics.under_relaxation.frictional_viscosity = 0.25;
+  const std::string printed = scene::to_toml(coupled);
+  CHECK_THAT(printed, Contains("coupling = \"coupled\""));
+  CHECK_THAT(printed, !Contains("momentum = "));
+  const scene::Scene second = scene::parse_scene(printed, "resolved.toml");
+  CHECK(second.numerics.coupling == scene::OuterCoupling::coupled);
+  CHECK(second.numerics.under_relaxation.frictional_viscosity == 0.25);
+  CHECK(scene::to_toml(second) == printed);
+}

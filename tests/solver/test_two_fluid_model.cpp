@@ -486,9 +486,11 @@ max_outer_iterations = 200
     // The residuals are global sums: the same on any number of ranks (a rank's share counted
     // once per rank would double them on two), so both runs stop at the same iteration.
     CHECK(on_all.outer_iterations == alone.outer_iterations);
-    CHECK(on_all.solids_residual == Approx(alone.solids_residual).epsilon(0.01));
-    CHECK(on_all.continuity_residual == Approx(alone.continuity_residual).epsilon(0.01));
-    CHECK(on_all.momentum_residual == Approx(alone.momentum_residual).epsilon(0.01));
+    // (The coupled iteration takes the continuity residuals to round-off, where only a margin
+    // far below the tolerance compares them.)
+    CHECK(on_all.solids_residual == Approx(alone.solids_residual).epsilon(0.01).margin(1e-12));
+    CHECK(on_all.continuity_residual == Approx(alone.continuity_residual).epsilon(0.01).margin(1e-12));
+    CHECK(on_all.momentum_residual == Approx(alone.momentum_residual).epsilon(0.01).margin(1e-12));
   }
   auto norm = [](Vec v) {
     PetscReal value = 0;

@@ -1,7 +1,7 @@
 #pragma once
 // The solver tests run once with each scene's own outer coupling, and once more with the PETSc
-// option `-test_coupling segregated` (or anderson) after `--`, which overrides it in every scene
-// they parse: each verification holds for both couplings (tests/CMakeLists.txt registers both runs).
+// options `-test_coupling segregated` and `-test_coupling coupled` (or anderson) after `--`, which overrides it in every scene
+// they parse: each verification holds for every coupling (tests/CMakeLists.txt registers the runs).
 #include <petscsys.h>
 
 #include <stdexcept>
@@ -22,8 +22,10 @@ inline scene::Scene with_test_coupling(scene::Scene s) {
       s.numerics.coupling = scene::OuterCoupling::segregated;
     else if (coupling == "anderson")
       s.numerics.coupling = scene::OuterCoupling::anderson;
+    else if (coupling == "coupled")
+      s.numerics.coupling = scene::OuterCoupling::coupled;
     else
-      throw std::invalid_argument("-test_coupling " + coupling + ": segregated or anderson");
+      throw std::invalid_argument("-test_coupling " + coupling + ": segregated, anderson or coupled");
   }
   return s;
 }

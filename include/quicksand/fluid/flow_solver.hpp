@@ -61,6 +61,9 @@ struct FlowSettings {
   bool solids_fixed = false;          // solids held still (a fixed bed)
   scene::Convection convection = scene::Convection::upwind;  // TVD limiter of the momentum's deferred correction
   scene::Convection fraction_convection = scene::Convection::upwind;  // and of the fluid fraction in the pressure correction
+  // The whole linearised system of a sweep solved at once (numerics.coupling = "coupled"): built
+  // with the solver, used by iterate_coupled().
+  bool coupled = false;
   // A body force on the fluid per unit volume at a point [N/m3] (manufactured solutions); none when empty.
   std::function<std::array<double, 3>(const std::array<double, 3>& x)> fluid_body_force;
 };
@@ -75,6 +78,11 @@ struct OuterIterationReport {
   double momentum_residual = 0;    // sum |M u - b| / sum |diag(M) u| over every axis and phase
   double continuity_residual = 0;  // fluid mass imbalance over the mass flowing through the cells
   PetscInt momentum_iterations = 0, pressure_iterations = 0;
+  // The coupled iteration's own (the segregated one leaves them to the solids correction): the
+  // solids mass imbalance over the solids mass flowing, fractions clipped at zero, linear iterations.
+  double solids_residual = 0;
+  long clipped_fractions = 0;
+  PetscInt coupled_iterations = 0;
 };
 
 class FlowSolver {
@@ -96,6 +104,15 @@ class FlowSolver {
   // One outer iteration: momentum of every phase along every axis (drag implicit), then the fluid
   // pressure correction and the velocity correction. `old` is the state at the start of the step.
   OuterIterationReport iterate(FlowState& state, const FlowState& old, const FlowCoefficients& coefficients, double dt);
+  // One outer iteration of the coupled method: every equation linearised about the current
+  // iterate (the closures' coefficients frozen) and solved as one system for the corrections of
+  // every phase's velocities, the pressure and every solid's fraction; then the iterate corrected.
+  // The momentum rows are those of iterate(); the continuity rows those of its pressure and
+  // solids corrections, with the velocities unknown instead of their local estimate d grad p'.
+  // `solids_stiffness` (phase_dm): dp_s,m/d eps_m per cell. Requires settings.coupled.
+  // `damping` in (0, 1]: the fraction of the correction taken.
+  OuterIterationReport iterate_coupled(FlowState& state, const FlowState& old, const FlowCoefficients& coefficients,
+                                       Vec solids_stiffness, double dt, double damping = 1.0);
   // A new time step begins: the next pressure solve builds its preconditioner afresh; within a
   // step the multigrid hierarchy of the first outer iteration is reused.
   void begin_step() { rebuild_pressure_preconditioner_ = true; }
@@ -114,6 +131,23 @@ class FlowSolver {
   void assemble_momentum(int axis, double dt);
   void assemble_pressure_correction(double dt);
   void correct(FlowState& state);
+  // The coupled system's layout: per point, u of phase m along axis a at m * dim + a, then p,
+  // then the fraction of each solid m >= 1.
+  PetscInt coupled_velocity(int m, int a) const { return m * grid_.dimension() + a; }
+  PetscInt coupled_pressure() const { return grid_.phases() * grid_.dimension(); }
+  PetscInt coupled_fraction(int m) const { return coupled_pressure() + m; }
+  void assemble_coupled_continuity(double dt, double& continuity_residual, double& solids_residual);
+  void create_coupled_system();
+  // A row of coupled_matrix_ (dof `row` of point g), built entry by entry (dof `column` of point
+  // `at`) and added in one call.
+  void coupled_row_begin(const GridIndex& g, PetscInt row);
+  void coupled_row_add(const GridIndex& at, PetscInt column, double value);
+  void coupled_row_end();
+  static constexpr int coupled_row_capacity = 64;
+  MatStencil coupled_row_{};
+  std::array<MatStencil, coupled_row_capacity> coupled_columns_{};
+  std::array<PetscScalar, coupled_row_capacity> coupled_values_{};
+  int coupled_entries_ = 0;
   bool fixed_phase(int phase) const { return phase > 0 && settings_.solids_fixed; }
 
   const StaggeredGrid& grid_;
@@ -139,7 +173,13 @@ class FlowSolver {
   MatNullSpace pressure_null_space_ = nullptr;  // closed box: p' is known up to a constant over the cells
   double continuity_reference_ = 0;
   double momentum_weight_ = 0;
-  bool rebuild_pressure_preconditioner_ = true;  // this rank's share of the residual scale, summed in assemble_momentum
+  bool rebuild_pressure_preconditioner_ = true;
+  // The coupled iteration's system (settings.coupled): created once.
+  OwnedDm coupled_dm_;
+  OwnedMat coupled_matrix_;
+  OwnedVec coupled_rhs_, coupled_correction_, local_stiffness_;
+  OwnedKsp coupled_ksp_;
+  bool assembling_coupled_ = false;  // assemble_momentum writes its rows into coupled_matrix_ too  // this rank's share of the residual scale, summed in assemble_momentum
 };
 
 }  // namespace quicksand

@@ -163,7 +163,7 @@ struct UnderRelaxation {
   double granular_temperature;
 };
 
-enum class OuterCoupling { segregated, anderson };
+enum class OuterCoupling { segregated, anderson, coupled };
 
 struct Numerics {
   Convection convection;           // momentum

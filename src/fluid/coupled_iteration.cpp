@@ -1,0 +1,297 @@
+// The coupled outer iteration (numerics.coupling = "coupled"): each outer iteration linearises
+// every equation of the step about the current iterate, with the closures' coefficients frozen,
+// and solves for the corrections of all of them at once:
+//
+//   [ M_a        G_a (eps A)   G_a (A K) ] [ u'   ]   [ -(M u - b)       ]   momentum, per axis a
+//   [ D_f        .             C_f       ] [ p'   ] = [ -fluid imbalance ]   fluid continuity
+//   [ D_s        .             C_s       ] [ eps' ]   [ -solids imbalance]   each solid's continuity
+//
+// M_a are the momentum blocks iterate() assembles (every phase, the drag between them implicit),
+// G the face differences of the pressure and of each solid's own pressure p_s,m + K_m eps'_m
+// (K = dp_s,m / d eps_m from the closures), D the upwind mass fluxes of the continuity equations
+// and C their dependence on the fractions (the transient, and the fraction carried by each face's
+// flux). The segregated sweep solves the same rows one block after the other, with the velocity's
+// answer to a pressure difference taken from the momentum diagonal alone (u' = d grad p'); where
+// the solids' frictional viscosity dominates that diagonal (a packed bed on fine cells: mu/h^2 ~
+// 1e8 against rho/dt ~ 1e7) the estimate misses most of the answer to a smooth correction, and the
+// sweeps converge by a factor of 0.8 to 0.85 each with the coefficients held fixed (the coarse
+// leaking pipe). Solved together, what is left to the outer iteration is the change of the
+// coefficients themselves.
+//
+// The cross terms of the transposed viscous stress, the bulk stress and the TVD corrections stay
+// on the right-hand side, from the current iterate, as in iterate().
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "quicksand/fluid/cell_face_tvd.hpp"
+#include "quicksand/fluid/field_view.hpp"
+#include "quicksand/fluid/flow_solver.hpp"
+
+namespace quicksand {
+
+void FlowSolver::create_coupled_system() {
+  const int dim = grid_.dimension(), phases = grid_.phases();
+  const PetscInt dof = coupled_fraction(phases - 1) + 1;  // velocities, the pressure, each solid's fraction
+  QS_CHECK(DMDACreateCompatibleDMDA(grid_.phase_matrix_dm(), dof, coupled_dm_.out()));
+  // Which dofs a row couples to at its own point (`within`) and at a neighbour (`between`).
+  std::vector<PetscInt> within(static_cast<std::size_t>(dof * dof), 0), between(static_cast<std::size_t>(dof * dof), 0);
+  auto couple = [&](std::vector<PetscInt>& fill, PetscInt row, PetscInt column) {
+    fill[static_cast<std::size_t>(row * dof + column)] = 1;
+  };
+  for (PetscInt r = 0; r < dof; ++r) couple(within, r, r);
+  for (int m = 0; m < phases; ++m)
+    for (int a = 0; a < dim; ++a) {
+      const PetscInt row = coupled_velocity(m, a);
+      for (int q = 0; q < phases; ++q) couple(within, row, coupled_velocity(q, a));  // drag
+      couple(between, row, row);                                                       // a_nb
+      for (auto* fill : {&within, &between}) {
+        couple(*fill, row, coupled_pressure());
+        if (m > 0)
+          for (int l = 1; l < phases; ++l) couple(*fill, row, coupled_fraction(l));  // the mixture's frictional pressure
+      }
+    }
+  for (auto* fill : {&within, &between})
+    for (int b = 0; b < dim; ++b) {
+      couple(*fill, coupled_pressure(), coupled_velocity(0, b));
+      for (int m = 1; m < phases; ++m) {
+        couple(*fill, coupled_pressure(), coupled_fraction(m));
+        couple(*fill, coupled_fraction(m), coupled_velocity(m, b));
+        couple(*fill, coupled_fraction(m), coupled_fraction(m));
+      }
+    }
+  QS_CHECK(DMDASetBlockFills(coupled_dm_, within.data(), between.data()));
+  QS_CHECK(DMSetMatType(coupled_dm_, MATAIJ));
+  QS_CHECK(DMCreateMatrix(coupled_dm_, coupled_matrix_.out()));
+  QS_CHECK(MatSetOption(coupled_matrix_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  QS_CHECK(DMCreateGlobalVector(coupled_dm_, coupled_rhs_.out()));
+  QS_CHECK(VecDuplicate(coupled_rhs_, coupled_correction_.out()));
+  QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_stiffness_.out()));
+
+  // A sparse direct solve by default (MUMPS, on one rank or several): the rows mix momentum,
+  // mass and fraction units and the system is indefinite, which a direct factorisation takes as
+  // it comes. Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, ...).
+  QS_CHECK(KSPCreate(grid_.comm(), coupled_ksp_.out()));
+  QS_CHECK(KSPSetOptionsPrefix(coupled_ksp_, "coupled_"));
+  QS_CHECK(KSPSetType(coupled_ksp_, KSPPREONLY));
+  PC pc = nullptr;
+  QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
+  QS_CHECK(PCSetType(pc, PCLU));
+  QS_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  QS_CHECK(KSPSetFromOptions(coupled_ksp_));
+}
+
+void FlowSolver::coupled_row_begin(const GridIndex& g, PetscInt row) {
+  coupled_row_ = MatStencil{g.k(), g.j(), g.i(), row};
+  coupled_entries_ = 0;
+}
+
+void FlowSolver::coupled_row_add(const GridIndex& at, PetscInt column, double value) {
+  if (coupled_entries_ == coupled_row_capacity) throw std::logic_error("FlowSolver: a coupled row with too many entries");
+  coupled_columns_[static_cast<std::size_t>(coupled_entries_)] = MatStencil{at.k(), at.j(), at.i(), column};
+  coupled_values_[static_cast<std::size_t>(coupled_entries_)] = value;
+  ++coupled_entries_;
+}
+
+void FlowSolver::coupled_row_end() {
+  QS_CHECK(MatSetValuesStencil(coupled_matrix_, 1, &coupled_row_, coupled_entries_, coupled_columns_.data(), coupled_values_.data(),
+                               ADD_VALUES));
+}
+
+void FlowSolver::assemble_coupled_continuity(double dt, double& continuity_residual, double& solids_residual) {
+  const int dim = grid_.dimension(), phases = grid_.phases();
+  DM dm = grid_.phase_dm();
+  FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
+  std::array<std::optional<FieldView>, 3> u;
+  for (int a = 0; a < dim; ++a) u[a].emplace(dm, local_velocity_[a], true);
+  FieldView rhs(coupled_dm_, coupled_rhs_, false, true);
+  int rank = 0;
+  QS_CHECK(MPI_Comm_rank(grid_.comm(), &rank));
+  // A closed box fixes the pressure only up to a constant, and its continuity equations sum to
+  // zero (every face's flux leaves one cell and enters the next; the transients of the fluid and
+  // the solids cancel, the fractions adding up to one): the first cell's fluid continuity is
+  // implied by the others, and its row holds p' = 0 instead.
+  const GridIndex pinned{grid_.first_cell(0), grid_.first_cell(1), grid_.first_cell(2)};
+  const bool pin_here = closed_box_ && rank == 0;
+  // The imbalances and their scales: this rank's cells, summed over the ranks below.
+  double totals[4] = {0, 0, 0, 0};  // fluid imbalance, fluid reference, solids imbalance, solids throughput
+
+  for_each_owned(grid_, [&](const GridIndex& c) {
+    if (!grid_.is_cell(c)) {
+      // Boundary cells hold the patch's pressure and fractions (apply_boundary_values).
+      for (PetscInt row = coupled_pressure(); row < coupled_fraction(phases - 1) + 1; ++row) {
+        coupled_row_begin(c, row);
+        coupled_row_add(c, row, 1.0);
+        coupled_row_end();
+        rhs(c, row) = 0.0;
+      }
+      return;
+    }
+    const PetscInt P = eps.position(c);
+    const double volume = grid_.volume(c);
+    for (int m = 0; m < phases; ++m) {
+      const double rho = settings_.density[static_cast<std::size_t>(m)];
+      // rho (eps - eps^n) V/dt + sum of the outflowing rho eps_upwind u A, with eps_f = 1 - sum
+      // of the solids: for the fluid each solid's fraction enters with the opposite sign.
+      const PetscInt row = m == 0 ? coupled_pressure() : coupled_fraction(m);
+      coupled_row_begin(c, row);
+      double imbalance = rho * (eps.at(P, m) - eps_old.at(P, m)) * volume / dt;
+      double throughput = 0;
+      auto add_fraction = [&](const GridIndex& at, double value) {
+        if (m > 0) {
+          coupled_row_add(at, coupled_fraction(m), value);
+        } else {
+          for (int l = 1; l < phases; ++l) coupled_row_add(at, coupled_fraction(l), -value);
+        }
+      };
+      add_fraction(c, rho * volume / dt);
+      for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
+        const PetscInt step = eps.step(f.axis);
+        const PetscInt face = f.side > 0 ? P : P - step, across = P + f.side * step;
+        const double velocity = u[f.axis]->at(face, m);
+        const bool outflow = f.side * velocity > 0;
+        const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
+        const double flux = rho * eps_upwind * velocity * f.area;
+        const double tvd = cell_face_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour, face, m, rho * velocity * f.area);
+        imbalance += f.side * (flux + tvd);
+        throughput += std::abs(flux);
+        // The flux's answer to its face's velocity and to the upwind fraction.
+        coupled_row_add(f.face, coupled_velocity(m, f.axis), f.side * rho * eps_upwind * f.area);
+        if (velocity != 0.0) add_fraction(outflow ? c : f.neighbour, f.side * rho * velocity * f.area);
+      });
+      rhs(c, row) = -imbalance;
+      if (m == 0) {
+        totals[0] += std::abs(imbalance);
+        // As the segregated pressure correction's scale: the mass flowing, and a thousandth of
+        // the cell's mass per step.
+        totals[1] += throughput + 1e-3 * rho * eps.at(P, m) * volume / dt;
+        if (pin_here && c.i() == pinned.i() && c.j() == pinned.j() && c.k() == pinned.k()) {
+          coupled_entries_ = 0;
+          coupled_row_add(c, coupled_pressure(), 1.0);
+          rhs(c, row) = 0.0;
+        }
+      } else {
+        totals[2] += std::abs(imbalance);
+        totals[3] += throughput + 1e-3 * rho * eps.at(P, m) * volume / dt;
+      }
+      coupled_row_end();
+    }
+  });
+  double global[4];
+  QS_CHECK(MPI_Allreduce(totals, global, 4, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  continuity_reference_ = global[1];
+  continuity_residual = global[1] > 0 ? global[0] / global[1] : global[0];
+  solids_residual = phases == 1 ? 0.0 : global[3] > 0 ? global[2] / global[3] : global[2];
+}
+
+OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowState& old, const FlowCoefficients& k, Vec solids_stiffness,
+                                                 double dt, double damping) {
+  if (!settings_.coupled) throw std::logic_error("FlowSolver::iterate_coupled: the solver was built without the coupled system");
+  const int dim = grid_.dimension(), phases = grid_.phases();
+  DM dm = grid_.phase_dm();
+  auto to_local = [](DM from, Vec global, Vec local) {
+    QS_CHECK(DMGlobalToLocalBegin(from, global, INSERT_VALUES, local));
+    QS_CHECK(DMGlobalToLocalEnd(from, global, INSERT_VALUES, local));
+  };
+  to_local(dm, state.fractions, local_fractions_);
+  to_local(dm, old.fractions, local_old_fractions_);
+  to_local(dm, k.viscosity, local_viscosity_);
+  to_local(dm, k.second_viscosity, local_second_viscosity_);
+  to_local(dm, k.drag, local_drag_);
+  for (std::size_t pair = 0; pair < local_solids_drag_.size(); ++pair)
+    to_local(grid_.cell_dm(), k.solids_drag[pair], local_solids_drag_[pair]);
+  to_local(dm, k.solids_pressure, local_solids_pressure_);
+  to_local(dm, solids_stiffness, local_stiffness_);
+  to_local(grid_.cell_dm(), state.pressure, local_pressure_);
+  for (int a = 0; a < dim; ++a) {
+    to_local(dm, state.velocity[a], local_velocity_[a]);
+    to_local(dm, old.velocity[a], local_old_velocity_[a]);
+  }
+
+  OuterIterationReport report;
+  QS_CHECK(MatZeroEntries(coupled_matrix_));
+  QS_CHECK(VecSet(coupled_rhs_, 0.0));
+  double residual = 0, scale = 0;
+  momentum_weight_ = 0;
+  struct Writing {  // the momentum assembly writes into the coupled system only while this lasts
+    bool& flag;
+    explicit Writing(bool& f) : flag(f) { flag = true; }
+    ~Writing() { flag = false; }
+  };
+  {
+    const Writing writing(assembling_coupled_);
+    for (int a = 0; a < dim; ++a) {
+      assemble_momentum(a, dt);
+      // The residual of the current iterate (as iterate(): sum |M u - b| over sum |diag(M) u|),
+      // and its negative as the right-hand side of the momentum rows.
+      QS_CHECK(MatMult(momentum_matrix_, state.velocity[a], momentum_residual_));
+      QS_CHECK(VecAXPY(momentum_residual_, -1.0, momentum_rhs_));
+      PetscReal norm = 0;
+      QS_CHECK(VecNorm(momentum_residual_, NORM_1, &norm));
+      residual += norm;
+      QS_CHECK(MatGetDiagonal(momentum_matrix_, momentum_diagonal_));
+      QS_CHECK(VecPointwiseMult(momentum_diagonal_, momentum_diagonal_, state.velocity[a]));
+      QS_CHECK(VecNorm(momentum_diagonal_, NORM_1, &norm));
+      scale += norm;
+      FieldView r(dm, momentum_residual_, false);
+      FieldView rhs(coupled_dm_, coupled_rhs_, false, true);
+      for_each_owned(grid_, [&](const GridIndex& g) {
+        for (int m = 0; m < phases; ++m) rhs(g, coupled_velocity(m, a)) = -r(g, m);
+      });
+    }
+  }
+  double weight = 0;
+  QS_CHECK(MPI_Allreduce(&momentum_weight_, &weight, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  scale += weight;
+  report.momentum_residual = scale > 0 ? residual / scale : residual;
+  assemble_coupled_continuity(dt, report.continuity_residual, report.solids_residual);
+  QS_CHECK(MatAssemblyBegin(coupled_matrix_, MAT_FINAL_ASSEMBLY));
+  QS_CHECK(MatAssemblyEnd(coupled_matrix_, MAT_FINAL_ASSEMBLY));
+
+  QS_CHECK(KSPSetOperators(coupled_ksp_, coupled_matrix_, coupled_matrix_));
+  QS_CHECK(VecSet(coupled_correction_, 0.0));
+  QS_CHECK(KSPSolve(coupled_ksp_, coupled_rhs_, coupled_correction_));
+  KSPConvergedReason reason;
+  QS_CHECK(KSPGetConvergedReason(coupled_ksp_, &reason));
+  if (reason < 0)
+    throw NumericalFailure("the coupled solve diverged (KSP reason " + std::to_string(static_cast<int>(reason)) + ")");
+  QS_CHECK(KSPGetIterationNumber(coupled_ksp_, &report.coupled_iterations));
+  if (damping != 1.0) QS_CHECK(VecScale(coupled_correction_, damping));
+
+  // The corrections, whole: velocities on every face (fixed faces have rows u' = 0), the pressure
+  // and the solids' fractions in the cells; a fraction taken below zero is set to zero.
+  {
+    FieldView x(coupled_dm_, coupled_correction_, false);
+    FieldView p(grid_.cell_dm(), state.pressure, false, true);
+    FieldView eps(dm, state.fractions, false, true);
+    for (int a = 0; a < dim; ++a) {
+      FieldView u(dm, state.velocity[a], false, true);
+      for_each_owned(grid_, [&](const GridIndex& g) {
+        for (int m = 0; m < phases; ++m) u(g, m) += x(g, coupled_velocity(m, a));
+      });
+    }
+    for_each_owned(grid_, [&](const GridIndex& c) {
+      if (!grid_.is_cell(c)) return;
+      p(c) += x(c, coupled_pressure());
+      double solids = 0;
+      for (int m = 1; m < phases; ++m) {
+        eps(c, m) += x(c, coupled_fraction(m));
+        if (eps(c, m) < 0.0) {
+          eps(c, m) = 0.0;
+          ++report.clipped_fractions;
+        }
+        solids += eps(c, m);
+      }
+      eps(c, 0) = 1.0 - solids;
+    });
+  }
+  long clipped = report.clipped_fractions;
+  QS_CHECK(MPI_Allreduce(&clipped, &report.clipped_fractions, 1, MPI_LONG, MPI_SUM, grid_.comm()));
+  apply_boundary_values(state);
+  return report;
+}
+
+}  // namespace quicksand
