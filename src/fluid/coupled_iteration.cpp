@@ -71,12 +71,16 @@ void FlowSolver::create_coupled_system() {
   QS_CHECK(VecDuplicate(coupled_rhs_, coupled_correction_.out()));
   QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_stiffness_.out()));
 
-  // A sparse direct solve by default (MUMPS, on one rank or several): the rows mix momentum,
+  // GMRES on a sparse LU factorisation (MUMPS, on one rank or several): the rows mix momentum,
   // mass and fraction units and the system is indefinite, which a direct factorisation takes as
-  // it comes. Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, ...).
+  // it comes. The factorisation is most of the cost (80% of a coarse leaking pipe run when each
+  // iteration made its own), and the matrix changes little from one iteration, or one step, to
+  // the next: an old one preconditions GMRES until GMRES needs more than a few iterations on it.
+  // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, ...).
   QS_CHECK(KSPCreate(grid_.comm(), coupled_ksp_.out()));
   QS_CHECK(KSPSetOptionsPrefix(coupled_ksp_, "coupled_"));
-  QS_CHECK(KSPSetType(coupled_ksp_, KSPPREONLY));
+  QS_CHECK(KSPSetType(coupled_ksp_, KSPGMRES));
+  QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, stale_factorisation_iterations));
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
   QS_CHECK(PCSetType(pc, PCLU));
@@ -252,13 +256,21 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   QS_CHECK(MatAssemblyEnd(coupled_matrix_, MAT_FINAL_ASSEMBLY));
 
   QS_CHECK(KSPSetOperators(coupled_ksp_, coupled_matrix_, coupled_matrix_));
-  QS_CHECK(VecSet(coupled_correction_, 0.0));
-  QS_CHECK(KSPSolve(coupled_ksp_, coupled_rhs_, coupled_correction_));
-  KSPConvergedReason reason;
-  QS_CHECK(KSPGetConvergedReason(coupled_ksp_, &reason));
+  KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+  // On the factorisation of an earlier iteration while it serves; on a new one when it did not,
+  // or when the last solve needed many iterations on it.
+  for (bool reusing : {coupled_factorised_ && !refactorise_coupled_, false}) {
+    QS_CHECK(KSPSetReusePreconditioner(coupled_ksp_, reusing ? PETSC_TRUE : PETSC_FALSE));
+    QS_CHECK(VecSet(coupled_correction_, 0.0));
+    QS_CHECK(KSPSolve(coupled_ksp_, coupled_rhs_, coupled_correction_));
+    QS_CHECK(KSPGetConvergedReason(coupled_ksp_, &reason));
+    QS_CHECK(KSPGetIterationNumber(coupled_ksp_, &report.coupled_iterations));
+    coupled_factorised_ = true;
+    refactorise_coupled_ = report.coupled_iterations > refactorise_after_iterations;
+    if (reason >= 0 || !reusing) break;
+  }
   if (reason < 0)
     throw NumericalFailure("the coupled solve diverged (KSP reason " + std::to_string(static_cast<int>(reason)) + ")");
-  QS_CHECK(KSPGetIterationNumber(coupled_ksp_, &report.coupled_iterations));
   if (damping != 1.0) QS_CHECK(VecScale(coupled_correction_, damping));
 
   // The corrections, whole: velocities on every face (fixed faces have rows u' = 0), the pressure

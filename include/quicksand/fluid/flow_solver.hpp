@@ -179,7 +179,13 @@ class FlowSolver {
   OwnedMat coupled_matrix_;
   OwnedVec coupled_rhs_, coupled_correction_, local_stiffness_;
   OwnedKsp coupled_ksp_;
-  bool assembling_coupled_ = false;  // assemble_momentum writes its rows into coupled_matrix_ too  // this rank's share of the residual scale, summed in assemble_momentum
+  bool assembling_coupled_ = false;  // assemble_momentum writes its rows into coupled_matrix_ too
+  bool coupled_factorised_ = false;   // the coupled KSP holds a factorisation (of an earlier matrix)
+  bool refactorise_coupled_ = false;  // the last solve needed too many iterations on it
+  // GMRES iterations on an earlier factorisation: beyond the first a new one is made for the next
+  // solve; at the second the solve is repeated on a new one.
+  static constexpr PetscInt refactorise_after_iterations = 8;
+  static constexpr PetscInt stale_factorisation_iterations = 30;  // this rank's share of the residual scale, summed in assemble_momentum
 };
 
 }  // namespace quicksand
