@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "quicksand/closures/registry.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/nearest_name.hpp"
 #include "quicksand/scene/scene.hpp"
 #include "table_reader.hpp"
@@ -440,6 +441,25 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
       if (d.dimension == 2) { r.box.min[2] = 0; r.box.max[2] = 1; }
       r.eps_s = read_fractions(region, "eps_s", phases, true);
       r.fluid_velocity = read_point(region, "fluid_velocity", Domain{d.dimension, {-1e300, -1e300, -1e300}, {2e300, 2e300, 2e300}, {}, {}}, false);
+      // A bed filled denser than its packing limit starts, as filled, with the Schaeffer pressure
+      // of that excess, A (eps_s - eps_s*)^n (an equilibrium bed is compressed or relaxed to its
+      // weight instead, and the run says by how much). Beyond the stress under which sand grains
+      // crush, tens of MPa, such a fill is a slip (an eps_s of 0.9 under eps* = 0.36: 1e18 Pa),
+      // and its first step would burst the bed apart: refused, naming the densest fill below it.
+      const double solids_total = std::accumulate(r.eps_s.begin(), r.eps_s.end(), 0.0);
+      if (scene.initial.bed_state == BedState::as_filled && k.friction.model == "schaeffer" && phases > 0 && solids_total > 0.0 &&
+          k.packing.model == "constant") {
+        const double A = k.friction.parameters.at("A"), exponent = k.friction.parameters.at("n");
+        const double packed = 1.0 - k.eps_star;
+        constexpr double crushing = 1e8;  // [Pa] above quartz sand's crushing stresses (10-50 MPa)
+        if (solids_total > packed && A * std::pow(solids_total - packed, exponent) > crushing)
+          region.fail("eps_s", value_list(r.eps_s),
+                      "a fill of " + format_number(solids_total) + " is denser than the packing limit 1 - eps_star = " +
+                          format_number(packed) + " by so much that its Schaeffer pressure, " +
+                          formatted("%.3g", A * std::pow(solids_total - packed, exponent)) + " Pa, is beyond what sand grains bear (they crush under tens of MPa)",
+                      "a total of at most " + formatted("%.4g", packed + std::pow(crushing / A, 1.0 / exponent)) +
+                          " (a Schaeffer pressure of 100 MPa), or initial.bed_state = \"equilibrium\"");
+      }
       region.finish();
       scene.initial.regions.push_back(r);
     }
@@ -717,6 +737,14 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     }
   }
 
+  // A solid's max_packing feeds the mixture packing models only (its packing alone, from which a
+  // mixture's is built); with a constant eps_star it would act nowhere.
+  if (k.packing.model == "constant")
+    for (std::size_t i = 0; i < phases; ++i)
+      if (solids[i].has("max_packing"))
+        solids[i].fail("max_packing", format_number(scene.solids[i].max_packing),
+                       "read only by the mixture packing models, and this scene's packing is \"constant\" (closures.eps_star sets it)",
+                       "no max_packing with packing = \"constant\", or a packing model (yu-standish, fedors-landel)");
   // What the chosen engine needs of the materials.
   if (scene.model == Model::tfm) {
     for (std::size_t i = 0; i < phases; ++i) {

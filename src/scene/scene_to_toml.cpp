@@ -156,7 +156,8 @@ std::string to_toml(const Scene& s) {
     w.key("restitution", p.restitution);
     // degrees back from radians, rounded to 12 digits so that 30 prints as 30
     w.key("friction_angle", std::stod(std::to_string(std::round(p.friction_angle * degrees_per_radian * 1e10) / 1e10)));
-    w.key("max_packing", p.max_packing);
+    // Read by the mixture packing models only (and refused with a constant eps_star).
+    if (s.closures.packing.model != "constant") w.key("max_packing", p.max_packing);
     if (p.size_distribution) {
       w.key("size_distribution", "{ sieve_diameters = " + numbers(p.size_distribution->sieve_diameters) +
                                      ", mass_fractions = " + numbers(p.size_distribution->mass_fractions) + " }");

@@ -109,7 +109,8 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
   return r;
 }
 
-void print_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks) {
+void print_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks,
+                  double initial_mass_change) {
   std::string mesh;
   for (int a = 0; a < scene.domain.dimension; ++a) mesh += (a ? " x " : "") + std::to_string(scene.mesh.axes[a].cells());
   std::cout << "quicksand run: " << (scene.title.empty() ? scene.file.string() : scene.title) << "\n"
@@ -123,6 +124,10 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
   std::cout << "; " << scene.output.probes.size() << " probe" << (scene.output.probes.size() == 1 ? "" : "s") << ", "
             << scene.output.monitors.size() << " monitor" << (scene.output.monitors.size() == 1 ? "" : "s") << "\n";
+  // An equilibrium bed's fractions are the balance's, not the regions' eps_s: say by how much.
+  if (scene.initial.bed_state == scene::BedState::equilibrium && initial_mass_change != 0.0)
+    std::cout << "  initial bed: balanced against its buoyant weight (bed_state = \"equilibrium\"): solids mass "
+              << formatted("%+.3g", 100.0 * initial_mass_change) << "% against the regions' eps_s\n";
   std::cout << std::flush;
 }
 
@@ -185,7 +190,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
                        "an [[initial.regions]] entry with solids");
     io::on_rank_zero(comm, [&] { protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}); });
   }
-  if (talk) print_header(scene, time, output, ranks);
+  if (talk) print_header(scene, time, output, ranks, two_fluid.initial_mass_change());
 
   output.write_fields(model, 0.0, 0);
   for (std::size_t p = 0; p < probe_schedules.size(); ++p) output.write_probe(model, p, 0.0);

@@ -83,6 +83,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
 
   // The start-up state: fractions, hydrostatic pressure, the bed balanced against its weight.
   const InitialState start = initial_state(scene);
+  initial_mass_change_ = start.mass_change;
   {
     FieldView eps(grid_.phase_dm(), state_.fractions, false, true);
     FieldView p(grid_.cell_dm(), state_.pressure, false, true);

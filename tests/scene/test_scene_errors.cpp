@@ -72,6 +72,14 @@ const BrokenScene broken_scenes[] = {
      "bad_coupled_relaxation.toml:47:33 [numerics.under_relaxation.momentum] 0.7: a factor of the segregated sweep's solves, and the "
      "coupled iteration solves them together, unrelaxed. Allowed: frictional_viscosity and granular_temperature only with coupling = "
      "\"coupled\", or coupling = \"anderson\" or \"segregated\"."},
+    {"bad_overpacked_fill.toml",
+     "bad_overpacked_fill.toml:30:9 [initial.regions[0].eps_s] [0.9]: a fill of 0.9 is denser than the packing limit 1 - eps_star = "
+     "0.63 by so much that its Schaeffer pressure, 2.06e+18 Pa, is beyond what sand grains bear (they crush under tens of MPa). "
+     "Allowed: a total of at most 0.6551 (a Schaeffer pressure of 100 MPa), or initial.bed_state = \"equilibrium\"."},
+    {"bad_max_packing_constant.toml",
+     "bad_max_packing_constant.toml:19:15 [solids[0].max_packing] 0.6: read only by the mixture packing models, and this scene's "
+     "packing is \"constant\" (closures.eps_star sets it). Allowed: no max_packing with packing = \"constant\", or a packing "
+     "model (yu-standish, fedors-landel)."},
     {"bad_fields_every.toml",
      "bad_fields_every.toml:52:16 [output.fields_every] 1e-300: shorter than the shortest time step time.dt_min: the run cannot "
      "write more often than it steps. Allowed: at least dt_min = 1e-07 s."},

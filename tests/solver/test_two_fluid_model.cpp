@@ -1151,3 +1151,80 @@ TEST_CASE("a volume fraction out of bounds is reported with its phase, cell and 
   // the one out of [0, 1] (the solids' 1.25 is not below zero).
   CHECK(failure == "a volume fraction left [0, 1]: the fluid at -0.25 in cell (2, 3) at (0.025, 0.0175) m, 1 fraction out of bounds in all");
 }
+
+TEST_CASE("a packed frictional column with its viscosity at the cap converges in a few coupled iterations a step", "[tfm][numerics]") {
+  // A packed sand bed (eps_s = 0.65 over eps* = 0.36) in a 2D column, seeping up through a screen
+  // in the middle of its floor at 300 Pa, below lifting it (Terzaghi's onset for the whole floor:
+  // (rho_s - rho_f) eps_s g H = 1680 x 0.65 x 9.81 x 0.06 = 643 Pa): the bed rests, its strain rate is
+  // nil, and Schaeffer's viscosity sits at its cap (100 Pa s) in the packed cells, where mu / h^2
+  // (1.6e7 kg/(m3 s) on 5 mm cells) dwarfs the drag (2e5) and the inertia rho eps / dt (1.7e6).
+  // That lateral viscous coupling is what the segregated sweep estimates locally and converges
+  // slowly against (14.2 outer iterations a step here, anderson 8.7); the coupled iteration
+  // solves it, taking 2.7 a step (measured 2026-12-17). The bound is the issue's 6 a step.
+  const scene::Scene s = scene::parse_scene(R"(
+[domain]
+dimension = 2
+length = [0.04, 0.08]
+[mesh]
+cells = [8, 16]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+name = "sand"
+diameter = 0.9e-3
+density = 2680.0
+restitution = 0.6
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+eps_star = 0.36
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.04, 0.06]
+eps_s = [0.65]
+[[boundaries]]
+name = "inlet"
+type = "pressure-inflow"
+side = "y-"
+x_range = [0.015, 0.025]
+pressure = 300.0
+pressure_reference = "excess"
+solids_pass = false
+[[boundaries]]
+name = "top"
+type = "pressure-outflow"
+side = "y+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = 0.02
+dt = 1.0e-3
+[numerics]
+tolerance = 1.0e-4
+coupling = "coupled"
+)", "packed_column.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  int most = 0, total = 0;
+  for (int step = 0; step < 20; ++step) {
+    const tfm::StepReport report = model.advance(1e-3);
+    REQUIRE(report.converged);
+    most = std::max(most, report.outer_iterations);
+    total += report.outer_iterations;
+  }
+  CAPTURE(most, total);
+  CHECK(most <= 6);
+  // The viscosity at its cap in the packed cells below the bed's top layer: the regime the bound
+  // is about. (The bed creeps at 1e-5 m/s as the seepage relieves its load: strain rates of
+  // 1e-3/s, a thousandth of what would bring Schaeffer's viscosity below the cap.)
+  const auto& grid = model.grid();
+  FieldView mu(grid.phase_dm(), model.coefficients().viscosity, false);
+  int capped = 0, packed = 0;
+  for_each_owned(grid, [&](const GridIndex& c) {
+    if (!grid.is_cell(c) || grid.centre(1, c.j()) > 0.05) return;
+    ++packed;
+    if (mu(c, 1) == Approx(100.0).epsilon(1e-6)) ++capped;  // the creep's kinetic viscosity adds less
+  });
+  CHECK(packed > 0);
+  CHECK(capped == packed);
+}

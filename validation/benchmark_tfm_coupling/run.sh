@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The two outer couplings of the two-fluid model side by side, on the scenes where the outer
+# The outer couplings of the two-fluid model side by side, on the scenes where the outer
 # iteration is the cost: the coarse leaking pipe (packed, frictional) at 10 and 27 kPa,
 # polydispersity PSD1 (four solid phases), and the jet benchmark as it is and at MFiX's settings.
-# Each scene runs once with numerics.coupling = "segregated" and once with "anderson", one rank,
-# and the script prints one line per run: steps (retried), outer and linear iterations per step,
+# Each scene runs with numerics.coupling = "segregated", "anderson" and "coupled" (or the
+# couplings in $COUPLINGS), one rank, and the script prints one line per run: steps (retried),
+# outer and linear iterations per step,
 # mean dt, microseconds per cell per step and wall seconds per simulated second.
 #   validation/benchmark_tfm_coupling/run.sh [--quick]
 # --quick runs each scene over a shorter time (the pipe 0.02 s, PSD1 0.002 s, the jets 0.05 s)
-# instead of the pipe's 0.1 s, PSD1's 0.01 s and the jets' 0.5 s (about 40 minutes in all).
+# instead of the pipe's 0.1 s, PSD1's 0.01 s and the jets' 0.5 s (about an hour in all).
+# The coupled iteration refuses the segregated sweep's under-relaxation factors: the MFiX-settings
+# jet runs it without them.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 exe=${QUICKSAND:-./build/quicksand}
@@ -19,10 +22,11 @@ trap 'rm -rf "$out"' EXIT
 # scene name, end time, pressure (or "" to keep the scene's)
 run_scene() {
   local scene=$1 name=$2 end=$3 pressure=${4:-}
-  for coupling in segregated anderson; do
+  for coupling in ${COUPLINGS:-segregated anderson coupled}; do
     local file="$out/$name-$coupling.toml"
     sed -e "s|^directory = .*|directory = \"$out/$name-$coupling\"|" \
         -e "s|^\[numerics\]|[numerics]\ncoupling = \"$coupling\"|" "$scene" > "$file"
+    if [ "$coupling" = coupled ]; then sed -i '/^under_relaxation = /d' "$file"; fi
     if [ -n "$pressure" ]; then
       sed -i "s|^pressure = 27.0e3 |pressure = $pressure |" "$file"
       grep -q "^pressure = $pressure " "$file" || { echo "$scene: no 27 kPa slot pressure to change" >&2; exit 2; }
@@ -34,7 +38,7 @@ run_scene() {
   done
 }
 
-echo "== one rank; each scene with both couplings (figures: validation/benchmark_tfm_coupling/README.md)"
+echo "== one rank; each scene with each coupling (figures: validation/benchmark_tfm_coupling/README.md)"
 run_scene examples/leaking_pipe_2d_coarse.toml "leaking pipe 27 kPa" "$pipe_end"
 run_scene examples/leaking_pipe_2d_coarse.toml "leaking pipe 10 kPa" "$pipe_end" 10.0e3
 run_scene examples/polydisperse_psd1_2d.toml "PSD1" "$psd_end"

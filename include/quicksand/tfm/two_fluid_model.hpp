@@ -55,6 +55,9 @@ class TwoFluidModel {
   Vec granular_temperature() const { return granular_temperature_; }
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;
+  // (solids mass at the start - the regions' mass as filled) / the latter: what an equilibrium
+  // bed's balance changed (0 as filled, or without solids).
+  double initial_mass_change() const { return initial_mass_change_; }
   // Are all fractions of the current state in [0, 1] (round-off below zero is clipped)? If not and
   // `failure` is given, it gets the first offender: its phase, cell (index and centre) and value,
   // and the count (advance's failure message for such a step). Collective.
@@ -95,6 +98,7 @@ class TwoFluidModel {
 
   const scene::Scene& scene_;
   Physics physics_;
+  double initial_mass_change_ = 0;
   StaggeredGrid grid_;
   FlowSolver flow_;
   FlowState state_, old_;
