@@ -291,6 +291,7 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
       double solids = 0;
       for (int m = 1; m < phases; ++m) {
         eps(c, m) += x(c, coupled_fraction(m));
+        report.largest_fraction_change = std::max(report.largest_fraction_change, std::abs(x(c, coupled_fraction(m))));
         if (eps(c, m) < 0.0) {
           eps(c, m) = 0.0;
           ++report.clipped_fractions;
@@ -302,6 +303,8 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   }
   long clipped = report.clipped_fractions;
   QS_CHECK(MPI_Allreduce(&clipped, &report.clipped_fractions, 1, MPI_LONG, MPI_SUM, grid_.comm()));
+  double largest = report.largest_fraction_change;
+  QS_CHECK(MPI_Allreduce(&largest, &report.largest_fraction_change, 1, MPI_DOUBLE, MPI_MAX, grid_.comm()));
   apply_boundary_values(state);
   return report;
 }

@@ -26,6 +26,9 @@ std::vector<double> phase_densities(const scene::Scene& scene) {
 // Below this solids fraction a cell holds no solids stress: the kinetic-theory and frictional
 // closures are not evaluated for a phase that is not there.
 constexpr double dilute_fraction = 1e-6;
+// The coupled iteration's step converges when, besides the residuals, its last correction moved no
+// solid's fraction by more than this many times the tolerance (see advance()).
+constexpr double coupled_fraction_change_factor = 10.0;
 // Solids fractions this far below zero are round-off, set to zero; further is a failed iterate.
 constexpr double negative_fraction_clip = 1e-8;
 
@@ -649,8 +652,9 @@ StepReport TwoFluidModel::advance(double dt) {
       }
       flow_.apply_boundary_values(state_);
       if (monitor_)
-        QS_CHECK(PetscPrintf(grid_.comm(), "  outer %d: momentum %.3e continuity %.3e solids %.3e\n", outer,
-                             report.momentum_residual, report.continuity_residual, report.solids_residual));
+        QS_CHECK(PetscPrintf(grid_.comm(), "  outer %d: momentum %.3e continuity %.3e solids %.3e%s\n", outer,
+                             report.momentum_residual, report.continuity_residual, report.solids_residual,
+                             coupled ? (" largest fraction change " + formatted("%.3e", flow.largest_fraction_change)).c_str() : ""));
       if (!fractions_in_bounds(&report.failure)) {
         report.failure_kind = numerics::StepFailure::fraction_out_of_bounds;
         break;
@@ -660,7 +664,14 @@ StepReport TwoFluidModel::advance(double dt) {
         report.failure_kind = numerics::StepFailure::residual_grew;
         break;
       }
-      if (report.momentum_residual < tolerance && report.continuity_residual < tolerance && report.solids_residual < tolerance) {
+      // The coupled iteration's residuals fall fast where the sweeps' crawl, and its last
+      // corrections can still move a fraction by 1e-3 when they pass (the coarse leaking pipe at
+      // dt = 1e-3 s): step after step that moved its loose pocket's edge, 0.34 in porosity at 0.1 s
+      // against a run at tolerance 1e-6. Its step also waits for the correction's largest
+      // fraction change to fall below 10 x tolerance: 0.012 then (anderson's 0.015), for 10.6
+      // outer iterations a step instead of 8.5 over the first 45 ms (with 1 x tolerance: 16.1).
+      const bool settled = !coupled || flow.largest_fraction_change < coupled_fraction_change_factor * tolerance;
+      if (report.momentum_residual < tolerance && report.continuity_residual < tolerance && report.solids_residual < tolerance && settled) {
         report.converged = true;
         for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecCopy(old_.velocity[a], previous_velocity_[a]));
         previous_dt_ = dt;

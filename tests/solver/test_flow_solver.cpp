@@ -197,9 +197,8 @@ namespace {
 //   u = sin x cos y,  v = -cos x sin y  (divergence-free),  p = 0,
 // held by the body force f = rho (u . grad) u - mu lap u, with (u . grad) u = (sin x cos x, sin y cos y)/... :
 //   (u . grad) u = (sin x cos x, sin y cos y),  lap u = -2 u.
-// Returns the largest error of the face velocities on an n x n grid. (Its convective part is
-// there for the limited-convection order study, which needs an outer iteration that converges
-// tighter with superbee than this one does yet.)
+// Returns the largest error of the face velocities on an n x n grid. Its convective part is what
+// the limited-convection order study below measures.
 // With viscosity_variation = c the viscosity varies across the box, mu(x) = mu0 (1 + c sin x), and
 // the full stress div(mu (grad u + grad u^T)) = mu lap u + (grad u + grad u^T) . grad mu adds
 // 2 mu0 c cos^2 x cos y along x (along y its extra part, (du/dy + dv/dx) dmu/dx, is zero).

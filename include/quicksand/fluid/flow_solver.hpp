@@ -83,6 +83,7 @@ struct OuterIterationReport {
   double solids_residual = 0;
   long clipped_fractions = 0;
   PetscInt coupled_iterations = 0;
+  double largest_fraction_change = 0;  // the coupled correction's largest |eps'| of a solid in a cell
 };
 
 class FlowSolver {
