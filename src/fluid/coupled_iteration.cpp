@@ -196,24 +196,9 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   if (!settings_.coupled) throw std::logic_error("FlowSolver::iterate_coupled: the solver was built without the coupled system");
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM dm = grid_.phase_dm();
-  auto to_local = [](DM from, Vec global, Vec local) {
-    QS_CHECK(DMGlobalToLocalBegin(from, global, INSERT_VALUES, local));
-    QS_CHECK(DMGlobalToLocalEnd(from, global, INSERT_VALUES, local));
-  };
-  to_local(dm, state.fractions, local_fractions_);
-  to_local(dm, old.fractions, local_old_fractions_);
-  to_local(dm, k.viscosity, local_viscosity_);
-  to_local(dm, k.second_viscosity, local_second_viscosity_);
-  to_local(dm, k.drag, local_drag_);
-  for (std::size_t pair = 0; pair < local_solids_drag_.size(); ++pair)
-    to_local(grid_.cell_dm(), k.solids_drag[pair], local_solids_drag_[pair]);
-  to_local(dm, k.solids_pressure, local_solids_pressure_);
-  to_local(dm, solids_stiffness, local_stiffness_);
-  to_local(grid_.cell_dm(), state.pressure, local_pressure_);
-  for (int a = 0; a < dim; ++a) {
-    to_local(dm, state.velocity[a], local_velocity_[a]);
-    to_local(dm, old.velocity[a], local_old_velocity_[a]);
-  }
+  scatter_iterate(state, old, k);
+  QS_CHECK(DMGlobalToLocalBegin(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
+  QS_CHECK(DMGlobalToLocalEnd(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
 
   OuterIterationReport report;
   QS_CHECK(MatZeroEntries(coupled_matrix_));
@@ -229,17 +214,9 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
     const Writing writing(assembling_coupled_);
     for (int a = 0; a < dim; ++a) {
       assemble_momentum(a, dt);
-      // The residual of the current iterate (as iterate(): sum |M u - b| over sum |diag(M) u|),
-      // and its negative as the right-hand side of the momentum rows.
-      QS_CHECK(MatMult(momentum_matrix_, state.velocity[a], momentum_residual_));
-      QS_CHECK(VecAXPY(momentum_residual_, -1.0, momentum_rhs_));
-      PetscReal norm = 0;
-      QS_CHECK(VecNorm(momentum_residual_, NORM_1, &norm));
-      residual += norm;
-      QS_CHECK(MatGetDiagonal(momentum_matrix_, momentum_diagonal_));
-      QS_CHECK(VecPointwiseMult(momentum_diagonal_, momentum_diagonal_, state.velocity[a]));
-      QS_CHECK(VecNorm(momentum_diagonal_, NORM_1, &norm));
-      scale += norm;
+      // The residual of the current iterate, as iterate() measures it, and its negative as the
+      // right-hand side of the momentum rows.
+      add_momentum_residual(state.velocity[a], residual, scale);
       FieldView r(dm, momentum_residual_, false);
       FieldView rhs(coupled_dm_, coupled_rhs_, false, true);
       for_each_owned(grid_, [&](const GridIndex& g) {

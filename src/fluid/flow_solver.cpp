@@ -754,7 +754,7 @@ void FlowSolver::correct(FlowState& state) {
   }
 }
 
-OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old, const FlowCoefficients& k, double dt) {
+void FlowSolver::scatter_iterate(const FlowState& state, const FlowState& old, const FlowCoefficients& k) {
   const int dim = grid_.dimension();
   DM dm = grid_.phase_dm();
   auto to_local = [](DM from, Vec global, Vec local) {
@@ -774,23 +774,37 @@ OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old,
     to_local(dm, state.velocity[a], local_velocity_[a]);
     to_local(dm, old.velocity[a], local_old_velocity_[a]);
   }
+}
+
+void FlowSolver::add_momentum_residual(Vec velocity, double& residual, double& scale) {
+  // The residual of the current iterate in this iteration's equations (MFiX's normalisation):
+  // sum |M u - b| over sum |diag(M) u|.
+  QS_CHECK(MatMult(momentum_matrix_, velocity, momentum_residual_));
+  QS_CHECK(VecAXPY(momentum_residual_, -1.0, momentum_rhs_));
+  PetscReal norm = 0;
+  QS_CHECK(VecNorm(momentum_residual_, NORM_1, &norm));
+  residual += norm;
+  QS_CHECK(MatGetDiagonal(momentum_matrix_, momentum_diagonal_));
+  QS_CHECK(VecPointwiseMult(momentum_diagonal_, momentum_diagonal_, velocity));
+  QS_CHECK(VecNorm(momentum_diagonal_, NORM_1, &norm));
+  scale += norm;
+}
+
+OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old, const FlowCoefficients& k, double dt) {
+  const int dim = grid_.dimension();
+  DM dm = grid_.phase_dm();
+  scatter_iterate(state, old, k);
+  auto to_local = [](DM from, Vec global, Vec local) {
+    QS_CHECK(DMGlobalToLocalBegin(from, global, INSERT_VALUES, local));
+    QS_CHECK(DMGlobalToLocalEnd(from, global, INSERT_VALUES, local));
+  };
 
   OuterIterationReport report;
   double residual = 0, scale = 0;
   momentum_weight_ = 0;
   for (int a = 0; a < dim; ++a) {
     assemble_momentum(a, dt);
-    // The residual of the current iterate in this iteration's equations (MFiX's normalisation):
-    // sum |M u - b| over sum |diag(M) u|.
-    QS_CHECK(MatMult(momentum_matrix_, state.velocity[a], momentum_residual_));
-    QS_CHECK(VecAXPY(momentum_residual_, -1.0, momentum_rhs_));
-    PetscReal norm = 0;
-    QS_CHECK(VecNorm(momentum_residual_, NORM_1, &norm));
-    residual += norm;
-    QS_CHECK(MatGetDiagonal(momentum_matrix_, momentum_diagonal_));
-    QS_CHECK(VecPointwiseMult(momentum_diagonal_, momentum_diagonal_, state.velocity[a]));
-    QS_CHECK(VecNorm(momentum_diagonal_, NORM_1, &norm));
-    scale += norm;
+    add_momentum_residual(state.velocity[a], residual, scale);
     QS_CHECK(KSPSetOperators(momentum_ksp_, momentum_matrix_, momentum_matrix_));
     QS_CHECK(KSPSolve(momentum_ksp_, momentum_rhs_, state.velocity[a]));
     KSPConvergedReason reason;

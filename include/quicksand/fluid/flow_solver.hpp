@@ -132,6 +132,11 @@ class FlowSolver {
   void assemble_momentum(int axis, double dt);
   void assemble_pressure_correction(double dt);
   void correct(FlowState& state);
+  // The fields an outer iteration reads, into their ghosted copies.
+  void scatter_iterate(const FlowState& state, const FlowState& old, const FlowCoefficients& coefficients);
+  // After assemble_momentum: momentum_residual_ = M u - b, its 1-norm added to `residual` and
+  // that of diag(M) u to `scale`.
+  void add_momentum_residual(Vec velocity, double& residual, double& scale);
   // The coupled system's layout: per point, u of phase m along axis a at m * dim + a, then p,
   // then the fraction of each solid m >= 1.
   PetscInt coupled_velocity(int m, int a) const { return m * grid_.dimension() + a; }
