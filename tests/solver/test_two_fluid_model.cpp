@@ -649,6 +649,67 @@ max_outer_iterations = 200
   CHECK(model.mass(0) == Approx(water0).epsilon(1e-10));
 }
 
+TEST_CASE("a closed box conserves the mass of each of four solid phases while they segregate", "[tfm][verification][polydisperse]") {
+  // PSD1's four size classes (seed 001 Table 3: 0.5, 0.9, 1.2 and 3 mm), mixed loose and
+  // settling in a closed box: four speeds, six solids-solids drag pairs, the mixture's friction
+  // once they pack on the floor. Each phase's mass stays what it was, to round-off over the
+  // tolerance (the continuity rows are conservative face by face; 1e-9 of the flow through the
+  // cells is what each step may leave).
+  std::string solids;
+  for (const char* diameter : {"0.5e-3", "0.9e-3", "1.2e-3", "3.0e-3"})
+    solids += std::string("[[solids]]\nname = \"d") + diameter + "\"\ndiameter = " + diameter +
+              "\ndensity = 2680.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
+  const scene::Scene s = testing::parse_test_scene(R"(
+[domain]
+dimension = 2
+length = [0.04, 0.08]
+[mesh]
+cells = [4, 16]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+)" + solids + R"(
+[closures]
+drag = "syamlal-obrien"
+solids_drag = "syamlal-1987"
+radial_distribution = "lebowitz"
+eps_star = 0.41
+[initial]
+bed_state = "as-filled"
+[[initial.regions]]
+min = [0.0, 0.02]
+max = [0.04, 0.06]
+eps_s = [0.08, 0.07, 0.08, 0.07]
+[time]
+end = 0.1
+dt = 1.0e-3
+[numerics]
+tolerance = 1.0e-9
+max_outer_iterations = 200
+)", "four_phases.toml");
+  tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
+  std::array<double, 5> before{};
+  for (int m = 0; m < 5; ++m) before[static_cast<std::size_t>(m)] = model.mass(m);
+  double t = 0, dt = 1e-3;
+  while (t < 0.02 - 1e-12) {
+    const tfm::StepReport r = model.advance(dt);
+    INFO("t = " << t << ": " << r.failure);
+    if (r.converged) {
+      t += dt;
+    } else {
+      dt *= 0.5;
+      REQUIRE(dt > 1e-6);
+    }
+  }
+  // The coarsest grains fall fastest, the finest slowest.
+  std::array<PetscReal, 5> fastest{};
+  PetscInt where = 0;
+  for (int m = 1; m < 5; ++m) QS_CHECK(VecStrideMin(model.state().velocity[1], m, &where, &fastest[static_cast<std::size_t>(m)]));
+  CHECK(fastest[4] < fastest[1]);
+  CHECK(fastest[1] < 0.0);
+  for (int m = 0; m < 5; ++m) CHECK(model.mass(m) == Approx(before[static_cast<std::size_t>(m)]).epsilon(1e-10));
+}
+
 namespace {
 
 // A sine wave of solids, eps_s = 0.2 + 0.1 sin(k x), carried by water and sand moving together
