@@ -1221,7 +1221,7 @@ TEST_CASE("a packed frictional column with its viscosity at the cap converges in
   // (1.6e7 kg/(m3 s) on 5 mm cells) dwarfs the drag (2e5) and the inertia rho eps / dt (1.7e6).
   // That lateral viscous coupling is what the segregated sweep estimates locally and converges
   // slowly against (14.2 outer iterations a step here, anderson 8.7); the coupled iteration
-  // solves it, taking 2.7 a step (measured 2026-12-17). The bound is the issue's 6 a step.
+  // solves it, taking 2.7 a step (measured 2026-12-17). The bound: at most 6 a step.
   const scene::Scene s = scene::parse_scene(R"(
 [domain]
 dimension = 2

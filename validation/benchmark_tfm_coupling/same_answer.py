@@ -4,7 +4,7 @@
 a reference run at tolerance 1e-6, compared where the paper reads its figures: the slot's flow at
 0.1 s and the centreline probe's excess pressure and porosity (151 points) at 0.1 s.
 
-The checks and their tolerances are those of the solver's acceptance (issue "the same answer"):
+The checks and their tolerances are the solver's acceptance criteria for a new coupling:
 the slot flow within 1%, the centreline excess pressure within 2% of its peak, the porosity
 within 0.01 at every probe point. All couplings converge to the same discrete equations, so the
 reference may be any of them at the tight tolerance; the coupled iteration gets there in the
