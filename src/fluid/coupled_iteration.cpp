@@ -153,18 +153,12 @@ void FlowSolver::assemble_coupled_continuity(double dt, double& continuity_resid
       };
       add_fraction(c, rho * volume / dt);
       for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
-        const PetscInt step = eps.step(f.axis);
-        const PetscInt face = f.side > 0 ? P : P - step, across = P + f.side * step;
-        const double velocity = u[f.axis]->at(face, m);
-        const bool outflow = f.side * velocity > 0;
-        const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
-        const double flux = rho * eps_upwind * velocity * f.area;
-        const double tvd = cell_face_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour, face, m, rho * velocity * f.area);
-        imbalance += f.side * (flux + tvd);
-        throughput += std::abs(flux);
+        const FaceMassFlux flux = face_mass_flux(grid_, settings_.fraction_convection, eps, *u[f.axis], c, P, f, m, rho);
+        imbalance += f.side * (flux.upwind + flux.correction);
+        throughput += std::abs(flux.upwind);
         // The flux's answer to its face's velocity and to the upwind fraction.
-        coupled_row_add(f.face, coupled_velocity(m, f.axis), f.side * rho * eps_upwind * f.area);
-        if (velocity != 0.0) add_fraction(outflow ? c : f.neighbour, f.side * rho * velocity * f.area);
+        coupled_row_add(f.face, coupled_velocity(m, f.axis), f.side * rho * flux.eps_upwind * f.area);
+        if (flux.velocity != 0.0) add_fraction(flux.outflow ? c : f.neighbour, f.side * rho * flux.velocity * f.area);
       });
       rhs(c, row) = -imbalance;
       if (m == 0) {

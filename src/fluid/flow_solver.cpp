@@ -704,17 +704,10 @@ void FlowSolver::assemble_pressure_correction(double dt) {
     double throughput = 0;
     double diagonal_value = 0;
     for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
-      const PetscInt step = eps.step(f.axis);
-      const PetscInt face = f.side > 0 ? P : P - step;
-      const double velocity = u[f.axis]->at(face);
-      const bool outflow = f.side * velocity > 0;
-      const double eps_upwind = outflow ? eps.at(P) : eps.at(P + f.side * step);
-      const double flux = rho_f * eps_upwind * velocity * f.area;
-      const double tvd = cell_face_correction(grid_, settings_.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
-                                                  f.side > 0 ? P : P - step, 0, rho_f * velocity * f.area);
-      imbalance += f.side * (flux + tvd);
-      throughput += std::abs(flux);
-      const double coefficient = rho_f * eps_upwind * d[f.axis]->at(face) * f.area;
+      const FaceMassFlux flux = face_mass_flux(grid_, settings_.fraction_convection, eps, *u[f.axis], c, P, f, 0, rho_f);
+      imbalance += f.side * (flux.upwind + flux.correction);
+      throughput += std::abs(flux.upwind);
+      const double coefficient = rho_f * flux.eps_upwind * d[f.axis]->at(flux.face) * f.area;
       if (coefficient == 0.0) return;
       diagonal_value += coefficient;
       // A boundary cell's p' is zero: its column drops out and the matrix stays symmetric.

@@ -465,20 +465,14 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
         double imbalance = rho * (eps.at(P, m) - eps_old.at(P, m)) * volume / dt;
         double diagonal = rho * volume / dt;
         for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
-          const PetscInt step = eps.step(f.axis);
-          const PetscInt face = f.side > 0 ? P : P - step, across = P + f.side * step;
-          const double velocity = u[f.axis]->at(face, m);
-          const bool outflow = f.side * velocity > 0;
-          const double eps_upwind = outflow ? eps.at(P, m) : eps.at(across, m);
-          const double flux = rho * eps_upwind * velocity * f.area;
-          const double tvd = cell_face_correction(grid_, scene_.numerics.fraction_convection, eps, f.axis, f.side > 0 ? c : f.neighbour,
-                                                      face, m, rho * velocity * f.area);
-          imbalance += f.side * (flux + tvd);
-          throughput += std::abs(flux);
-          const double stiffness_face = 0.5 * (K.at(P, m) + K.at(across, m));
-          const double packing = rho * eps_upwind * e[f.axis]->at(face, m) * stiffness_face * f.area;
-          diagonal += packing + (outflow ? rho * std::abs(velocity) * f.area : 0.0);
-          const double off = -packing - (outflow ? 0.0 : rho * std::abs(velocity) * f.area);
+          const FaceMassFlux flux = face_mass_flux(grid_, scene_.numerics.fraction_convection, eps, *u[f.axis], c, P, f, m, rho);
+          imbalance += f.side * (flux.upwind + flux.correction);
+          throughput += std::abs(flux.upwind);
+          const double stiffness_face = 0.5 * (K.at(P, m) + K.at(flux.across, m));
+          const double packing = rho * flux.eps_upwind * e[f.axis]->at(flux.face, m) * stiffness_face * f.area;
+          const double outflowing = rho * std::abs(flux.velocity) * f.area;
+          diagonal += packing + (flux.outflow ? outflowing : 0.0);
+          const double off = -packing - (flux.outflow ? 0.0 : outflowing);
           if (f.beyond || off == 0.0) return;
           matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) += off;
         });
@@ -623,6 +617,7 @@ StepReport TwoFluidModel::advance(double dt) {
   if (anderson_) anderson_->restart();
   combined_ = false;
   double previous_worst = 0;
+  const bool coupled = scene_.numerics.coupling == scene::OuterCoupling::coupled;
   double damping = 1.0;  // the coupled iteration's fraction of the correction taken
   try {
     for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
@@ -636,7 +631,6 @@ StepReport TwoFluidModel::advance(double dt) {
       const auto& factors = scene_.numerics.under_relaxation;
       update_coefficients(outer == 1 ? CoefficientRelaxation{}
                                      : CoefficientRelaxation{factors.frictional_viscosity, factors.granular_temperature});
-      const bool coupled = scene_.numerics.coupling == scene::OuterCoupling::coupled;
       const OuterIterationReport flow = coupled ? flow_.iterate_coupled(state_, old_, coefficients_, solids_stiffness_, dt, damping)
                                                 : flow_.iterate(state_, old_, coefficients_, dt);
       report.momentum_residual = flow.momentum_residual;
@@ -649,8 +643,8 @@ StepReport TwoFluidModel::advance(double dt) {
         const SolidsCorrection solids = correct_solids_fractions(dt);
         report.solids_residual = solids.residual;
         report.clipped_fractions += solids.clipped_fractions;
+        flow_.apply_boundary_values(state_);  // the fractions changed after the flow's own update
       }
-      flow_.apply_boundary_values(state_);
       if (monitor_)
         QS_CHECK(PetscPrintf(grid_.comm(), "  outer %d: momentum %.3e continuity %.3e solids %.3e%s\n", outer,
                              report.momentum_residual, report.continuity_residual, report.solids_residual,

@@ -43,4 +43,31 @@ inline double cell_face_correction(const StaggeredGrid& grid, scene::Convection 
   return numerics::deferred_correction(scheme, around, flux);
 }
 
+// The mass flux of phase m through face f of the interior cell c, as the continuity equations
+// (the pressure correction, the solids correction and the coupled iteration's rows) take it: rho eps_upwind u A (first-order upwind) and its TVD deferred correction. `eps` and `u`
+// are local views of one phase-DM layout, and P is c's position in them.
+struct FaceMassFlux {
+  PetscInt face;      // the face's position in u (the cell below the face along f.axis)
+  PetscInt across;    // the cell across the face, its position in eps
+  double velocity;    // u_m on the face [m/s]
+  bool outflow;       // the flux leaves c
+  double eps_upwind;  // the upwind cell's fraction of phase m
+  double upwind;      // rho eps_upwind u A [kg/s per unit depth in 2D], positive along +axis
+  double correction;  // the TVD limiter's part, F (phi_f - phi_U), as cell_face_correction
+};
+
+inline FaceMassFlux face_mass_flux(const StaggeredGrid& grid, scene::Convection scheme, const FieldView& eps, const FieldView& u,
+                                   const GridIndex& c, PetscInt P, const CellFace& f, int m, double rho) {
+  const PetscInt step = eps.step(f.axis);
+  FaceMassFlux flux;
+  flux.face = f.side > 0 ? P : P - step;
+  flux.across = P + f.side * step;
+  flux.velocity = u.at(flux.face, m);
+  flux.outflow = f.side * flux.velocity > 0;
+  flux.eps_upwind = flux.outflow ? eps.at(P, m) : eps.at(flux.across, m);
+  flux.upwind = rho * flux.eps_upwind * flux.velocity * f.area;
+  flux.correction = cell_face_correction(grid, scheme, eps, f.axis, f.side > 0 ? c : f.neighbour, flux.face, m, rho * flux.velocity * f.area);
+  return flux;
+}
+
 }  // namespace quicksand
