@@ -595,6 +595,25 @@ bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
   return false;
 }
 
+std::vector<io::CheckpointVector> TwoFluidModel::checkpoint_vectors() {
+  static constexpr std::array<const char*, 3> axis{"x", "y", "z"};
+  std::vector<io::CheckpointVector> vectors{{"pressure", state_.pressure}, {"fractions", state_.fractions}};
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    vectors.push_back({std::string("velocity_") + axis[static_cast<std::size_t>(a)], state_.velocity[a]});
+    vectors.push_back({std::string("previous_velocity_") + axis[static_cast<std::size_t>(a)], previous_velocity_[a]});
+  }
+  return vectors;
+}
+
+void TwoFluidModel::save(io::CheckpointRecord& record) {
+  record.set("previous_dt", previous_dt_);
+  flow_.renew_factorisations();
+}
+
+void TwoFluidModel::restore(const io::CheckpointRecord& record) {
+  previous_dt_ = record.number("previous_dt");
+}
+
 StepReport TwoFluidModel::advance(double dt) {
   StepReport report;
   old_.copy_from(state_);
@@ -617,6 +636,7 @@ StepReport TwoFluidModel::advance(double dt) {
   if (anderson_) anderson_->restart();
   combined_ = false;
   double previous_worst = 0;
+  double previous_distance = 0;
   const bool coupled = scene_.numerics.coupling == scene::OuterCoupling::coupled;
   double damping = 1.0;  // the coupled iteration's fraction of the correction taken
   try {
@@ -683,8 +703,16 @@ StepReport TwoFluidModel::advance(double dt) {
       // The coupled iteration is Newton's on the frozen coefficients; where a coefficient or an
       // upwind direction switches between iterates (a bed at its yield, a flux reversing) the full
       // correction can cycle: after an iteration whose worst residual rose, half of it is taken,
-      // and the fraction grows back while the residual falls.
-      if (coupled && outer > 1) damping = worst > previous_worst ? std::max(0.5 * damping, 1.0 / 64.0) : std::min(1.0, 1.5 * damping);
+      // and the fraction grows back while the residual falls. The distance measured is the worst
+      // residual or the fraction change, whichever is further from passing: a cell at a loose
+      // pocket's edge can swing its fraction by +-2e-3 on alternate iterations while every
+      // residual falls (the coarse leaking pipe at 27 kPa; 10.5 outer iterations a step over its
+      // first 20 ms with the residuals alone, 8.9 with both).
+      if (coupled) {
+        const double distance = std::max(worst / tolerance, flow.largest_fraction_change / (coupled_fraction_change_factor * tolerance));
+        if (outer > 1) damping = distance > previous_distance ? std::max(0.5 * damping, 1.0 / 64.0) : std::min(1.0, 1.5 * damping);
+        previous_distance = distance;
+      }
       previous_worst = worst;
     }
     if (report.failure.empty()) report.failure = "the outer iteration did not converge in " +
