@@ -30,7 +30,7 @@ endfunction()
 
 quicksand_test_folder(closures quicksand_closures)
 quicksand_test_folder(scene quicksand_core)
-quicksand_test_folder(io quicksand_core)
+quicksand_test_folder(io quicksand_core PETSC)
 quicksand_test_folder(cli quicksand_core)
 quicksand_test_folder(numerics quicksand_core)
 quicksand_test_folder(solver quicksand_core PETSC)

@@ -1,7 +1,8 @@
-// `quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite] [--quiet] [-- PETSc options...]`:
+// `quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite | --restart] [--quiet] [-- PETSc options...]`:
 // run a scene and write its outputs. Exit codes: 0 done; 2 bad input (the scene, the command
 // line, an output directory holding an earlier run), before any step; 3 the run gave up (the
-// time step fell below dt_min), its last good state written.
+// time step fell below dt_min), its last good state written. --restart continues the run in the
+// scene's output directory from its checkpoint (two-fluid runs).
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -19,7 +20,7 @@ namespace {
 
 constexpr int gave_up_exit_code = 3;
 constexpr const char* usage_text =
-    "usage: quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite] [--quiet] [-- PETSc options...]\n";
+    "usage: quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite | --restart] [--quiet] [-- PETSc options...]\n";
 
 std::optional<double> parse_time(const std::string& text) {
   double value = 0;
@@ -67,6 +68,8 @@ int run_command(const std::vector<std::string>& arguments) {
       ++i;
     } else if (argument == "--overwrite") {
       options.overwrite = true;
+    } else if (argument == "--restart") {
+      options.restart = true;
     } else if (argument == "--quiet") {
       options.quiet = true;
     } else if (argument.size() > 1 && argument[0] == '-') {
@@ -81,6 +84,10 @@ int run_command(const std::vector<std::string>& arguments) {
   }
   if (file.empty()) {
     std::cerr << usage_text;
+    return input_error_exit_code;
+  }
+  if (options.overwrite && options.restart) {
+    std::cerr << "quicksand run: --overwrite removes the outputs that --restart continues; give one of them\n" << usage_text;
     return input_error_exit_code;
   }
 

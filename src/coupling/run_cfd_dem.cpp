@@ -194,7 +194,10 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
 
   scene::TimeControl time = scene.time;
   if (options.end_time) time.end = *options.end_time;
-  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options.overwrite, comm);
+  if (options.restart)
+    throw InputError({"command line"}, "--restart", "", "CFD-DEM runs write no checkpoint yet (the particles' contact springs are not saved)",
+                     "a run without --restart (checkpoint and restart are implemented for the two-fluid model)");
+  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options, comm);
 
   // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
   // stable one of the smallest sphere the sizes allow (what quicksand check prints).

@@ -1,5 +1,7 @@
 #include "quicksand/io/run_output.hpp"
 
+#include "quicksand/io/checkpoint.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -50,13 +52,15 @@ OutputDirectoryLock::~OutputDirectoryLock() {
   if (descriptor_ >= 0) ::close(descriptor_);  // closing releases the flock
 }
 
-OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm) {
+OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, const RunOptions& options, MPI_Comm comm) {
+  const bool overwrite = options.overwrite;
   namespace fs = std::filesystem;
   int rank = 0;
   QS_CHECK(MPI_Comm_rank(comm, &rank));
   const fs::path& directory = scene.output.directory;
   // 0: fine; 1: holds an earlier run's .xmf; 2: not a directory; 3: cannot be cleaned; 4: cannot
-  // be made or written in; 6: another run holds it. (An empty name is refused with the scene.)
+  // be made or written in; 6: another run holds it; 7: holds no checkpoint to restart from.
+  // (An empty name is refused with the scene.)
   int verdict = 0;
   std::string detail;
   int descriptor = -1;
@@ -82,7 +86,10 @@ OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool ove
         while (!detail.empty() && (detail.back() == '\n' || detail.back() == ' ')) detail.pop_back();
       }
     }
-    if (verdict == 0) {
+    if (verdict == 0 && options.restart) {
+      // A restart continues the earlier run's files, which the run's writers trim to the checkpoint.
+      if (!fs::is_regular_file(checkpoint_path(directory), error)) verdict = 7;
+    } else if (verdict == 0) {
       std::vector<fs::path> xmf;
       for (const auto& entry : fs::directory_iterator(directory, error))
         if (entry.path().extension() == ".xmf") xmf.push_back(entry.path());
@@ -135,6 +142,10 @@ OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool ove
     case 6:
       throw InputError({scene.file.string()}, "output.directory", value,
                        "another quicksand run is writing into it (" + detail + ")", "a directory no other run is using");
+    case 7:
+      throw InputError({scene.file.string()}, "output.directory", value,
+                       "holds no checkpoint.h5 to restart from (--restart)",
+                       "the directory of a run that wrote a checkpoint ([output] checkpoint_every), or a run without --restart");
     default:
       throw InputError({scene.file.string()}, "output.directory", value,
                        "cannot remove the earlier run's outputs (" + detail + ")", "a directory this user may write");
@@ -213,7 +224,7 @@ std::vector<OutputQuantity> RunOutput::available(const FlowFields& model, const 
   return kept;
 }
 
-RunOutput::RunOutput(const FlowFields& model, const scene::Scene& scene)
+RunOutput::RunOutput(const FlowFields& model, const scene::Scene& scene, std::optional<OutputRestart> restart)
     : grid_(model.grid()),
       scene_(scene),
       phases_(model.grid().phases()),
@@ -252,12 +263,17 @@ RunOutput::RunOutput(const FlowFields& model, const scene::Scene& scene)
       if (scene.patches[i].name == monitor.patch) patch = static_cast<int>(i);
     if (patch < 0) throw std::invalid_argument("monitor " + monitor.name + ": no patch \"" + monitor.patch + "\"");
     const scene::Patch& p = scene.patches[static_cast<std::size_t>(patch)];
-    monitors_.push_back({patch, p.axis, p.high_side, monitor.every, 0.0, std::nullopt});
+    // The next sampling time after the restart's, as write_monitors sets it after sampling.
+    const double next_time = restart && monitor.every > 0.0 ? (std::floor(restart->time / monitor.every + 1e-9) + 1.0) * monitor.every : 0.0;
+    monitors_.push_back({patch, p.axis, p.high_side, monitor.every, next_time, std::nullopt});
   }
+  std::optional<CsvRestart> rows_kept;
+  if (restart) rows_kept = CsvRestart{restart->time};
 
   on_rank_zero(grid_.comm(), [&] {
     RectilinearGrid writer_grid{axes[0].nodes, axes[1].nodes, dimension == 3 ? axes[2].nodes : std::vector<double>{}};
     field_writer_.emplace(out.directory, "fields", writer_grid);
+    if (restart) field_writer_->keep_earlier_outputs(restart->step);
     for (std::size_t i = 0; i < probes_.size(); ++i) {
       const scene::Probe& probe = out.probes[i];
       ProbeOutput& p = probes_[i];
@@ -269,15 +285,22 @@ RunOutput::RunOutput(const FlowFields& model, const scene::Scene& scene)
       }
       for (const OutputQuantity& q : p.quantities)
         p.writers.emplace_back(out.directory / ("probe_" + file_name_safe(probe.name) + "_" + q.name + ".csv"),
-                               CsvColumn{q.name, q.units}, points);
+                               CsvColumn{q.name, q.units}, points, rows_kept);
     }
     const bool two_d = dimension == 2;
     const std::vector<CsvColumn> columns{{"fluid_mass_flow", two_d ? "kg/(m s)" : "kg/s"},
                                              {"fluid_volume_flow", two_d ? "m2/s" : "m3/s"},
                                              {"solids_mass_flow", two_d ? "kg/(m s)" : "kg/s"}};
     for (std::size_t i = 0; i < monitors_.size(); ++i)
-      monitors_[i].writer.emplace(out.directory / ("monitor_" + file_name_safe(out.monitors[i].name) + ".csv"), columns);
+      monitors_[i].writer.emplace(out.directory / ("monitor_" + file_name_safe(out.monitors[i].name) + ".csv"), columns, rows_kept);
   });
+  if (restart) {
+    // The state at the restart time is on disk when the checkpointed run wrote its fields there.
+    int written = 0;
+    on_rank_zero(grid_.comm(), [&] { written = std::filesystem::exists(field_writer_->file_path(restart->step)) ? 1 : 0; });
+    QS_CHECK(MPI_Bcast(&written, 1, MPI_INT, 0, grid_.comm()));
+    if (written) last_field_time_ = restart->time;
+  }
 }
 
 PetscInt RunOutput::face_grid_index(int axis, PetscInt f) const {

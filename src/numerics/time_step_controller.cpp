@@ -81,6 +81,19 @@ TimeStepController::TimeStepController(const scene::TimeControl& time, int max_o
       static_cast<int>(std::floor(policy.growth_iteration_fraction * max_outer_iterations * (1.0 + 1e-12)));
 }
 
+void TimeStepController::resume(const Position& position) {
+  if (!schedules_.empty()) throw std::logic_error("time step: resume() after an output schedule was added");
+  if (!(position.time < time_control_.end))
+    throw std::invalid_argument("time step: the time to resume from, " + seconds_text(position.time) + ", is not before the end " +
+                                seconds_text(time_control_.end));
+  if (!(position.dt >= time_control_.dt_min && position.dt <= time_control_.dt_max))
+    throw std::invalid_argument("time step: the step size to resume with, " + dt_text(position.dt) + ", is outside dt_min = " +
+                                dt_text(time_control_.dt_min) + " .. dt_max = " + dt_text(time_control_.dt_max));
+  time_ = position.time;
+  time_carry_ = position.time_carry;
+  dt_ = position.dt;
+}
+
 // Two times closer than this are the same instant. Relative to dt_min it is far below any step
 // the run takes; the second term covers the rounding of t itself when dt_min is tiny against t.
 double TimeStepController::slack(double t) const {

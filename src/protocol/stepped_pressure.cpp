@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "quicksand/format.hpp"
+
 namespace quicksand::protocol {
 
 SteppedPressure::SteppedPressure(const scene::SteppedPressure& settings, double start_time)
@@ -26,6 +28,49 @@ std::vector<io::CsvColumn> columns(std::vector<io::CsvColumn> extra) {
 
 ProtocolWriter::ProtocolWriter(const std::filesystem::path& path, std::vector<io::CsvColumn> extra)
     : csv_(path, columns(std::move(extra))) {}
+
+// The first column is the step index: the rows of steps 0 .. completed - 1 are kept.
+ProtocolWriter::ProtocolWriter(const std::filesystem::path& path, std::vector<io::CsvColumn> extra, std::size_t completed_steps)
+    : csv_(path, columns(std::move(extra)), io::CsvRestart{static_cast<double>(completed_steps) - 0.5}) {}
+
+namespace {
+std::vector<double> numbers_of(const Observation& o) { return {o.time, o.fastest_speed, o.discharge, o.heave}; }
+Observation observation_from(const double* v) { return {v[0], v[1], v[2], v[3]}; }
+}  // namespace
+
+void SteppedPressure::save(io::CheckpointRecord& record) const {
+  record.set("protocol.step", static_cast<double>(step_));
+  record.set("protocol.step_start", step_start_);
+  record.set("protocol.finished", finished_ ? 1.0 : 0.0);
+  record.set("protocol.failed", failed_ ? 1.0 : 0.0);
+  std::vector<double> history;
+  for (const Observation& o : history_)
+    for (double v : numbers_of(o)) history.push_back(v);
+  record.set("protocol.history", std::move(history));
+  std::vector<double> last{static_cast<double>(record_.step), record_.pressure, record_.start, record_.end,
+                           record_.settled ? 1.0 : 0.0, record_.failed ? 1.0 : 0.0};
+  for (double v : numbers_of(record_.last)) last.push_back(v);
+  record.set("protocol.last_record", std::move(last));
+}
+
+void SteppedPressure::restore(const io::CheckpointRecord& record) {
+  const double step = record.number("protocol.step");
+  if (!(step >= 0.0 && step < static_cast<double>(settings_.pressures.size())))
+    throw std::runtime_error(record.file.string() + ": the checkpoint's protocol is at step " + formatted("%g", step) + ", and the scene's has " +
+                             std::to_string(settings_.pressures.size()) + " steps");
+  step_ = static_cast<std::size_t>(step);
+  step_start_ = record.number("protocol.step_start");
+  finished_ = record.number("protocol.finished") != 0.0;
+  failed_ = record.number("protocol.failed") != 0.0;
+  const std::vector<double>& history = record.numbers("protocol.history");
+  const std::vector<double>& last = record.numbers("protocol.last_record");
+  if (history.size() % 4 != 0 || last.size() != 10)
+    throw std::runtime_error(record.file.string() + ": the checkpoint's protocol history is not this version's");
+  history_.clear();
+  for (std::size_t i = 0; i < history.size(); i += 4) history_.push_back(observation_from(&history[i]));
+  record_ = StepRecord{static_cast<std::size_t>(last[0]), last[1], last[2], last[3], last[4] != 0.0, last[5] != 0.0,
+                       observation_from(&last[6])};
+}
 
 void ProtocolWriter::write(const StepRecord& r, double gradient, double porosity, const std::vector<double>& extra) {
   row_ = {static_cast<double>(r.step), r.pressure, gradient, r.start, r.end, r.settled ? 1.0 : 0.0, r.failed ? 1.0 : 0.0,

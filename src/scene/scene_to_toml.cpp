@@ -1,9 +1,13 @@
 // The resolved scene written back as TOML, in the order of an example scene (domain -> mesh ->
 // materials -> closures -> initial state -> boundaries -> time -> numerics -> output), every
 // default filled and angles back in degrees: what will run, and a valid scene file itself.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "quicksand/scene/scene.hpp"
 
@@ -253,6 +257,7 @@ std::string to_toml(const Scene& s) {
   w.section("output");
   w.text("directory", s.output.directory.string());
   w.key("fields_every", s.output.fields_every);
+  if (s.model == Model::tfm) w.key("checkpoint_every", s.output.checkpoint_every);
   w.key("fields", words(s.output.fields));
   for (const auto& p : s.output.probes) {
     w.entry("output.probes");
@@ -313,6 +318,55 @@ std::string to_toml(const Scene& s) {
     w.key("failure_heave", s.protocol.failure_heave);
   }
   return w.str();
+}
+
+}  // namespace quicksand::scene
+
+namespace quicksand::scene {
+namespace {
+
+// to_toml's text as (key, value) in order: "table.key" per `key = value` line, array tables
+// numbered from 1, a value spread over several lines (an inline array) joined into one.
+std::vector<std::pair<std::string, std::string>> settings_of(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::map<std::string, int> array_tables;
+  std::string table;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line.front() == '#') continue;
+    if (line.starts_with("[[")) {
+      const std::string name = line.substr(2, line.find("]]") - 2);
+      table = name + "[" + std::to_string(++array_tables[name]) + "]";
+    } else if (line.front() == '[') {
+      table = line.substr(1, line.find(']') - 1);
+    } else if (const std::size_t equals = line.find(" = "); equals != std::string::npos && line.front() != ' ') {
+      settings.emplace_back((table.empty() ? "" : table + ".") + line.substr(0, equals), line.substr(equals + 3));
+    } else if (!settings.empty()) {
+      settings.back().second += " " + line.substr(line.find_first_not_of(' '));
+    }
+  }
+  return settings;
+}
+
+}  // namespace
+
+std::vector<std::string> changed_settings(const std::string& before, const std::string& now, const std::vector<std::string>& ignored) {
+  const auto old_settings = settings_of(before), new_settings = settings_of(now);
+  const std::map<std::string, std::string> old_values(old_settings.begin(), old_settings.end());
+  const std::map<std::string, std::string> new_values(new_settings.begin(), new_settings.end());
+  auto skipped = [&](const std::string& key) { return std::find(ignored.begin(), ignored.end(), key) != ignored.end(); };
+  std::vector<std::string> changes;
+  for (const auto& [key, value] : new_settings) {
+    if (skipped(key)) continue;
+    const auto found = old_values.find(key);
+    if (found == old_values.end())
+      changes.push_back(key + " = (none) before, " + value + " now");
+    else if (found->second != value)
+      changes.push_back(key + " = " + found->second + " before, " + value + " now");
+  }
+  for (const auto& [key, value] : old_settings)
+    if (!skipped(key) && !new_values.contains(key)) changes.push_back(key + " = " + value + " before, (none) now");
+  return changes;
 }
 
 }  // namespace quicksand::scene

@@ -9,6 +9,7 @@
 #include "quicksand/format.hpp"
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/io/checkpoint.hpp"
 #include "quicksand/io/run_output.hpp"
 
 namespace quicksand::tfm {
@@ -110,14 +111,14 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
 }
 
 void print_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks,
-                  double initial_mass_change) {
+                  double initial_mass_change, double start_time) {
   std::string mesh;
   for (int a = 0; a < scene.domain.dimension; ++a) mesh += (a ? " x " : "") + std::to_string(scene.mesh.axes[a].cells());
   std::cout << "quicksand run: " << (scene.title.empty() ? scene.file.string() : scene.title) << "\n"
             << "  two-fluid model, " << scene.domain.dimension << "D, " << scene.mesh.cell_count() << " cells (" << mesh << "), "
             << scene.solids.size() << " solid phase" << (scene.solids.size() == 1 ? "" : "s") << ", " << ranks << " rank"
             << (ranks == 1 ? "" : "s") << "\n"
-            << "  t = 0 -> " << time.end << " s, dt = " << time.dt << " s"
+            << "  t = " << start_time << " -> " << time.end << " s, dt = " << time.dt << " s"
             << (time.adaptive ? " (adaptive, " + formatted("%g", time.dt_min) + " .. " + formatted("%g", time.dt_max) + " s)"
                               : " (fixed)")
             << "\n  output: " << scene.output.directory.string() << ", fields every " << scene.output.fields_every << " s:";
@@ -125,10 +126,65 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   std::cout << "; " << scene.output.probes.size() << " probe" << (scene.output.probes.size() == 1 ? "" : "s") << ", "
             << scene.output.monitors.size() << " monitor" << (scene.output.monitors.size() == 1 ? "" : "s") << "\n";
   // An equilibrium bed's fractions are the balance's, not the regions' eps_s: say by how much.
-  if (scene.initial.bed_state == scene::BedState::equilibrium && initial_mass_change != 0.0)
+  if (start_time > 0.0)
+    std::cout << "  restarted from " << io::checkpoint_path(scene.output.directory).string() << " at t = " << formatted("%.9g", start_time)
+              << " s\n";
+  else if (scene.initial.bed_state == scene::BedState::equilibrium && initial_mass_change != 0.0)
     std::cout << "  initial bed: balanced against its buoyant weight (bed_state = \"equilibrium\"): solids mass "
               << formatted("%+.3g", 100.0 * initial_mass_change) << "% against the regions' eps_s\n";
   std::cout << std::flush;
+}
+
+// What a checkpoint of this driver holds besides the model's own: the engine, the scene it ran,
+// the clock's position and the count of accepted steps (which names the field outputs).
+constexpr const char* engine_name = "two-fluid model";
+
+void write_run_checkpoint(const scene::Scene& scene, TwoFluidModel& model, const numerics::TimeStepController& clock, long step,
+                          const std::optional<protocol::SteppedPressure>& steps, double initial_height) {
+  io::CheckpointRecord record;
+  record.set_text("engine", engine_name);
+  record.set_text("scene", scene::to_toml(scene));
+  const numerics::TimeStepController::Position position = clock.position();
+  record.set("time", position.time);
+  record.set("time_carry", position.time_carry);
+  record.set("dt", position.dt);
+  record.set("step", static_cast<double>(step));
+  if (steps) {
+    steps->save(record);
+    record.set("protocol.initial_height", initial_height);
+  }
+  model.save(record);
+  io::write_checkpoint(io::checkpoint_path(scene.output.directory), model.grid().comm(), record, model.checkpoint_vectors());
+}
+
+// The checkpoint to restart from, once it is known to belong to this scene.
+io::CheckpointRecord read_run_checkpoint(const scene::Scene& scene, const scene::TimeControl& time, MPI_Comm comm) {
+  const std::filesystem::path path = io::checkpoint_path(scene.output.directory);
+  io::CheckpointRecord record;
+  try {
+    record = io::read_checkpoint_record(path, comm);
+    if (record.text("engine") != engine_name)
+      throw std::runtime_error("written by a " + record.text("engine") + " run, and this scene runs the " + engine_name);
+  } catch (const std::runtime_error& e) {
+    throw InputError({scene.file.string()}, "--restart", path.string(), std::string("cannot restart from it: ") + e.what(),
+                     "the checkpoint.h5 of a two-fluid run of this scene");
+  }
+  // The end may move (to continue a finished run further); every other setting must be the run's.
+  const std::vector<std::string> changes = scene::changed_settings(record.text("scene"), scene::to_toml(scene), {"time.end"});
+  if (!changes.empty()) {
+    std::string listed;
+    for (std::size_t i = 0; i < changes.size() && i < 5; ++i) listed += (i ? "; " : "") + changes[i];
+    if (changes.size() > 5) listed += "; and " + std::to_string(changes.size() - 5) + " more";
+    throw InputError({scene.file.string()}, "--restart", path.string(),
+                     "the checkpoint was written by a run of another scene (" + listed + ")",
+                     "the scene the checkpointed run had (only time.end may change), or a new output.directory");
+  }
+  const double at = record.number("time");
+  if (!(at < time.end))
+    throw InputError({scene.file.string()}, "--restart", path.string(),
+                     "the checkpoint is at t = " + formatted("%.9g", at) + " s, not before the end t = " + formatted("%.9g", time.end) + " s",
+                     "a later time.end (or --end) to continue the run to");
+  return record;
 }
 
 }  // namespace
@@ -160,18 +216,32 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       throw InputError({"command line"}, "--end", formatted("%g", end), "the run starts at t = 0", "a time > 0 (s)");
     time.end = end;
   }
-  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options.overwrite, comm);
+  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options, comm);
 
   TwoFluidModel two_fluid(comm, scene);
   TwoFluidFields model(two_fluid);
-  io::RunOutput output(model, scene);
+  std::optional<io::CheckpointRecord> checkpoint;
+  std::optional<io::OutputRestart> output_restart;
+  if (options.restart) {
+    checkpoint = read_run_checkpoint(scene, time, comm);
+    io::read_checkpoint_vectors(checkpoint->file, comm, two_fluid.checkpoint_vectors());
+    two_fluid.restore(*checkpoint);
+    output_restart = io::OutputRestart{checkpoint->number("time"), static_cast<long>(checkpoint->number("step"))};
+  }
+  const double start_time = output_restart ? output_restart->time : 0.0;
+  // The accepted steps before this run's first: field outputs are named by the run's whole count.
+  const long steps_before = output_restart ? output_restart->step : 0;
+  io::RunOutput output(model, scene, output_restart);
   // Grow the step after any step that converged in half the allowed outer iterations: on the
   // benchmark jet this lets dt reach dt_max (mean 7.8e-4 s against 2.3e-4 s with a third) for
   // 19.5 instead of 16.5 iterations a step, a third of the wall time per simulated second.
   numerics::TimeStepPolicy policy;
   policy.growth_iteration_fraction = 0.5;
   numerics::TimeStepController clock(time, scene.numerics.max_outer_iterations, 0.0, policy);
+  if (checkpoint)
+    clock.resume({checkpoint->number("time"), checkpoint->number("time_carry"), checkpoint->number("dt")});
   const std::size_t field_schedule = clock.add_output_schedule(scene.output.fields_every);
+  const std::size_t checkpoint_schedule = clock.add_output_schedule(scene.output.checkpoint_every);
   std::vector<std::size_t> probe_schedules;
   for (const auto& probe : scene.output.probes) probe_schedules.push_back(clock.add_output_schedule(probe.every));
   // The stepped-pressure protocol: the first step's pressure from the start.
@@ -183,22 +253,38 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   if (scene.protocol.enabled) {
     QS_CHECK(DMCreateLocalVector(two_fluid.grid().phase_dm(), local_fractions.out()));
     steps.emplace(scene.protocol, 0.0);
+    if (checkpoint) {
+      // The bed's initial height, the heave's reference, is the t = 0 state's: the checkpoint keeps it.
+      steps->restore(*checkpoint);
+      initial_height = checkpoint->number("protocol.initial_height");
+    } else {
+      initial_height = bed_state(model, local_fractions, scene, scene.protocol.patch_index).height;
+    }
     two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-    initial_height = bed_state(model, local_fractions, scene, scene.protocol.patch_index).height;
     if (!(initial_height > 0.0))
       throw InputError({scene.file.string()}, "protocol", "", "the protocol watches a bed, and the initial regions hold no solids",
                        "an [[initial.regions]] entry with solids");
-    io::on_rank_zero(comm, [&] { protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}); });
+    io::on_rank_zero(comm, [&] {
+      if (checkpoint)
+        protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}, steps->step());
+      else
+        protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{});
+    });
   }
-  if (talk) print_header(scene, time, output, ranks, two_fluid.initial_mass_change());
+  if (talk) print_header(scene, time, output, ranks, two_fluid.initial_mass_change(), start_time);
+  auto save_checkpoint = [&] {
+    write_run_checkpoint(scene, two_fluid, clock, steps_before + clock.statistics().steps, steps, initial_height);
+  };
 
-  output.write_fields(model, 0.0, 0);
-  for (std::size_t p = 0; p < probe_schedules.size(); ++p) output.write_probe(model, p, 0.0);
-  output.write_monitors(model, 0.0, true);
+  if (!checkpoint) {
+    output.write_fields(model, 0.0, 0);
+    for (std::size_t p = 0; p < probe_schedules.size(); ++p) output.write_probe(model, p, 0.0);
+    output.write_monitors(model, 0.0, true);
+  }
   const double setup_seconds = seconds_since(started);
 
   const Clock::time_point loop_started = Clock::now();
-  const numerics::ProgressLine progress(time.end);
+  const numerics::ProgressLine progress(time.end, start_time);
   double last_progress = -1.0;
   long linear_iterations = 0, clipped_fractions = 0;
   const long cells = scene.mesh.cell_count();
@@ -210,8 +296,8 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
     if (!report.converged) {
       if (clock.reject(report.failure_kind, report.outer_iterations, report.failure) == numerics::AfterFailure::give_up) {
         // The model restored the start of the step: the last good state.
-        if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-        const RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
+        if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), steps_before + clock.statistics().steps);
+        const RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, start_time, setup_seconds,
                                              seconds_since(loop_started), output.field_outputs());
         throw RunGaveUp(clock.give_up_message(), summary);
       }
@@ -222,7 +308,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       continue;
     }
     clock.accept(report.outer_iterations);
-    const long step = clock.statistics().steps;
+    const long step = steps_before + clock.statistics().steps;
     if (clock.output_due(field_schedule)) output.write_fields(model, clock.time(), step);
     for (std::size_t p = 0; p < probe_schedules.size(); ++p)
       if (clock.output_due(probe_schedules[p])) output.write_probe(model, p, clock.time());
@@ -241,6 +327,8 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
         two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
       }
     }
+    // After the step's outputs and the protocol's decision: a restart continues with the next step.
+    if (clock.output_due(checkpoint_schedule) && !clock.finished()) save_checkpoint();
     if (talk) {
       // One line a step, but not more than one a second.
       const double wall = seconds_since(loop_started);
@@ -252,9 +340,11 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
       }
     }
   }
-  // An end between two output times (--end) still leaves its state on disk.
-  if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), clock.statistics().steps);
-  RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, 0.0, setup_seconds,
+  // An end between two output times (--end) still leaves its state on disk, and a checkpoint
+  // there lets the run be continued to a later end.
+  if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), steps_before + clock.statistics().steps);
+  save_checkpoint();
+  RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, start_time, setup_seconds,
                                  seconds_since(loop_started), output.field_outputs());
   if (steps) summary.protocol = steps->outcome();
   return summary;

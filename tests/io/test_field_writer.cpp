@@ -522,6 +522,8 @@ TEST_CASE("a restarted run keeps the earlier outputs up to its restart step", "[
   FieldWriter restarted(directory.path(), "bed", grid);
   CHECK(restarted.keep_earlier_outputs(15) == 2);
   CHECK(xmf_times(restarted.xdmf_path()) == std::vector<double>{0.0, 0.1});
+  CHECK_FALSE(fs::exists(restarted.file_path(20)));  // after the restart step: written again, or not at all
+  CHECK(fs::exists(restarted.file_path(10)));
   restarted.begin(0.2, 20).add_cell_field("eps_f", "1", cells).add_face_field(Axis::x, "u_f", "m/s", faces).finish();
   CHECK(xmf_times(restarted.xdmf_path()) == std::vector<double>{0.0, 0.1, 0.2});
   // The kept grids list the same cell fields as the new one, raw face data excluded.

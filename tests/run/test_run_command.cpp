@@ -89,11 +89,13 @@ fs::path write_scene(const fs::path& directory, const std::string& name, const s
   return file;
 }
 
+// The outputs with this extension, the checkpoint (checkpoint.h5, a run's state to restart from)
+// left out.
 std::vector<fs::path> files_in(const fs::path& directory, const std::string& extension) {
   std::vector<fs::path> files;
   if (!fs::is_directory(directory)) return files;
   for (const auto& entry : fs::directory_iterator(directory))
-    if (entry.path().extension() == extension) files.push_back(entry.path());
+    if (entry.path().extension() == extension && entry.path().filename() != "checkpoint.h5") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -141,6 +143,8 @@ TEST_CASE("quicksand run writes the fields, probes and monitors of a packed bed 
       CHECK_THAT(xmf, Contains(t));
     const auto h5 = files_in(out, ".h5");
     REQUIRE(h5.size() == 3);
+    CHECK(fs::exists(out / "checkpoint.h5"));  // at 0.01 s, replaced by the one at the end
+    CHECK_FALSE(fs::exists(out / "checkpoint.h5.part"));
     const double times[] = {0.0, 0.01, 0.02};
     for (std::size_t n = 0; n < h5.size(); ++n) {
       CHECK(io::read_attribute_double(h5[n], "time") == Approx(times[n]).margin(1e-12));

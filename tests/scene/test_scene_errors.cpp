@@ -95,6 +95,8 @@ const BrokenScene broken_scenes[] = {
      "bad_too_many_cells.toml:7:9 [mesh.cells] [100000, 100000]: too many grid points for PETSc's 32-bit indices (2.000080001e+10 unknowns per field: points with their boundary cells, times the phases). Allowed: fewer than 2^31 = 2147483648."},
     {"bad_patch_between_faces.toml",
      "bad_patch_between_faces.toml:33:11 [boundaries[0].x_range] [0.045, 0.055]: the end 0.045 m falls between the mesh faces at 0.04 and 0.05 m, and the patch would open the faces whose centres it covers, not what it says. Allowed: ends on mesh faces; or mesh zones that put a face at each end."},
+    {"bad_checkpoint_cfd_dem.toml",
+     "bad_checkpoint_cfd_dem.toml:55:20 [output.checkpoint_every] 0.01: CFD-DEM runs write no checkpoint yet (checkpoint and restart are implemented for the two-fluid model). Allowed: no checkpoint_every in a CFD-DEM scene."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_periodic_patch.toml",

@@ -117,6 +117,10 @@ class FlowSolver {
   // A new time step begins: the next pressure solve builds its preconditioner afresh; within a
   // step the multigrid hierarchy of the first outer iteration is reused.
   void begin_step() { rebuild_pressure_preconditioner_ = true; }
+  // The next coupled solve factorises its matrix afresh instead of preconditioning with an
+  // earlier factorisation: at a checkpoint, so that the run goes on as one restarted there,
+  // which has none, will.
+  void renew_factorisations() { refactorise_coupled_ = true; }
 
   const FlowSettings& settings() const { return settings_; }
   // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the
@@ -178,7 +182,7 @@ class FlowSolver {
   OwnedKsp momentum_ksp_, pressure_ksp_;
   MatNullSpace pressure_null_space_ = nullptr;  // closed box: p' is known up to a constant over the cells
   double continuity_reference_ = 0;
-  double momentum_weight_ = 0;
+  double momentum_weight_ = 0;  // this rank's share of the residual scale, summed in assemble_momentum
   bool rebuild_pressure_preconditioner_ = true;
   // The coupled iteration's system (settings.coupled): created once.
   OwnedDm coupled_dm_;
@@ -191,7 +195,7 @@ class FlowSolver {
   // GMRES iterations on an earlier factorisation: beyond the first a new one is made for the next
   // solve; at the second the solve is repeated on a new one.
   static constexpr PetscInt refactorise_after_iterations = 8;
-  static constexpr PetscInt stale_factorisation_iterations = 30;  // this rank's share of the residual scale, summed in assemble_momentum
+  static constexpr PetscInt stale_factorisation_iterations = 30;
 };
 
 }  // namespace quicksand

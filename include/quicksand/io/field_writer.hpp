@@ -179,8 +179,9 @@ class FieldWriter {
   [[nodiscard]] Snapshot begin(double time, long step);
 
   // Lists the outputs of an earlier run with this prefix and step <= last_step that are on disk,
-  // so that a run restarted from last_step keeps them in its .xmf. Returns how many; rewrites the
-  // .xmf. Throws std::runtime_error when one of them was written on another grid.
+  // so that a run restarted from last_step keeps them in its .xmf, and removes those after it.
+  // Returns how many it kept; rewrites the .xmf. Throws std::runtime_error when one of them was
+  // written on another grid.
   std::size_t keep_earlier_outputs(long last_step);
 
   const RectilinearGrid& grid() const { return grid_; }

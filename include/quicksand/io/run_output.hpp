@@ -16,6 +16,7 @@
 #include "quicksand/fluid/flow_solver.hpp"
 #include "quicksand/grid.hpp"
 #include "quicksand/petsc.hpp"
+#include "quicksand/run_options.hpp"
 #include "quicksand/scene/scene.hpp"
 
 namespace quicksand::io {
@@ -65,11 +66,20 @@ struct OutputQuantity {
 // The quantities a list of scene field names stands for.
 std::vector<OutputQuantity> output_quantities(const scene::Scene& scene, const std::vector<std::string>& fields);
 
+// Where a restarted run takes up its outputs: the checkpoint's time and accepted step count.
+struct OutputRestart {
+  double time;
+  long step;
+};
+
 class RunOutput {
  public:
   // Creates the writers (rank 0) in scene.output.directory; collective.
   // The quantities `model` has no field for are left out (listed by omitted_quantities()).
-  RunOutput(const FlowFields& model, const scene::Scene& scene);
+  // With `restart`, the writers continue the files of the run checkpointed there: the field
+  // outputs up to its step stay listed (later ones are removed), the probes' and monitors' CSVs
+  // keep their rows up to its time, and the monitors sample again from the time after it.
+  RunOutput(const FlowFields& model, const scene::Scene& scene, std::optional<OutputRestart> restart = std::nullopt);
 
   // Collective. `step` is the number of accepted time steps (it names the .h5).
   void write_fields(FlowFields& model, double time, long step);
@@ -166,9 +176,10 @@ class OutputDirectoryLock {
 // time; refuses (on every rank alike) one that cannot be made or written in, one another run
 // holds, and one that holds an earlier run's .xmf unless `overwrite`; then removes that run's
 // series (fields_*.h5, particles_*.h5 and their .xmf), which a shorter new run would not
-// replace. Collective; decided on rank 0, which writes. Throws InputError naming
-// output.directory. Keep the lock for the whole run.
-[[nodiscard]] OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, bool overwrite, MPI_Comm comm);
+// replace (options.overwrite). A restart (options.restart) needs the directory to hold a
+// checkpoint and leaves its files to the run's writers. Collective; decided on rank 0, which
+// writes. Throws InputError naming output.directory. Keep the lock for the whole run.
+[[nodiscard]] OutputDirectoryLock prepare_output_directory(const scene::Scene& scene, const RunOptions& options, MPI_Comm comm);
 
 // Runs `work` on rank 0 and makes its failure every rank's failure (a std::runtime_error with
 // its message), so that a writer that throws on rank 0 does not leave the other ranks waiting

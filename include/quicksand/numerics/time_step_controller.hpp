@@ -90,6 +90,15 @@ class TimeStepController {
   TimeStepController(const scene::TimeControl& time, int max_outer_iterations, double start_time = 0.0,
                      TimeStepPolicy policy = {});
 
+  // Where the clock stands between steps, for a checkpoint: the time, the compensation of its
+  // summation and the step size. resume() continues from one; call it before any output
+  // schedule is added. Throws std::invalid_argument unless time < end and dt_min <= dt <= dt_max.
+  struct Position {
+    double time, time_carry, dt;
+  };
+  Position position() const { return {time_, time_carry_, dt_}; }
+  void resume(const Position& position);
+
   // Outputs at t = k * every for every k with k * every after the start time; returns the
   // schedule's index for output_due. Throws std::invalid_argument unless every > 0.
   std::size_t add_output_schedule(double every);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "quicksand/io/checkpoint.hpp"
 #include "quicksand/io/csv_writer.hpp"
 #include "quicksand/scene/scene.hpp"
 
@@ -58,6 +59,8 @@ struct StepRecord {
 class ProtocolWriter {
  public:
   ProtocolWriter(const std::filesystem::path& path, std::vector<io::CsvColumn> extra);
+  // Continues the file a checkpointed run left, keeping the rows of its first `completed_steps` steps.
+  ProtocolWriter(const std::filesystem::path& path, std::vector<io::CsvColumn> extra, std::size_t completed_steps);
   void write(const StepRecord& record, double gradient, double porosity, const std::vector<double>& extra);
 
  private:
@@ -76,6 +79,11 @@ class SteppedPressure {
 
   // After each accepted step. On next_step the caller sets pressure(), the new step's.
   Decision observe(const Observation& observation);
+  // Checkpoint and restart: the whole state under names starting with "protocol." (the settings
+  // are the scene's), and back from such a record. restore throws std::runtime_error for a record
+  // of another protocol (more steps than it has).
+  void save(io::CheckpointRecord& record) const;
+  void restore(const io::CheckpointRecord& record);
   // The step that the last next_step or finished ended.
   const StepRecord& last_record() const { return record_; }
   // That step in words, for the run's progress lines: "step 2 at 110 Pa settled after 0.05 s:

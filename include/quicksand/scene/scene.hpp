@@ -205,6 +205,7 @@ struct Monitor {
 struct Output {
   std::filesystem::path directory;
   double fields_every;  // [s]
+  double checkpoint_every;  // [s]; 0: none (CFD-DEM)
   std::vector<std::string> fields;
   std::vector<Probe> probes;
   std::vector<Monitor> monitors;
@@ -306,6 +307,13 @@ std::optional<Model> model_from_name(std::string_view name);
 
 // The resolved scene as TOML, every default filled (what `quicksand check` prints).
 std::string to_toml(const Scene& scene);
+
+// The settings in which two resolved scenes (to_toml's texts) differ, one line each:
+// "time.dt = 1e-04 before, 2e-04 now", keys as table.key with array tables counted from 1
+// ("initial.regions[2].eps_s"); a setting one text lacks reads "(none)" there. Keys in `ignored`
+// (table.key) are left out.
+std::vector<std::string> changed_settings(const std::string& before, const std::string& now,
+                                          const std::vector<std::string>& ignored = {});
 
 std::string_view to_string(Model);
 std::string_view to_string(GranularTemperature);

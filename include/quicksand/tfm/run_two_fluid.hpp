@@ -9,6 +9,16 @@
 //                                  every probe's `every`
 //   monitor_<monitor>.csv          the flow through one patch (MonitorWriter), at t = 0 and at the
 //                                  first step on or after every `every` (every step for 0)
+//   protocol.csv                   one row per step of a [protocol]
+//   checkpoint.h5                  the run's whole state (io/checkpoint.hpp) every
+//                                  output.checkpoint_every and at the end of the run
+//
+// Restart (options.restart): the run continues from checkpoint.h5 in the output directory, with
+// the scene it was written with (time.end may differ), and continues the files above: the field
+// outputs after the checkpoint's step are removed, the CSVs keep their rows up to its time. A
+// restarted run repeats the uninterrupted one bit for bit on the same number of ranks: the state
+// is saved whole, the clock's position (time, summation carry, step size) too, and what cannot
+// be saved (the coupled solve's factorisation) is dropped at the checkpoint by both.
 //
 // Field names. Per solid phase the phase's name is appended: eps_s_sand, p_s_sand, beta_sand,
 // u_s_sand_x. Face velocities are written per axis as face fields (u_f_x: raw on the x-faces as
@@ -71,8 +81,9 @@ class RunGaveUp : public NumericalFailure {
 
 // Runs the scene with the two-fluid model on PETSC_COMM_WORLD (collective). Throws InputError,
 // before anything is written, when the output directory holds an earlier run's .xmf and
-// options.overwrite is false, or for an end_time that is not > 0; RunGaveUp when the time step
-// controller gives up.
+// options.overwrite is false, for an end_time that is not > 0, and for a restart without a
+// checkpoint, from one of another scene (naming the settings that differ) or from one at or
+// after the end; RunGaveUp when the time step controller gives up.
 RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options);
 
 }  // namespace quicksand::tfm

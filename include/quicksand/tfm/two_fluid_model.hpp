@@ -19,6 +19,7 @@
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/fluid/flow_solver.hpp"
 #include "quicksand/grid.hpp"
+#include "quicksand/io/checkpoint.hpp"
 #include "quicksand/numerics/anderson_acceleration.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
 #include "quicksand/physics.hpp"
@@ -65,6 +66,16 @@ class TwoFluidModel {
   // A pressure patch's `pressure` from now on, in the scene's terms (gauge or excess, as the patch
   // says): a stepped inlet pressure.
   void set_patch_pressure(int patch, double pressure);  // total mass of one phase in the interior cells [kg, or kg/m in 2D]
+
+  // Checkpoint and restart. The distributed state a checkpoint holds: velocities, pressure and
+  // fractions, and the velocities of the last step's start (the next step's first iterate is
+  // extrapolated from them). save() adds the last step's size to the record and drops what a
+  // checkpoint cannot hold (the coupled solve's factorisation), so that the run goes on exactly
+  // as one restarted from the checkpoint will; restore() takes the record after
+  // io::read_checkpoint_vectors has filled checkpoint_vectors().
+  std::vector<io::CheckpointVector> checkpoint_vectors();
+  void save(io::CheckpointRecord& record);
+  void restore(const io::CheckpointRecord& record);
 
   // Closures at the current iterate (called by advance; public for tests and output). A factor
   // w < 1 in `relaxation` moves the frictional viscosity, or the algebraic granular temperature

@@ -1,0 +1,288 @@
+// Checkpoint and restart of two-fluid runs, as a user meets them: a run stopped at a checkpoint
+// and continued with --restart writes the files of the uninterrupted run bit for bit, with each
+// outer coupling; a run killed with SIGKILL at any moment continues from its last checkpoint to
+// the same end state, every file it lists readable; a restart that cannot be honoured (no
+// checkpoint, another scene, a checkpoint at the end, CFD-DEM) is refused with exit code 2.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/run_program.hpp"
+#include "../support/temporary_directory.hpp"
+#include "quicksand/io/field_writer.hpp"
+
+using namespace quicksand;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Water forced in through the left half of the bottom of a packed sand bed: the bed loosens over
+// the inlet, so the fields change from step to step and along both axes. Steps of 5 ms grow and
+// land on the 10 ms outputs and checkpoints.
+std::string seepage_scene(const fs::path& output, const std::string& coupling, int nx = 4, int ny = 8, double end = 0.04,
+                          double checkpoint_every = 0.01) {
+  return R"(title = "seepage into a packed bed"
+[domain]
+dimension = 2
+length = [0.02, 0.04]
+[mesh]
+cells = [)" + std::to_string(nx) + ", " + std::to_string(ny) + R"(]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+name = "sand"
+diameter = 0.9e-3
+density = 2680.0
+restitution = 0.6
+friction_angle = 30.0
+[closures]
+drag = "syamlal-obrien"
+eps_star = 0.36
+[initial]
+bed_state = "equilibrium"
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.02, 0.02]
+eps_s = [0.64]
+[[boundaries]]
+name = "inlet"
+type = "velocity-inflow"
+side = "y-"
+x_range = [0.0, 0.01]
+velocity = 0.01
+eps_s = [0.0]
+[[boundaries]]
+name = "top"
+type = "pressure-outflow"
+side = "y+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = )" + std::to_string(end) + R"(
+dt = 0.002
+dt_max = 0.005
+[numerics]
+coupling = ")" + coupling + R"("
+[output]
+directory = ")" + output.generic_string() + R"("
+fields_every = 0.01
+checkpoint_every = )" + std::to_string(checkpoint_every) + R"(
+fields = ["eps_f", "eps_s", "p", "p_excess", "u_f", "u_s", "theta"]
+[[output.probes]]
+name = "centre"
+from = [0.01, 0.0]
+to = [0.01, 0.04]
+points = 5
+every = 0.005
+fields = ["p_excess", "eps_f"]
+[[output.monitors]]
+name = "outflow"
+patch = "top"
+)";
+}
+
+fs::path write_scene(const fs::path& directory, const std::string& name, const std::string& text) {
+  const fs::path file = directory / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::vector<fs::path> field_outputs(const fs::path& directory) {
+  std::vector<fs::path> files;
+  const std::regex output(R"(fields_[0-9]{6}\.h5)");
+  for (const auto& entry : fs::directory_iterator(directory))
+    if (std::regex_match(entry.path().filename().string(), output)) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every field output, every CSV and the .xmf's list of times: the same, value for value.
+void require_same_files(const fs::path& expected, const fs::path& got) {
+  const auto a = field_outputs(expected), b = field_outputs(got);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    REQUIRE(a[n].filename() == b[n].filename());
+    CHECK(io::read_attribute_double(a[n], "time") == io::read_attribute_double(b[n], "time"));
+    for (const char* name : {"eps_f", "eps_s_sand", "p", "p_excess", "u_f_x_xface", "u_f_y_yface", "u_s_sand_x_xface",
+                             "u_s_sand_y_yface", "theta_sand"}) {
+      INFO(a[n].filename().string() << " " << name);
+      const io::StoredField x = io::read_field(a[n], name), y = io::read_field(b[n], name);
+      REQUIRE(x.shape == y.shape);
+      CHECK(x.values == y.values);  // bit for bit
+    }
+  }
+  for (const char* csv : {"probe_centre_eps_f.csv", "probe_centre_p_excess.csv", "monitor_outflow.csv"}) {
+    INFO(csv);
+    // Written to 17 significant digits: equal text is equal doubles.
+    CHECK(testing::read_text(expected / csv) == testing::read_text(got / csv));
+  }
+  const std::regex time_value(R"re(<Time Value="([^"]+)")re");
+  auto times = [&](const fs::path& xmf) {
+    std::vector<std::string> found;
+    const std::string text = testing::read_text(xmf);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), time_value); it != std::sregex_iterator(); ++it)
+      found.push_back((*it)[1]);
+    return found;
+  };
+  CHECK(times(expected / "fields.xmf") == times(got / "fields.xmf"));
+}
+
+// Every .h5 the .xmf names exists and reads.
+void require_listed_files_read(const fs::path& directory) {
+  const std::string xmf = testing::read_text(directory / "fields.xmf");
+  const std::regex item(R"((fields_[0-9]{6}\.h5):/fields/([A-Za-z0-9_]+))");
+  int items = 0;
+  for (auto it = std::sregex_iterator(xmf.begin(), xmf.end(), item); it != std::sregex_iterator(); ++it, ++items) {
+    INFO((*it)[0]);
+    REQUIRE(fs::exists(directory / (*it)[1].str()));
+    CHECK_FALSE(io::read_field(directory / (*it)[1].str(), (*it)[2].str()).values.empty());
+  }
+  CHECK(items > 0);
+}
+
+}  // namespace
+
+TEST_CASE("a two-fluid run continued from its checkpoint repeats the uninterrupted run bit for bit", "[run][restart]") {
+  const std::string coupling = GENERATE(as<std::string>{}, "segregated", "anderson", "coupled");
+  INFO("coupling = " << coupling);
+  testing::TemporaryDirectory work("quicksand_restart");
+  const fs::path whole = work.path() / "whole", pieces = work.path() / "pieces";
+  const fs::path whole_scene = write_scene(work.path(), "whole.toml", seepage_scene(whole, coupling));
+  const fs::path pieces_scene = write_scene(work.path(), "pieces.toml", seepage_scene(pieces, coupling));
+  const testing::ProgramResult uninterrupted = testing::run_quicksand("run \"" + whole_scene.string() + "\" --quiet");
+  INFO(uninterrupted.out << uninterrupted.err);
+  REQUIRE(uninterrupted.exit_code == 0);
+
+  // Stopped at the 20 ms checkpoint (an --end on a checkpoint time lands there as the whole run
+  // does), then continued to the scene's end in two more pieces.
+  REQUIRE(testing::run_quicksand("run \"" + pieces_scene.string() + "\" --quiet --end 0.02").exit_code == 0);
+  const testing::ProgramResult second = testing::run_quicksand("run \"" + pieces_scene.string() + "\" --restart --end 0.03");
+  INFO(second.out << second.err);
+  REQUIRE(second.exit_code == 0);
+  CHECK_THAT(second.out, Contains("restarted from") && Contains("at t = 0.02 s"));
+  CHECK_THAT(second.out, Contains("t = 0.02 -> 0.03 s"));
+  REQUIRE(testing::run_quicksand("run \"" + pieces_scene.string() + "\" --restart --quiet").exit_code == 0);
+  require_same_files(whole, pieces);
+  // The bed did move: the outputs compared are not a state at rest.
+  const auto outputs = field_outputs(whole);
+  REQUIRE(outputs.size() >= 3);
+  const io::StoredField first = io::read_field(outputs.front(), "eps_f"), last = io::read_field(outputs.back(), "eps_f");
+  double change = 0;
+  for (std::size_t c = 0; c < first.values.size(); ++c) change = std::max(change, std::abs(last.values[c] - first.values[c]));
+  CHECK(change > 1e-3);
+}
+
+TEST_CASE("a two-fluid run killed at any moment continues from its last checkpoint to the uninterrupted end", "[run][restart]") {
+  testing::TemporaryDirectory work("quicksand_kill");
+  // 16 x 32 cells over 0.1 s with a checkpoint every 5 ms: about a second of run for the kills
+  // to fall into.
+  auto scene = [&](const fs::path& output) { return seepage_scene(output, "anderson", 16, 32, 0.1, 0.005); };
+  const fs::path whole = work.path() / "whole";
+  const fs::path whole_scene = write_scene(work.path(), "whole.toml", scene(whole));
+  const auto started = std::chrono::steady_clock::now();
+  REQUIRE(testing::run_quicksand("run \"" + whole_scene.string() + "\" --quiet").exit_code == 0);
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  for (const double moment : {0.15, 0.45, 0.8}) {
+    INFO("killed at " << moment << " of the run's wall time");
+    const fs::path killed = work.path() / ("killed_" + std::to_string(static_cast<int>(100 * moment)));
+    const fs::path killed_scene = write_scene(work.path(), killed.filename().string() + ".toml", scene(killed));
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(QUICKSAND_EXECUTABLE, "quicksand", "run", killed_scene.c_str(), "--quiet", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(moment * run_seconds));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    // Whatever the kill left is readable, and a restart takes it to the end (a run killed before
+    // its first checkpoint has none: it starts again).
+    if (fs::exists(killed / "fields.xmf")) require_listed_files_read(killed);
+    const bool has_checkpoint = fs::exists(killed / "checkpoint.h5");
+    const testing::ProgramResult resumed =
+        testing::run_quicksand("run \"" + killed_scene.string() + "\" --quiet " + (has_checkpoint ? "--restart" : "--overwrite"));
+    INFO(resumed.out << resumed.err);
+    REQUIRE(resumed.exit_code == 0);
+    require_same_files(whole, killed);
+    require_listed_files_read(killed);
+  }
+}
+
+TEST_CASE("a restart that cannot continue the run is refused with exit code 2, naming why", "[run][restart]") {
+  testing::TemporaryDirectory work("quicksand_restart_refused");
+  const fs::path output = work.path() / "out";
+  const fs::path scene = write_scene(work.path(), "scene.toml", seepage_scene(output, "anderson", 4, 8, 0.02));
+
+  const testing::ProgramResult nothing = testing::run_quicksand("run \"" + scene.string() + "\" --restart");
+  CHECK(nothing.exit_code == 2);
+  CHECK_THAT(nothing.err, Contains("output.directory") && Contains("holds no checkpoint.h5 to restart from"));
+
+  REQUIRE(testing::run_quicksand("run \"" + scene.string() + "\" --quiet").exit_code == 0);
+  // The run ended at its end: continuing needs a later one.
+  const testing::ProgramResult at_end = testing::run_quicksand("run \"" + scene.string() + "\" --restart");
+  CHECK(at_end.exit_code == 2);
+  CHECK_THAT(at_end.err, Contains("the checkpoint is at t = 0.02 s, not before the end t = 0.02 s"));
+  const testing::ProgramResult further = testing::run_quicksand("run \"" + scene.string() + "\" --restart --end 0.03");
+  INFO(further.out << further.err);
+  CHECK(further.exit_code == 0);
+  CHECK_THAT(further.out, Contains("t = 0.02 -> 0.03 s"));
+
+  // Another time step and another drag: both named, with their values then and now.
+  std::string changed = seepage_scene(output, "anderson", 4, 8, 0.04);
+  changed.replace(changed.find("dt = 0.002"), 10, "dt = 0.001");
+  changed.replace(changed.find("\"syamlal-obrien\""), 16, "\"wen-yu\"");
+  const fs::path other = write_scene(work.path(), "other.toml", changed);
+  const testing::ProgramResult refused = testing::run_quicksand("run \"" + other.string() + "\" --restart");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.err, Contains("the checkpoint was written by a run of another scene") && Contains("time.dt = 0.002 before, 0.001 now") &&
+                              Contains("closures.drag") && Contains("wen-yu"));
+
+  const testing::ProgramResult both = testing::run_quicksand("run \"" + scene.string() + "\" --restart --overwrite");
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.err, Contains("give one of them"));
+}
+
+TEST_CASE("on two MPI ranks a restart repeats the two-rank run bit for bit, and the checkpoint reads on one rank", "[run][restart][mpi]") {
+  if (std::system("mpiexec --version 2>/dev/null | grep -qiE 'open ?mpi|open-mpi|openrte'") != 0) {
+    WARN("no Open MPI mpiexec on the PATH: the two-rank restart is not checked");
+    return;
+  }
+  testing::TemporaryDirectory work("quicksand_restart_mpi");
+  const fs::path whole = work.path() / "whole", pieces = work.path() / "pieces";
+  const fs::path whole_scene = write_scene(work.path(), "whole.toml", seepage_scene(whole, "anderson", 4, 8, 0.03));
+  const fs::path pieces_scene = write_scene(work.path(), "pieces.toml", seepage_scene(pieces, "anderson", 4, 8, 0.03));
+  auto on_two_ranks = [&](const fs::path& scene, const std::string& options) {
+    const std::string launch = "mpiexec --allow-run-as-root --oversubscribe -n 2 \"" + std::string(QUICKSAND_EXECUTABLE) + "\" run \"" +
+                               scene.string() + "\" --quiet " + options + " >\"" + (work.path() / "mpi.out").string() + "\" 2>&1 </dev/null";
+    const int status = std::system(launch.c_str());
+    INFO(testing::read_text(work.path() / "mpi.out"));
+    REQUIRE(status == 0);
+  };
+  on_two_ranks(whole_scene, "");
+  on_two_ranks(pieces_scene, "--end 0.01");
+  on_two_ranks(pieces_scene, "--restart");
+  require_same_files(whole, pieces);
+  const testing::ProgramResult serial = testing::run_quicksand("run \"" + pieces_scene.string() + "\" --restart --end 0.04");
+  INFO(serial.out << serial.err);
+  CHECK(serial.exit_code == 0);
+  CHECK_THAT(serial.out, Contains("t = 0.03 -> 0.04 s") && Contains("1 rank"));
+}
