@@ -286,3 +286,29 @@ TEST_CASE("on two MPI ranks a restart repeats the two-rank run bit for bit, and 
   CHECK(serial.exit_code == 0);
   CHECK_THAT(serial.out, Contains("t = 0.03 -> 0.04 s") && Contains("1 rank"));
 }
+
+TEST_CASE("a stepped-pressure protocol continues from a checkpoint where it stood", "[run][restart]") {
+  // The seepage column of seed 003 as a two-fluid run: six pressure steps, the bed failing in the
+  // last; the checkpoint at 0.25 s falls in the protocol's second step.
+  testing::TemporaryDirectory work("quicksand_restart_protocol");
+  const std::string example = testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "examples/upward_seepage_column.toml");
+  const std::regex directory_line(R"(\ndirectory = [^\n]*)");
+  auto scene = [&](const std::string& name) {
+    return write_scene(work.path(), name + ".toml",
+                       std::regex_replace(example, directory_line, "\ndirectory = \"" + (work.path() / name).generic_string() + "\""));
+  };
+  const fs::path whole = scene("whole"), pieces = scene("pieces");
+  const testing::ProgramResult uninterrupted = testing::run_quicksand("run \"" + whole.string() + "\" --model tfm --quiet");
+  INFO(uninterrupted.out << uninterrupted.err);
+  REQUIRE(uninterrupted.exit_code == 0);
+  CHECK_THAT(uninterrupted.out, Contains("protocol: the bed failed at step 5"));
+  REQUIRE(testing::run_quicksand("run \"" + pieces.string() + "\" --model tfm --quiet --end 0.25").exit_code == 0);
+  const testing::ProgramResult resumed = testing::run_quicksand("run \"" + pieces.string() + "\" --model tfm --quiet --restart");
+  INFO(resumed.out << resumed.err);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.out, Contains("protocol: the bed failed at step 5"));
+  for (const char* csv : {"protocol.csv", "monitor_discharge.csv", "probe_axis_eps_f.csv", "probe_axis_p_excess.csv"}) {
+    INFO(csv);
+    CHECK(testing::read_text(work.path() / "whole" / csv) == testing::read_text(work.path() / "pieces" / csv));
+  }
+}
