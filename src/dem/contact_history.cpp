@@ -43,6 +43,7 @@ void DemEngine::restore_contact_history(const ContactHistory& history) {
     if (a == index_of_id.end() || saved.wall < 0 || static_cast<std::size_t>(saved.wall) >= walls) continue;
     wall_springs_[a->second * walls + static_cast<std::size_t>(saved.wall)] = saved.spring;
   }
+  measure_next_ = true;  // the forces with the springs restored, measured as at construction
   compute_forces(0.0);
 }
 

@@ -337,8 +337,10 @@ DemEngine::DemEngine(DemSettings settings, Particles particles)
 
   wall_springs_.assign(particles_.size() * walls_.size(), Vector3::Zero());
   rebuild_neighbour_list(settings_.sort_every > 0);
-  // The first forces: the springs are turned into the current tangent plane but not advanced.
+  // The first forces: the springs are turned into the current tangent plane but not advanced;
+  // measured, for the state at t = 0.
   const auto start = Clock::now();
+  measure_next_ = true;
   compute_forces(0.0);
   statistics_.contact_seconds += seconds_since(start);
 }

@@ -528,10 +528,11 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   const double spheres = static_cast<double>(radius.values.size());
   const std::vector<double> floor = csv_column(out / "dem.csv", "wall_z-_force");
   REQUIRE(floor.size() == 7);
-  CHECK(std::isnan(floor.front()));  // t = 0: no measured forces yet
+  // t = 0: the settled packing already rests on the floor, to within its residual motion.
+  CHECK(-floor.front() == Approx(spheres * buoyant_weight_each).epsilon(0.2));
   const std::vector<double> energy = csv_column(out / "dem.csv", "kinetic_energy_translational");
-  std::size_t calmest = 1;
-  for (std::size_t k = 1; k < energy.size(); ++k)
+  std::size_t calmest = 0;
+  for (std::size_t k = 0; k < energy.size(); ++k)
     if (energy[k] < energy[calmest]) calmest = k;
   CAPTURE(calmest, energy[calmest]);
   CHECK(-floor[calmest] == Approx(spheres * buoyant_weight_each).epsilon(0.02));
@@ -539,8 +540,8 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   double moment = 0.0;
   for (std::size_t i = 0; i < radius.values.size(); ++i) moment += buoyant_weight_each * position.values[3 * i + 2];
   const std::vector<double> stress = csv_column(out / "region_bed.csv", "effective_stress_zz");
-  REQUIRE(stress.size() == 6);  // from the first measured step on: dem.csv's rows 1, 2, ...
-  CHECK(stress[calmest - 1] == Approx(moment / (0.004 * 0.004 * 0.008)).epsilon(0.02));
+  REQUIRE(stress.size() == 7);  // dem.csv's rows, t = 0 included
+  CHECK(stress[calmest] == Approx(moment / (0.004 * 0.004 * 0.008)).epsilon(0.02));
   CHECK(csv_column(out / "region_bed.csv", "spheres").back() == spheres);
   // The measurement sphere holds the spheres with their centre less than 1.5 mm from its own.
   long in_ball = 0;

@@ -190,6 +190,9 @@ class DemEngine {
   //                        contact's force on i, x_c its contact point (sphere and wall contacts)
   // The mean stress of the spheres in a volume V is sum_i W_i / V (Christoffersen, Mehrabadi &
   // Nemat-Nasser 1981, J. Appl. Mech. 48, 339), tension positive: a packed bed's has a negative trace.
+  // The evaluations at construction and after restore_contact_history measure too, so that a
+  // run's state at t = 0 has its walls' forces and stresses (the external force is not set yet
+  // there, and the contacts alone make both).
   void measure_next_forces() { measure_next_ = true; }
   bool measured() const { return measured_time_ >= 0.0; }
   double measured_time() const { return measured_time_; }  // [s]; < 0 before any measurement
