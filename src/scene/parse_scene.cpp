@@ -333,10 +333,14 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   std::vector<double> gravity_default(n, 0.0);
   gravity_default[n - 1] = -9.81;
   const auto gravity = domain.numbers_if("gravity", n, any_number("m/s2")).value_or(gravity_default);
-  for (int a = 0; a < n; ++a)
-    if (std::abs(gravity[static_cast<std::size_t>(a)]) > strongest_gravity)
+  for (std::size_t a = 0; a < n; ++a)
+    if (std::abs(gravity[a]) > strongest_gravity)
       domain.fail("gravity", value_list(gravity), "stronger than any centrifuge's (a component above 10,000 g)",
                   "components of at most " + format_number(strongest_gravity) + " m/s2");
+  // The hydrostatic start state and an equilibrium bed's columns lie along one mesh axis.
+  if (std::count_if(gravity.begin(), gravity.end(), [](double g) { return g != 0.0; }) > 1)
+    domain.fail("gravity", value_list(gravity), "has components on two axes, and the hydrostatic start state and the bed's columns lie along one axis of the mesh",
+                "gravity along one axis of the mesh");
   d.origin = {0, 0, 0};
   d.length = {1, 1, 1};
   d.gravity = {0, 0, 0};
@@ -740,9 +744,9 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     for (int a = 0; a < d.dimension; ++a)
       points *= static_cast<double>(scene.mesh.axes[static_cast<std::size_t>(a)].cells()) + (d.periodic[static_cast<std::size_t>(a)] ? 0.0 : 2.0);
     if (points >= 2147483647.0) {
-      std::string cells;
-      for (int a = 0; a < d.dimension; ++a) cells += (a ? ", " : "[") + std::to_string(scene.mesh.axes[static_cast<std::size_t>(a)].cells());
-      throw InputError(scene.mesh.location, "mesh.cells", cells + "]",
+      std::string counts;
+      for (int a = 0; a < d.dimension; ++a) counts += (a ? ", " : "[") + std::to_string(scene.mesh.axes[static_cast<std::size_t>(a)].cells());
+      throw InputError(scene.mesh.location, "mesh.cells", counts + "]",
                        "too many grid points for PETSc's 32-bit indices (" + format_number(points) +
                            " unknowns per field: points with their boundary cells, times the phases)",
                        "fewer than 2^31 = 2147483648");
@@ -773,6 +777,24 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
                            " kg/m3): it floats, and there is no bed at rest to start from",
                        "a density above fluid.density, or initial.bed_state = \"as-filled\"");
     }
+  }
+  // An equilibrium bed is balanced column by column along gravity with the Schaeffer pressure
+  // (tfm/initial_state.cpp): that needs the Schaeffer law, and a top to load the columns from.
+  const bool any_bed = std::any_of(scene.initial.regions.begin(), scene.initial.regions.end(), [](const InitialRegion& r) {
+    return std::accumulate(r.eps_s.begin(), r.eps_s.end(), 0.0) > 0.0;
+  });
+  if (scene.model == Model::tfm && initial && scene.initial.bed_state == BedState::equilibrium && any_bed &&
+      scene.closures.friction.model != "none") {
+    if (scene.closures.friction.model != "schaeffer")
+      initial->fail("bed_state", "\"equilibrium\"",
+                    "balances the bed with the Schaeffer pressure, and closures.friction = \"" + scene.closures.friction.model +
+                        "\" has no such balance",
+                    "closures.friction = \"schaeffer\", or bed_state = \"as-filled\"");
+    for (int a = 0; a < scene.domain.dimension; ++a)
+      if (scene.domain.gravity[static_cast<std::size_t>(a)] != 0.0 && scene.domain.periodic[static_cast<std::size_t>(a)])
+        initial->fail("bed_state", "\"equilibrium\"",
+                      std::string("gravity acts along the periodic axis ") + axis_names[a] + ", so a bed has no top to load it from",
+                      "bed_state = \"as-filled\", or a domain that is not periodic along gravity");
   }
   if (scene.model == Model::cfd_dem) {
     if (phases == 0) top.fail("solids", "", "a CFD-DEM scene needs at least one solid phase", "one or more [[solids]] entries");
