@@ -1,7 +1,7 @@
 #pragma once
-// The three kinds of failure (see README): bad input is an InputError at set-up, before any
-// step; a recoverable numerical failure cuts the step (the solvers handle it); a programming
-// error asserts.
+// The kinds of failure (see README): bad input is an InputError at set-up, before any step; a
+// recoverable numerical failure cuts the step (the solvers handle it); an output that cannot be
+// written is an OutputError; a programming error asserts.
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +17,13 @@ struct SourceLocation {
 };
 
 // "file:line:col [table.key] value: problem. Allowed: ... Did you mean "x"?"
+// A file of the run's outputs could not be written or replaced (a full disk, a directory removed
+// or made read-only while the run lasts); what() names the file and the system's reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class InputError : public std::runtime_error {
  public:
   InputError(SourceLocation where, std::string key, std::string value, std::string problem,

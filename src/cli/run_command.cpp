@@ -1,6 +1,7 @@
 // `quicksand run SCENE.toml [--model tfm|cfd-dem] [--end T] [--threads N] [--overwrite | --restart] [--quiet] [-- PETSc options...]`:
 // run a scene and write its outputs. Exit codes: 0 done; 2 bad input (the scene, the command
-// line, an output directory holding an earlier run), before any step; 3 the run gave up (the
+// line, an output directory holding an earlier run), before any step, or an output directory
+// that stops taking the run's files while it runs (a full disk); 3 the run gave up (the
 // time step fell below dt_min), its last good state written. --restart continues the run in the
 // scene's output directory from its checkpoint (two-fluid runs).
 #include <charconv>
@@ -105,8 +106,10 @@ int run_command(const std::vector<std::string>& arguments) {
     if (rank == 0) stream << text << std::flush;
   };
 
+  std::string output_directory;
   try {
     const scene::Scene s = scene::load_scene(file, model);
+    output_directory = s.output.directory.string();
     if (s.model == scene::Model::cfd_dem) {
       const coupling::CfdDemSummary summary = coupling::run_cfd_dem(s, options);
       report(std::cout, "summary: " + summary.text() + "\n");
@@ -126,6 +129,12 @@ int run_command(const std::vector<std::string>& arguments) {
     report(std::cout, "summary: " + failure.summary.text() + "\n");
     report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");
     return gave_up_exit_code;
+  } catch (const OutputError& failure) {
+    // The directory took the run's first files and then stopped taking them (a full disk, a
+    // directory removed): what was written stays, and the run stops.
+    report(std::cerr, file + " [output.directory] \"" + output_directory + "\": the run's outputs can no longer be written (" +
+                          failure.what() + "); the run stopped. Allowed: a directory with room for the run's files for as long as it lasts\n");
+    return input_error_exit_code;
   } catch (const NumericalFailure& failure) {
     report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");
     return gave_up_exit_code;

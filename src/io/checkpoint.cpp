@@ -190,7 +190,7 @@ void write_checkpoint(const std::filesystem::path& path, MPI_Comm comm, const Ch
   on_rank_zero(comm, [&] {
     std::error_code error;
     std::filesystem::rename(part, path, error);
-    if (error) throw std::runtime_error("cannot rename " + part.string() + " to " + path.filename().string() + ": " + error.message());
+    if (error) throw OutputError("cannot rename " + part.string() + " to " + path.filename().string() + ": " + error.message());
   });
 }
 

@@ -1,5 +1,7 @@
 #include "quicksand/io/csv_writer.hpp"
 
+#include "quicksand/errors.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -45,7 +47,7 @@ std::string column_list(const std::vector<CsvColumn>& columns) {
 }
 
 [[noreturn]] void fail_io(const std::filesystem::path& path, const std::string& action) {
-  throw std::runtime_error("cannot " + action + " " + path.string() + ": " + std::strerror(errno));
+  throw OutputError("cannot " + action + " " + path.string() + ": " + std::strerror(errno));
 }
 
 // The rows of an earlier run worth keeping: complete (ended by a line break and with one field per

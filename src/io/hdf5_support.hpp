@@ -1,5 +1,5 @@
 #pragma once
-// Checked HDF5 calls shared by the writers of src/io: a failure is a std::runtime_error that names
+// Checked HDF5 calls shared by the writers of src/io: a failure is an OutputError that names
 // the file, the object (dataset or attribute) and HDF5's own innermost reason; identifiers close
 // with their handles.
 #include <hdf5.h>
@@ -11,6 +11,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "quicksand/errors.hpp"
 
 namespace quicksand::io::hdf5 {
 
@@ -48,7 +50,7 @@ inline herr_t keep_deepest_description(unsigned, const H5E_error2_t* error, void
   std::string message = "HDF5 cannot " + std::string(action) + " in " + where.file.string();
   if (!where.object.empty()) message += " [" + std::string(where.object) + "]";
   if (!reason.empty()) message += ": " + reason;
-  throw std::runtime_error(message);
+  throw OutputError(message);
 }
 
 inline void check(herr_t status, const Where& where, std::string_view action) {

@@ -30,10 +30,13 @@ void on_rank_zero(MPI_Comm comm, const std::function<void()>& work) {
   int rank = 0;
   QS_CHECK(MPI_Comm_rank(comm, &rank));
   std::string error;
-  int failed = 0;
+  int failed = 0;  // 1: an error; 2: an output error, which every rank throws as such
   if (rank == 0) {
     try {
       work();
+    } catch (const OutputError& e) {
+      error = e.what();
+      failed = 2;
     } catch (const std::exception& e) {
       error = e.what();
       failed = 1;
@@ -45,6 +48,7 @@ void on_rank_zero(MPI_Comm comm, const std::function<void()>& work) {
   QS_CHECK(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
   error.resize(static_cast<std::size_t>(length));
   QS_CHECK(MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm));
+  if (failed == 2) throw OutputError(error);
   throw std::runtime_error(error);
 }
 

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <utility>
 
+#include "quicksand/errors.hpp"
 #include "quicksand/io/field_writer.hpp"
 
 namespace quicksand::io::detail {
@@ -136,7 +137,7 @@ void TemporalCollection::write() const {
       const std::string reason = errno != 0 ? std::strerror(errno) : "write failed";
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
-      throw std::runtime_error("cannot write " + temporary.string() + ": " + reason);
+      throw OutputError("cannot write " + temporary.string() + ": " + reason);
     }
   }
   std::error_code error;
@@ -144,7 +145,7 @@ void TemporalCollection::write() const {
   if (error) {
     const std::string reason = error.message();
     std::filesystem::remove(temporary, error);
-    throw std::runtime_error("cannot replace " + path_.string() + " by " + temporary.string() + ": " + reason);
+    throw OutputError("cannot replace " + path_.string() + " by " + temporary.string() + ": " + reason);
   }
 }
 

@@ -6,11 +6,15 @@
 // another exit code, a signal, or a NaN or inf in a file it wrote.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "../support/run_program.hpp"
@@ -166,4 +170,35 @@ TEST_CASE("two-fluid runs at the extremes finish or stop cleanly, and write no N
     if (run.exit_code == 3) CHECK_THAT(run.err, Contains("quicksand run:"));
     require_finite_outputs(output);
   }
+}
+
+TEST_CASE("a run whose output directory is removed while it runs stops with exit code 2 naming output.directory", "[run][extremes]") {
+  testing::TemporaryDirectory work("quicksand_removed");
+  const fs::path output = work.path() / "out";
+  // Small steps over a long time: the run is still going when its directory goes.
+  std::string scene = replaced(with_steps(1e-4, false, 10.0), "fields_every = 10.000000", "fields_every = 0.001");
+  scene = replaced(scene, "[output]\n", "[output]\ndirectory = \"" + output.generic_string() + "\"\n");
+  const fs::path file = work.path() / "scene.toml";
+  std::ofstream(file) << scene;
+  const fs::path err = work.path() / "err.txt";
+  const std::string command = "( \"" + std::string(QUICKSAND_EXECUTABLE) + "\" run \"" + file.string() + "\" --quiet 2>\"" +
+                              err.string() + "\"; echo $? >\"" + (work.path() / "code.txt").string() + "\" ) &";
+  REQUIRE(std::system(command.c_str()) == 0);
+  for (int waited = 0; waited < 200 && !fs::exists(output / "fields_000020.h5"); ++waited)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(fs::exists(output / "fields_000020.h5"));
+  // The run keeps writing while the folder goes: remove until it is gone.
+  for (int tries = 0; tries < 100 && fs::exists(output); ++tries) {
+    std::error_code ignored;
+    fs::remove_all(output, ignored);
+  }
+  for (int waited = 0; waited < 200 && !fs::exists(work.path() / "code.txt"); ++waited)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the code's line is written
+  const std::string message = testing::read_text(err);
+  INFO(message);
+  CHECK(testing::read_text(work.path() / "code.txt") == "2\n");
+  CHECK_THAT(message, Contains("[output.directory] \"" + output.string() + "\": the run's outputs can no longer be written"));
+  CHECK_THAT(message, Contains("No such file or directory"));
+  CHECK(message.find('\n') == message.size() - 1);
 }
