@@ -438,8 +438,13 @@ TEST_CASE("refused: gravity on two axes, floating solids, a periodic gravity axi
   SceneText text;
   SECTION("gravity on two axes") {
     text.domain = "dimension = 2\nlength = [0.01, 0.3]\ngravity = [1.0, -9.81]\n";
-    CHECK_THROWS_AS(tfm::initial_state(text.parse()), std::invalid_argument);
-    CHECK_THROWS_WITH(tfm::initial_state(text.parse()), Contains("(1, -9.81)") && Contains("two axes"));
+    // Refused with the scene (quicksand check says so too); a scene built otherwise still is here.
+    CHECK_THROWS_WITH(text.parse(), Contains("[domain.gravity] [1, -9.81]: has components on two axes"));
+    text.domain = "dimension = 2\nlength = [0.01, 0.3]\n";
+    scene::Scene s = text.parse();
+    s.domain.gravity[0] = 1.0;
+    CHECK_THROWS_AS(tfm::initial_state(s), std::invalid_argument);
+    CHECK_THROWS_WITH(tfm::initial_state(s), Contains("(1, -9.81)") && Contains("two axes"));
   }
   SECTION("solids lighter than water in an equilibrium bed") {
     text.solids = "[[solids]]\nname = \"cork\"\ndiameter = 1e-3\ndensity = 240.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
