@@ -7,7 +7,7 @@
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 namespace quicksand::coupling {
 namespace {
@@ -58,7 +58,7 @@ ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
                 coefficients_.solids_pressure.get()})
     QS_CHECK(VecSet(v, 0.0));
   // The fluid at rest with its hydrostatic pressure, as the two-fluid model starts.
-  const tfm::InitialState start = tfm::initial_state(scene);
+  const InitialState start = initial_state(scene);
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
   QS_CHECK(VecSet(hydrostatic_, 0.0));
   {

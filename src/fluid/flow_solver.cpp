@@ -18,7 +18,7 @@
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/numerics/limiters.hpp"
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 namespace quicksand {
 namespace {
@@ -168,7 +168,7 @@ FlowSolver::~FlowSolver() {
 void FlowSolver::set_patch_pressure(int patch, double pressure, FlowState& state) {
   scene::Patch changed = grid_.scene().patches.at(static_cast<std::size_t>(patch));
   changed.pressure = pressure;
-  settings_.patch_pressure.at(static_cast<std::size_t>(patch)) = tfm::pressure_datum(grid_.scene(), changed);
+  settings_.patch_pressure.at(static_cast<std::size_t>(patch)) = pressure_datum(grid_.scene(), changed);
   apply_boundary_values(state);
 }
 

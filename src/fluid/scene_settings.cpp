@@ -1,6 +1,6 @@
 #include "quicksand/fluid/scene_settings.hpp"
 
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 namespace quicksand {
 
@@ -10,7 +10,7 @@ FlowSettings flow_settings(const scene::Scene& scene, std::vector<double> phase_
   for (int a = 0; a < 3; ++a) settings.gravity[a] = scene.domain.gravity[a];
   for (const auto& patch : scene.patches) {
     const bool pressure = patch.type == scene::PatchType::pressure_inflow || patch.type == scene::PatchType::pressure_outflow;
-    settings.patch_pressure.push_back(pressure ? tfm::pressure_datum(scene, patch) : 0.0);
+    settings.patch_pressure.push_back(pressure ? pressure_datum(scene, patch) : 0.0);
   }
   settings.momentum_relaxation = scene.numerics.under_relaxation.momentum;
   settings.pressure_relaxation = scene.numerics.under_relaxation.pressure;

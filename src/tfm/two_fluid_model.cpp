@@ -12,7 +12,7 @@
 #include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 namespace quicksand::tfm {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "quicksand/scene/scene.hpp"
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 using namespace quicksand;
 using Catch::Matchers::Contains;
@@ -97,7 +97,7 @@ struct Column {
   std::vector<double> centres_y;
 };
 
-Column bed_rows(const scene::Scene& s, const tfm::InitialState& state, int i = 0, int k = 0) {
+Column bed_rows(const scene::Scene& s, const InitialState& state, int i = 0, int k = 0) {
   Column column;
   const auto& y = s.mesh.axes[1].nodes;
   const auto cy = centres(y);
@@ -115,7 +115,7 @@ Column bed_rows(const scene::Scene& s, const tfm::InitialState& state, int i = 0
 
 TEST_CASE("a graded column compresses to carry its buoyant weight, cell by cell", "[initial-state]") {
   const scene::Scene s = SceneText{}.parse();
-  const tfm::InitialState state = tfm::initial_state(s);
+  const InitialState state = initial_state(s);
   REQUIRE(state.cells == std::array<int, 3>{1, 40, 1});
   REQUIRE(state.eps_s.size() == 1);
   const double drho = rho_s - rho_f;
@@ -229,8 +229,8 @@ TEST_CASE("a 3D bed under gravity along -z: every column has the 2D column's pro
   three.mesh = "[mesh.x]\nzones = [{ length = 0.02, cells = 2 }]\n[mesh.y]\nzones = [{ length = 0.03, cells = 3 }]\n"
                "[mesh.z]\nzones = [{ length = 0.3, cells = 12, grading = 0.5 }]\n";
   three.initial = "bed_state = \"equilibrium\"\n[[initial.regions]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.02, 0.03, 0.2]\neps_s = [0.6]\n";
-  const tfm::InitialState a = tfm::initial_state(two.parse());
-  const tfm::InitialState b = tfm::initial_state(three.parse());
+  const InitialState a = initial_state(two.parse());
+  const InitialState b = initial_state(three.parse());
   REQUIRE(b.cells == std::array<int, 3>{2, 3, 12});
   for (int k = 0; k < 12; ++k)
     for (int j = 0; j < 3; ++j)
@@ -248,7 +248,7 @@ TEST_CASE("gravity along +x: the top is x = 0 and the columns run along x", "[in
   text.mesh = "[mesh.x]\nzones = [{ length = 0.3, cells = 20, grading = 3.0 }]\n[mesh.y]\nzones = [{ length = 0.01, cells = 1 }]\n";
   text.initial = "bed_state = \"equilibrium\"\n[[initial.regions]]\nmin = [0.1, 0.0]\nmax = [0.3, 0.01]\neps_s = [0.6]\n";
   const scene::Scene s = text.parse();
-  const tfm::InitialState state = tfm::initial_state(s);
+  const InitialState state = initial_state(s);
   const auto& x = s.mesh.axes[0].nodes;
   const auto cx = centres(x);
   const double drho = rho_s - rho_f;
@@ -274,7 +274,7 @@ TEST_CASE("a bed below clear water below another bed: each bed starts with no lo
   text.initial = "bed_state = \"equilibrium\"\n"
                  "[[initial.regions]]\nname = \"lower\"\nmin = [0.0, 0.0]\nmax = [0.01, 0.1]\neps_s = [0.6]\n"
                  "[[initial.regions]]\nname = \"upper\"\nmin = [0.0, 0.2]\nmax = [0.01, 0.25]\neps_s = [0.6]\n";
-  const tfm::InitialState state = tfm::initial_state(text.parse());
+  const InitialState state = initial_state(text.parse());
   const double h = 0.01, drho = rho_s - rho_f;
   // The top cells of both beds (rows 9 and 24) carry only their own upper half.
   for (const int j : {9, 24}) {
@@ -293,7 +293,7 @@ TEST_CASE("later regions override earlier ones, and cells outside every region a
   text.initial = "bed_state = \"as-filled\"\n"
                  "[[initial.regions]]\nname = \"bed\"\nmin = [0.0, 0.0]\nmax = [0.04, 0.02]\neps_s = [0.5]\n"
                  "[[initial.regions]]\nname = \"pocket\"\nmin = [0.01, 0.0]\nmax = [0.02, 0.03]\neps_s = [0.3]\n";
-  const tfm::InitialState state = tfm::initial_state(text.parse());
+  const InitialState state = initial_state(text.parse());
   // Row-by-row expectation (y up), x fastest: the pocket (column 1, rows 0..2) over the bed (rows 0..1).
   const double expected[4][4] = {{0.5, 0.3, 0.5, 0.5}, {0.5, 0.3, 0.5, 0.5}, {0.0, 0.3, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};
   for (int j = 0; j < 4; ++j)
@@ -311,7 +311,7 @@ TEST_CASE("as-filled and friction = none keep the fractions, and p_s follows the
   text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.3, cells = 30 }]\n";
   SECTION("as-filled loose: p_s = 0") {
     text.initial = "bed_state = \"as-filled\"\n[[initial.regions]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.62]\n";
-    const tfm::InitialState state = tfm::initial_state(text.parse());
+    const InitialState state = initial_state(text.parse());
     for (int j = 0; j < 20; ++j) {
       CHECK(state.eps_s[0][state.index(0, j, 0)] == 0.62);
       CHECK(state.p_s[state.index(0, j, 0)] == 0.0);
@@ -320,14 +320,14 @@ TEST_CASE("as-filled and friction = none keep the fractions, and p_s follows the
   }
   SECTION("as-filled denser than eps_star: Schaeffer's p_s of the fill") {
     text.initial = "bed_state = \"as-filled\"\n[[initial.regions]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.66]\n";
-    const tfm::InitialState state = tfm::initial_state(text.parse());
+    const InitialState state = initial_state(text.parse());
     // 1e24 (0.36 - 0.34)^10 = 1e24 * 1.024e-17
     CHECK(state.p_s[state.index(0, 0, 0)] == Approx(1.024e7).epsilon(1e-9));
   }
   SECTION("friction = none: no solids pressure at all, fractions as given") {
     text.closures = "friction = \"none\"\neps_star = 0.36\n";
     text.initial = "bed_state = \"equilibrium\"\n[[initial.regions]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.66]\n";
-    const tfm::InitialState state = tfm::initial_state(text.parse());
+    const InitialState state = initial_state(text.parse());
     for (int j = 0; j < 20; ++j) {
       CHECK(state.eps_s[0][state.index(0, j, 0)] == 0.66);
       CHECK(state.p_s[state.index(0, j, 0)] == 0.0);
@@ -341,7 +341,7 @@ TEST_CASE("a fill denser than the balance is relaxed to it", "[initial-state]") 
   SceneText text;
   text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.3, cells = 30 }]\n";
   text.initial = "bed_state = \"equilibrium\"\n[[initial.regions]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.7]\n";
-  const tfm::InitialState state = tfm::initial_state(text.parse());
+  const InitialState state = initial_state(text.parse());
   const double buoyant_weight = (2650.0 - 1000.0) * 9.81;  // per unit solids fraction and height
   double load = 0.0;  // p_s at the bottom face of the cell above, summed from the bed's top down
   for (int j = 19; j >= 0; --j) {
@@ -361,7 +361,7 @@ TEST_CASE("two solid phases: the total is compressed, the shares are kept", "[in
   text.mesh = "[mesh.x]\nzones = [{ length = 0.01, cells = 1 }]\n[mesh.y]\nzones = [{ length = 0.3, cells = 30, grading = 0.5 }]\n";
   text.initial = "bed_state = \"equilibrium\"\n[[initial.regions]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.24, 0.36]\n";
   const scene::Scene s = text.parse();
-  const tfm::InitialState state = tfm::initial_state(s);
+  const InitialState state = initial_state(s);
   REQUIRE(state.eps_s.size() == 2);
   // The mixture's buoyant density: 0.4 (2650 - 1000) + 0.6 (2500 - 1000) = 1560 kg/m3
   const double drho = 0.4 * (2650.0 - rho_f) + 0.6 * (2500.0 - rho_f);
@@ -390,7 +390,7 @@ TEST_CASE("the pressure is referenced to the pressure-outflow patch", "[initial-
               " { length = 0.1, cells = 10, grading = 1.2 }, { length = 0.1, cells = 10, grading = 1.1 }]\n";
   auto check_profile = [&](double reference_y, double hydrostatic_there, double excess) {
     const scene::Scene s = text.parse();
-    const tfm::InitialState state = tfm::initial_state(s);
+    const InitialState state = initial_state(s);
     const auto cy = centres(s.mesh.axes[1].nodes);
     for (int j = 0; j < 30; ++j) {
       const std::size_t c = state.index(0, j, 0);
@@ -425,7 +425,7 @@ TEST_CASE("without gravity nothing loads the bed and the pressure is uniform", "
   SceneText text;
   text.domain = "dimension = 2\nlength = [0.01, 0.3]\ngravity = [0.0, 0.0]\n";
   text.boundaries = "[[boundaries]]\nname = \"top\"\ntype = \"pressure-outflow\"\nside = \"y+\"\npressure = 700.0\npressure_reference = \"gauge\"\n";
-  const tfm::InitialState state = tfm::initial_state(text.parse());
+  const InitialState state = initial_state(text.parse());
   for (std::size_t c = 0; c < state.cell_count(); ++c) {
     CHECK(state.pressure[c] == 700.0);
     CHECK(state.p_s[c] == 0.0);
@@ -443,19 +443,19 @@ TEST_CASE("refused: gravity on two axes, floating solids, a periodic gravity axi
     text.domain = "dimension = 2\nlength = [0.01, 0.3]\n";
     scene::Scene s = text.parse();
     s.domain.gravity[0] = 1.0;
-    CHECK_THROWS_AS(tfm::initial_state(s), std::invalid_argument);
-    CHECK_THROWS_WITH(tfm::initial_state(s), Contains("(1, -9.81)") && Contains("two axes"));
+    CHECK_THROWS_AS(initial_state(s), std::invalid_argument);
+    CHECK_THROWS_WITH(initial_state(s), Contains("(1, -9.81)") && Contains("two axes"));
   }
   SECTION("solids lighter than water in an equilibrium bed") {
     text.solids = "[[solids]]\nname = \"cork\"\ndiameter = 1e-3\ndensity = 240.0\nrestitution = 0.6\nfriction_angle = 30.0\n";
     // Refused with the scene, before any run (quicksand check says so too).
     CHECK_THROWS_WITH(text.parse(), Contains("[solids[0].density] 240: not heavier than the fluid"));
     text.initial = "bed_state = \"as-filled\"\n[[initial.regions]]\nname = \"bed\"\nmin = [0.0, 0.0]\nmax = [0.01, 0.2]\neps_s = [0.6]\n";
-    CHECK_NOTHROW(tfm::initial_state(text.parse()));
+    CHECK_NOTHROW(initial_state(text.parse()));
   }
   SECTION("a periodic gravity axis") {
     scene::Scene s = text.parse();
     s.domain.periodic[1] = true;
-    CHECK_THROWS_WITH(tfm::initial_state(s), Contains("periodic"));
+    CHECK_THROWS_WITH(initial_state(s), Contains("periodic"));
   }
 }

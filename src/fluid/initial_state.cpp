@@ -1,4 +1,4 @@
-#include "quicksand/tfm/initial_state.hpp"
+#include "quicksand/fluid/initial_state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "quicksand/closures/registry.hpp"
 
-namespace quicksand::tfm {
+namespace quicksand {
 namespace {
 
 std::string format(double value) {
@@ -333,4 +333,4 @@ double pressure_datum(const scene::Scene& scene, const scene::Patch& patch) {
   return patch.pressure - hydrostatic;
 }
 
-}  // namespace quicksand::tfm
+}  // namespace quicksand

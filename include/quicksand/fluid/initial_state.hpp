@@ -1,8 +1,8 @@
 #pragma once
-// The state of a two-fluid run at t = 0: volume fractions, fluid pressure and solids pressure in
-// every cell, with the fluid at rest and, where the scene asks for it, the packed bed carrying its
-// own buoyant weight (tfm-numerics.md section 7), so that the run starts without a settling
-// transient.
+// The state of a run at t = 0 (the two-fluid model's, and the fluid's of CFD-DEM): volume
+// fractions, fluid pressure and solids pressure in every cell, with the fluid at rest and, where
+// the scene asks for it, the packed bed carrying its own buoyant weight (tfm-numerics.md
+// section 7), so that the run starts without a settling transient.
 //
 // Storage: cell-centred arrays on the scene's rectilinear graded mesh, x fastest, cell (i, j, k)
 // at index i + nx (j + ny k); 2D scenes have nz = 1.
@@ -60,7 +60,7 @@
 
 #include "quicksand/scene/scene.hpp"
 
-namespace quicksand::tfm {
+namespace quicksand {
 
 struct InitialState {
   std::array<int, 3> cells{};                 // nx, ny, nz (nz = 1 in 2D)
@@ -85,4 +85,4 @@ InitialState initial_state(const scene::Scene& scene);
 // hydrostatically, so that the boundary cells beyond it agree with the start-up state.
 double pressure_datum(const scene::Scene& scene, const scene::Patch& patch);
 
-}  // namespace quicksand::tfm
+}  // namespace quicksand
