@@ -3,7 +3,7 @@
 // line, an output directory holding an earlier run), before any step, or an output directory
 // that stops taking the run's files while it runs (a full disk); 3 the run gave up (the
 // time step fell below dt_min), its last good state written. --restart continues the run in the
-// scene's output directory from its checkpoint (two-fluid runs).
+// scene's output directory from its checkpoint.
 #include <charconv>
 #include <cmath>
 #include <iostream>

@@ -90,6 +90,18 @@ double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles
   return beta * volume / eps_s;
 }
 
+std::vector<io::CheckpointVector> ParticleFluid::checkpoint_vectors() {
+  return {{"pressure", state_.pressure}, {"fractions", state_.fractions}, {"velocity_x", state_.velocity[0]},
+          {"velocity_y", state_.velocity[1]}, {"velocity_z", state_.velocity[2]}};
+}
+
+void ParticleFluid::restore() {
+  // The saved state is the end of a step: the next deposit's fractions change from it.
+  old_.copy_from(state_);
+  deposited_ = true;
+  update_cell_fields();
+}
+
 void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_patch_pressure(patch, pressure, state_); }
 
 void ParticleFluid::locate(const Spheres& spheres) {

@@ -1,5 +1,7 @@
 #include "quicksand/coupling/run_cfd_dem.hpp"
 
+#include "quicksand/io/checkpoint.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,6 +45,8 @@ class ParticleFluidFields final : public io::FlowFields {
 };
 
 // An output every `every` seconds, on the first step at or after each multiple.
+constexpr const char* engine_name = "CFD-DEM";
+
 struct Schedule {
   double every;
   double next;
@@ -77,19 +81,21 @@ BedState bed_state(const dem::Particles& p, const scene::Scene& scene) {
 // dem.csv and the measurement regions' files.
 class DemMonitors {
  public:
-  DemMonitors(const scene::Scene& scene, const dem::DemEngine& engine) : scene_(scene) {
+  // With `restart`, the files of a checkpointed run continue, their rows after its time dropped.
+  DemMonitors(const scene::Scene& scene, const dem::DemEngine& engine, std::optional<io::CsvRestart> restart) : scene_(scene) {
     const auto& directory = scene.output.directory;
     std::vector<io::CsvColumn> columns{{"spheres", "1"}, {"spheres_out", "1"}, {"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
                                        {"kinetic_energy_rotational", "J"}, {"fastest_speed", "m/s"},
                                        {"bed_height", "m"}, {"heave", "1"}, {"porosity", "1"}, {"capped_cells", "1"}};
     for (const dem::PlaneWall& wall : engine.walls())
       columns.push_back({std::string("wall_") + "xyz"[wall.axis] + (wall.high_side ? "+" : "-") + "_force", "N"});
-    dem_.emplace(directory / "dem.csv", columns);
+    dem_.emplace(directory / "dem.csv", columns, restart);
     for (const scene::MeasurementRegion& region : scene.dem.measurement_regions)
       regions_.emplace_back(directory / ("region_" + io::file_name_safe(region.name) + ".csv"),
                             std::vector<io::CsvColumn>{{"spheres", "1"}, {"mean_effective_stress", "Pa"},
                                                        {"effective_stress_xx", "Pa"}, {"effective_stress_yy", "Pa"},
-                                                       {"effective_stress_zz", "Pa"}});
+                                                       {"effective_stress_zz", "Pa"}},
+                            restart);
   }
 
   void write(const CfdDem& coupled, double initial_height) {
@@ -194,10 +200,9 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
 
   scene::TimeControl time = scene.time;
   if (options.end_time) time.end = *options.end_time;
-  if (options.restart)
-    throw InputError({"command line"}, "--restart", "", "CFD-DEM runs write no checkpoint yet (the particles' contact springs are not saved)",
-                     "a run without --restart (checkpoint and restart are implemented for the two-fluid model)");
   const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options, comm);
+  std::optional<io::CheckpointRecord> checkpoint;
+  if (options.restart) checkpoint = io::read_run_checkpoint(scene, engine_name, time.end, comm);
 
   // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
   // stable one of the smallest sphere the sizes allow (what quicksand check prints).
@@ -223,11 +228,26 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
                          formatted("%.4g", stable) + " s",
                      "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
 
-  // The particles at t = 0.
+  // The particles at t = 0, or at the checkpoint's time.
   const std::filesystem::path packing_file = packing_path(scene);
   if (talk) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
-  const dem::ScenePacking packing = dem::scene_packing(scene, packing_file);
-  if (talk) {
+  dem::ScenePacking packing;
+  if (checkpoint) {
+    try {
+      packing.particles = CfdDem::saved_particles(*checkpoint);
+      CfdDem::saved_contacts(*checkpoint);  // read here for its message; resume() sets the springs
+    } catch (const std::runtime_error& error) {
+      throw InputError({file}, "--restart", checkpoint->file.string(), std::string("cannot restart from it: ") + error.what(),
+                       "the checkpoint.h5 of a CFD-DEM run of this scene");
+    }
+    packing.loaded = true;
+    if (talk)
+      std::cout << "  restarted from " << checkpoint->file.string() << " at t = " << formatted("%.9g", checkpoint->number("time")) << " s: "
+                << packing.particles.size() << " spheres\n";
+  } else {
+    packing = dem::scene_packing(scene, packing_file);
+  }
+  if (talk && !checkpoint) {
     if (packing.loaded)
       std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
     else
@@ -243,11 +263,22 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");
   }
   CfdDem& coupled = *made;
+  std::optional<io::OutputRestart> output_restart;
+  if (checkpoint) {
+    io::read_checkpoint_vectors(checkpoint->file, comm, coupled.checkpoint_vectors());
+    coupled.resume(*checkpoint);
+    output_restart = io::OutputRestart{checkpoint->number("time"), static_cast<long>(checkpoint->number("step"))};
+  }
+  const double start_time = output_restart ? output_restart->time : 0.0;
+  const long steps_before = output_restart ? output_restart->step : 0;
   ParticleFluidFields fields(coupled.fluid());
-  io::RunOutput output(fields, scene);
+  io::RunOutput output(fields, scene, output_restart);
   io::ParticleWriter particle_writer(scene.output.directory, "particles");
-  DemMonitors dem_monitors(scene, coupled.dem());
-  const double initial_height = bed_state(coupled.dem().particles(), scene).height;
+  if (output_restart) particle_writer.keep_earlier_outputs(output_restart->step);
+  DemMonitors dem_monitors(scene, coupled.dem(), output_restart ? std::optional<io::CsvRestart>(io::CsvRestart{start_time}) : std::nullopt);
+  // The heave's reference is the bed at t = 0: a checkpoint keeps it.
+  const double initial_height =
+      checkpoint ? checkpoint->number("dem.initial_height") : bed_state(coupled.dem().particles(), scene).height;
 
   std::optional<protocol::SteppedPressure> steps;
   std::optional<protocol::ProtocolWriter> protocol_writer;
@@ -255,17 +286,21 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
   QS_CHECK(DMCreateLocalVector(fields.grid().phase_dm(), local_fractions.out()));
   if (scene.protocol.enabled) {
     steps.emplace(scene.protocol, 0.0);
+    if (checkpoint) steps->restore(*checkpoint);
     coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-    protocol_writer.emplace(scene.output.directory / "protocol.csv",
-                            std::vector<io::CsvColumn>{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
-                                                       {"kinetic_energy_rotational", "J"}});
+    const std::vector<io::CsvColumn> extra{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
+                                           {"kinetic_energy_rotational", "J"}};
+    if (checkpoint)
+      protocol_writer.emplace(scene.output.directory / "protocol.csv", extra, steps->step());
+    else
+      protocol_writer.emplace(scene.output.directory / "protocol.csv", extra);
   }
 
   if (talk) {
     std::cout << "  CFD-DEM, " << scene.mesh.cell_count() << " fluid cells (" << scene.mesh.axes[0].cells() << " x " << scene.mesh.axes[1].cells()
               << " x " << scene.mesh.axes[2].cells() << "), " << packing.particles.size() << " spheres, bed "
               << formatted("%.4g", initial_height) << " m at porosity " << formatted("%.3f", bed_state(coupled.dem().particles(), scene).porosity)
-              << "\n  t = 0 -> " << time.end << " s, fluid dt = " << time.dt << " s, " << substeps << " DEM steps of "
+              << "\n  t = " << start_time << " -> " << time.end << " s, fluid dt = " << time.dt << " s, " << substeps << " DEM steps of "
               << formatted("%.3g", settings.time_step) << " s each (stable " << formatted("%.3g", stable) << " s), " << settings.threads
               << " thread" << (settings.threads == 1 ? "" : "s") << "\n  output: " << scene.output.directory.string() << ", fields every "
               << scene.output.fields_every << " s:";
@@ -280,24 +315,37 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     std::cout << "\n" << std::flush;
   }
 
-  long step = 0;
+  long step = steps_before;  // fluid steps of the whole run: they name the outputs
   auto write_state = [&](double t) {
     output.write_fields(fields, t, step);
     write_particles(particle_writer, coupled.dem().particles(), coupled.dem().settings().domain, t, step);
   };
-  write_state(0.0);
-  for (std::size_t p = 0; p < scene.output.probes.size(); ++p) output.write_probe(fields, p, 0.0);
-  output.write_monitors(fields, 0.0, true);
-  dem_monitors.write(coupled, initial_height);
+  auto save_checkpoint = [&] {
+    io::CheckpointRecord record = io::run_checkpoint_record(scene, engine_name, coupled.time());
+    record.set("step", static_cast<double>(step));
+    record.set("dem.initial_height", initial_height);
+    if (steps) steps->save(record);
+    coupled.save(record);
+    io::write_checkpoint(io::checkpoint_path(scene.output.directory), comm, record, coupled.checkpoint_vectors());
+  };
+  if (!checkpoint) {
+    write_state(0.0);
+    for (std::size_t p = 0; p < scene.output.probes.size(); ++p) output.write_probe(fields, p, 0.0);
+    output.write_monitors(fields, 0.0, true);
+    dem_monitors.write(coupled, initial_height);
+  }
   const double setup_seconds = seconds_since(started);
 
-  Schedule field_schedule{scene.output.fields_every, scene.output.fields_every};
-  Schedule dem_schedule{scene.dem.monitor_every, scene.dem.monitor_every};
+  // Each schedule's next time after the start (t = 0, or the checkpoint's).
+  auto schedule = [&](double every) { return Schedule{every, (std::floor(start_time / every + 1e-9) + 1.0) * every}; };
+  Schedule field_schedule = schedule(scene.output.fields_every);
+  Schedule dem_schedule = schedule(scene.dem.monitor_every);
+  Schedule checkpoint_schedule = schedule(scene.output.checkpoint_every);
   std::vector<Schedule> probe_schedules;
-  for (const auto& probe : scene.output.probes) probe_schedules.push_back({probe.every, probe.every});
+  for (const auto& probe : scene.output.probes) probe_schedules.push_back(schedule(probe.every));
 
   const Clock::time_point loop_started = Clock::now();
-  const numerics::ProgressLine progress(time.end);
+  const numerics::ProgressLine progress(time.end, start_time);
   double last_progress = -1.0;
   long outer_iterations = 0, most_capped = 0;
   double particle_steps = 0.0;  // sum over DEM steps of the spheres stepped
@@ -306,20 +354,21 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     s.particles = static_cast<long>(coupled.dem().particles().size());
     s.removed = coupled.removed();
     s.cells = scene.mesh.cell_count();
-    s.fluid_steps = step;
+    s.fluid_steps = step - steps_before;
     s.dem_steps = coupled.dem().statistics().steps;
     s.substeps = substeps;
     s.fluid_dt = time.dt;
     s.dem_dt = settings.time_step;
-    s.outer_iterations_per_step = step > 0 ? static_cast<double>(outer_iterations) / static_cast<double>(step) : 0.0;
+    s.outer_iterations_per_step = s.fluid_steps > 0 ? static_cast<double>(outer_iterations) / static_cast<double>(s.fluid_steps) : 0.0;
     s.most_capped_cells = most_capped;
+    s.start_time = start_time;
     s.end_time = coupled.time();
     s.setup_seconds = setup_seconds;
     s.wall_seconds = seconds_since(loop_started);
     const dem::DemStatistics& d = coupled.dem().statistics();
     s.dem_seconds = d.contact_seconds + d.neighbour_seconds + d.integration_seconds;
     s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(particle_steps) / s.wall_seconds : 0.0;
-    s.wall_per_simulated_second = s.end_time > 0 ? s.wall_seconds / s.end_time : 0.0;
+    s.wall_per_simulated_second = s.end_time > start_time ? s.wall_seconds / (s.end_time - start_time) : 0.0;
     s.packing_loaded = packing.loaded;
     s.field_outputs = output.field_outputs();
     s.protocol = steps ? steps->outcome() : std::string();
@@ -382,6 +431,8 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
         coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
       }
     }
+    // After the step's outputs and the protocol's decision: a restart continues with the next step.
+    if (checkpoint_schedule.due(t) && coupled.time() < time.end * (1.0 - 1e-12)) save_checkpoint();
     if (talk) {
       const double wall = seconds_since(loop_started);
       if (last_progress < 0.0 || wall - last_progress >= 1.0) {
@@ -392,6 +443,7 @@ CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) 
     }
   }
   if (output.last_field_time() != coupled.time()) write_state(coupled.time());
+  save_checkpoint();  // the run can be continued to a later end
   return summarise();
 }
 

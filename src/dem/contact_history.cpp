@@ -18,7 +18,7 @@ ContactHistory DemEngine::contact_history() const {
   return history;
 }
 
-void DemEngine::restore_contact_history(const ContactHistory& history) {
+void DemEngine::set_springs(const ContactHistory& history) {
   std::unordered_map<std::int64_t, std::uint32_t> index_of_id;
   index_of_id.reserve(particles_.size());
   for (std::size_t i = 0; i < particles_.size(); ++i) index_of_id.emplace(particles_.id[i], static_cast<std::uint32_t>(i));
@@ -43,6 +43,10 @@ void DemEngine::restore_contact_history(const ContactHistory& history) {
     if (a == index_of_id.end() || saved.wall < 0 || static_cast<std::size_t>(saved.wall) >= walls) continue;
     wall_springs_[a->second * walls + static_cast<std::size_t>(saved.wall)] = saved.spring;
   }
+}
+
+void DemEngine::restore_contact_history(const ContactHistory& history) {
+  set_springs(history);
   measure_next_ = true;  // the forces with the springs restored, measured as at construction
   compute_forces(0.0);
 }

@@ -345,6 +345,20 @@ DemEngine::DemEngine(DemSettings settings, Particles particles)
   statistics_.contact_seconds += seconds_since(start);
 }
 
+void DemEngine::resume(const Resume& saved) {
+  if (saved.wall_positions.size() != walls_.size() || saved.force.size() != particles_.size() || saved.torque.size() != particles_.size())
+    throw std::invalid_argument("DEM: a checkpoint of " + std::to_string(saved.force.size()) + " spheres and " +
+                                std::to_string(saved.wall_positions.size()) + " walls, for an engine of " + std::to_string(particles_.size()) +
+                                " spheres and " + std::to_string(walls_.size()) + " walls");
+  time_ = saved.time;
+  for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].position = saved.wall_positions[w];
+  statistics_ = saved.statistics;
+  list_.restore_build_count(saved.list_builds);
+  particles_.force = saved.force;
+  particles_.torque = saved.torque;
+  set_springs(saved.springs);
+}
+
 bool DemEngine::sort_due() const {
   return settings_.sort_every > 0 && list_.builds() % settings_.sort_every == 0;
 }

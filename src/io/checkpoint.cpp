@@ -7,6 +7,8 @@
 #include <system_error>
 
 #include "hdf5_support.hpp"
+#include "quicksand/errors.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/io/run_output.hpp"
 
 namespace quicksand::io {
@@ -233,6 +235,42 @@ void read_checkpoint_vectors(const std::filesystem::path& path, MPI_Comm comm, c
   if (!missing.empty())
     throw std::runtime_error(path.string() + ": the checkpoint has no " + missing +
                              " (written by another version of quicksand, or by the other engine)");
+}
+
+CheckpointRecord run_checkpoint_record(const scene::Scene& scene, const std::string& engine, double time) {
+  CheckpointRecord record;
+  record.set_text("engine", engine);
+  record.set_text("scene", scene::to_toml(scene));
+  record.set("time", time);
+  return record;
+}
+
+CheckpointRecord read_run_checkpoint(const scene::Scene& scene, const std::string& engine, double end, MPI_Comm comm) {
+  const std::filesystem::path path = checkpoint_path(scene.output.directory);
+  CheckpointRecord record;
+  try {
+    record = read_checkpoint_record(path, comm);
+    if (record.text("engine") != engine)
+      throw std::runtime_error("written by a " + record.text("engine") + " run, and this is a " + engine + " run");
+  } catch (const std::runtime_error& e) {
+    throw InputError({scene.file.string()}, "--restart", path.string(), std::string("cannot restart from it: ") + e.what(),
+                     "the checkpoint.h5 of a " + engine + " run of this scene");
+  }
+  // The end may move (to continue a finished run further); every other setting must be the run's.
+  const std::vector<std::string> changes = scene::changed_settings(record.text("scene"), scene::to_toml(scene), {"time.end"});
+  if (!changes.empty()) {
+    std::string listed;
+    for (std::size_t i = 0; i < changes.size() && i < 5; ++i) listed += (i ? "; " : "") + changes[i];
+    if (changes.size() > 5) listed += "; and " + std::to_string(changes.size() - 5) + " more";
+    throw InputError({scene.file.string()}, "--restart", path.string(), "the checkpoint was written by a run of another scene (" + listed + ")",
+                     "the scene the checkpointed run had (only time.end may change), or a new output.directory");
+  }
+  const double at = record.number("time");
+  if (!(at < end))
+    throw InputError({scene.file.string()}, "--restart", path.string(),
+                     "the checkpoint is at t = " + formatted("%.9g", at) + " s, not before the end t = " + formatted("%.9g", end) + " s",
+                     "a later time.end (or --end) to continue the run to");
+  return record;
 }
 
 }  // namespace quicksand::io

@@ -591,17 +591,9 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   at_least_a_step(o, "fields_every", scene.output.fields_every);
   scene.output.fields = o.texts_or("fields", output_field_names(), output_field_names());
   // A checkpoint at every field output unless asked otherwise: a long run always has one to
-  // restart from. CFD-DEM writes none yet (its particles' contact springs are not saved).
-  if (scene.model == Model::cfd_dem) {
-    if (o.has("checkpoint_every"))
-      o.fail("checkpoint_every", format_number(o.number("checkpoint_every", positive("s"))),
-             "CFD-DEM runs write no checkpoint yet (checkpoint and restart are implemented for the two-fluid model)",
-             "no checkpoint_every in a CFD-DEM scene");
-    scene.output.checkpoint_every = 0.0;
-  } else {
-    scene.output.checkpoint_every = o.number_or("checkpoint_every", scene.output.fields_every, positive("s"));
-    at_least_a_step(o, "checkpoint_every", scene.output.checkpoint_every);
-  }
+  // restart from.
+  scene.output.checkpoint_every = o.number_or("checkpoint_every", scene.output.fields_every, positive("s"));
+  at_least_a_step(o, "checkpoint_every", scene.output.checkpoint_every);
   for (auto& probe : o.tables("probes")) {
     Probe p;
     p.name = probe.text("name");

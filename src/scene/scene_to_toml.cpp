@@ -269,7 +269,7 @@ std::string to_toml(const Scene& s) {
   w.section("output");
   w.text("directory", s.output.directory.string());
   w.key("fields_every", s.output.fields_every);
-  if (s.model == Model::tfm) w.key("checkpoint_every", s.output.checkpoint_every);
+  w.key("checkpoint_every", s.output.checkpoint_every);
   w.key("fields", words(s.output.fields));
   for (const auto& p : s.output.probes) {
     w.entry("output.probes");

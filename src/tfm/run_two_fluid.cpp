@@ -135,17 +135,14 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   std::cout << std::flush;
 }
 
-// What a checkpoint of this driver holds besides the model's own: the engine, the scene it ran,
-// the clock's position and the count of accepted steps (which names the field outputs).
-constexpr const char* engine_name = "two-fluid model";
+// What a checkpoint of this driver holds besides the model's own: the clock's position and the
+// count of accepted steps (which names the field outputs), and the protocol's state.
+constexpr const char* engine_name = "two-fluid";
 
 void write_run_checkpoint(const scene::Scene& scene, TwoFluidModel& model, const numerics::TimeStepController& clock, long step,
                           const std::optional<protocol::SteppedPressure>& steps, double initial_height) {
-  io::CheckpointRecord record;
-  record.set_text("engine", engine_name);
-  record.set_text("scene", scene::to_toml(scene));
   const numerics::TimeStepController::Position position = clock.position();
-  record.set("time", position.time);
+  io::CheckpointRecord record = io::run_checkpoint_record(scene, engine_name, position.time);
   record.set("time_carry", position.time_carry);
   record.set("dt", position.dt);
   record.set("step", static_cast<double>(step));
@@ -155,36 +152,6 @@ void write_run_checkpoint(const scene::Scene& scene, TwoFluidModel& model, const
   }
   model.save(record);
   io::write_checkpoint(io::checkpoint_path(scene.output.directory), model.grid().comm(), record, model.checkpoint_vectors());
-}
-
-// The checkpoint to restart from, once it is known to belong to this scene.
-io::CheckpointRecord read_run_checkpoint(const scene::Scene& scene, const scene::TimeControl& time, MPI_Comm comm) {
-  const std::filesystem::path path = io::checkpoint_path(scene.output.directory);
-  io::CheckpointRecord record;
-  try {
-    record = io::read_checkpoint_record(path, comm);
-    if (record.text("engine") != engine_name)
-      throw std::runtime_error("written by a " + record.text("engine") + " run, and this scene runs the " + engine_name);
-  } catch (const std::runtime_error& e) {
-    throw InputError({scene.file.string()}, "--restart", path.string(), std::string("cannot restart from it: ") + e.what(),
-                     "the checkpoint.h5 of a two-fluid run of this scene");
-  }
-  // The end may move (to continue a finished run further); every other setting must be the run's.
-  const std::vector<std::string> changes = scene::changed_settings(record.text("scene"), scene::to_toml(scene), {"time.end"});
-  if (!changes.empty()) {
-    std::string listed;
-    for (std::size_t i = 0; i < changes.size() && i < 5; ++i) listed += (i ? "; " : "") + changes[i];
-    if (changes.size() > 5) listed += "; and " + std::to_string(changes.size() - 5) + " more";
-    throw InputError({scene.file.string()}, "--restart", path.string(),
-                     "the checkpoint was written by a run of another scene (" + listed + ")",
-                     "the scene the checkpointed run had (only time.end may change), or a new output.directory");
-  }
-  const double at = record.number("time");
-  if (!(at < time.end))
-    throw InputError({scene.file.string()}, "--restart", path.string(),
-                     "the checkpoint is at t = " + formatted("%.9g", at) + " s, not before the end t = " + formatted("%.9g", time.end) + " s",
-                     "a later time.end (or --end) to continue the run to");
-  return record;
 }
 
 }  // namespace
@@ -223,7 +190,7 @@ RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
   std::optional<io::CheckpointRecord> checkpoint;
   std::optional<io::OutputRestart> output_restart;
   if (options.restart) {
-    checkpoint = read_run_checkpoint(scene, time, comm);
+    checkpoint = io::read_run_checkpoint(scene, engine_name, time.end, comm);
     io::read_checkpoint_vectors(checkpoint->file, comm, two_fluid.checkpoint_vectors());
     two_fluid.restore(*checkpoint);
     output_restart = io::OutputRestart{checkpoint->number("time"), static_cast<long>(checkpoint->number("step"))};

@@ -312,3 +312,170 @@ TEST_CASE("a stepped-pressure protocol continues from a checkpoint where it stoo
     CHECK(testing::read_text(work.path() / "whole" / csv) == testing::read_text(work.path() / "pieces" / csv));
   }
 }
+
+namespace {
+
+// A 4 x 4 mm periodic column of 1 mm spheres on a screen under water at rest, water forced up
+// through it at 0.5 times its weight: the spheres move a little, the fluid and their contacts
+// change step by step.
+std::string column_scene(const fs::path& output, double end) {
+  return R"(title = "small CFD-DEM column"
+model = "cfd-dem"
+[domain]
+dimension = 3
+length = [0.004, 0.004, 0.008]
+periodic = ["x", "y"]
+[mesh]
+cells = [2, 2, 4]
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[[solids]]
+name = "sand"
+diameter = 1.0e-3
+density = 2650.0
+restitution = 0.6
+friction_angle = 30.0
+[solids.dem]
+youngs_modulus = 8.0e6
+poisson_ratio = 0.3
+friction_coefficient = 0.5
+rolling_friction = 0.1
+[closures]
+drag = "di-felice"
+contact = "hertz-mindlin"
+rolling_resistance = "constant-directional-torque"
+eps_star = 0.4
+[initial]
+[[initial.regions]]
+min = [0.0, 0.0, 0.0]
+max = [0.004, 0.004, 0.004]
+eps_s = [0.6]
+[[boundaries]]
+name = "inlet"
+type = "pressure-inflow"
+side = "z-"
+pressure = 30.0
+pressure_reference = "excess"
+[[boundaries]]
+name = "outlet"
+type = "pressure-outflow"
+side = "z+"
+pressure = 0.0
+pressure_reference = "gauge"
+[time]
+end = )" + std::to_string(end) + R"(
+dt = 1.0e-4
+[output]
+directory = ")" + output.generic_string() + R"("
+fields_every = 0.01
+checkpoint_every = 0.01
+[[output.probes]]
+name = "axis"
+from = [0.002, 0.002, 0.0]
+to = [0.002, 0.002, 0.008]
+points = 9
+fields = ["p_excess", "eps_f"]
+[[output.monitors]]
+name = "discharge"
+patch = "outlet"
+[dem]
+monitor_every = 0.005
+[dem.packing]
+rest_energy = 1.0e-6
+[[dem.measurement_regions]]
+name = "bed"
+min = [0.0, 0.0, 0.0]
+max = [0.004, 0.004, 0.008]
+)";
+}
+
+// The CSVs and every particle and field output of two CFD-DEM runs: equal, value for value.
+void require_same_cfd_dem_files(const fs::path& expected, const fs::path& got) {
+  for (const char* csv : {"dem.csv", "region_bed.csv", "monitor_discharge.csv", "probe_axis_p_excess.csv", "probe_axis_eps_f.csv"}) {
+    INFO(csv);
+    CHECK(testing::read_text(expected / csv) == testing::read_text(got / csv));
+  }
+  std::vector<fs::path> outputs;
+  for (const auto& entry : fs::directory_iterator(expected))
+    if (entry.path().extension() == ".h5" && entry.path().filename() != "checkpoint.h5") outputs.push_back(entry.path().filename());
+  CHECK(outputs.size() >= 6);
+  for (const fs::path& name : outputs) {
+    INFO(name.string());
+    REQUIRE(fs::exists(got / name));
+    const bool particles = name.string().rfind("particles_", 0) == 0;
+    for (const char* field : particles ? std::vector<const char*>{"/particles/position", "velocity", "angular_velocity", "id"}
+                                       : std::vector<const char*>{"eps_f", "p", "u_f_z_zface"}) {
+      INFO(field);
+      CHECK(io::read_field(expected / name, field).values == io::read_field(got / name, field).values);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a CFD-DEM run continued from its checkpoint repeats the uninterrupted run bit for bit", "[run][restart][cfd-dem]") {
+  testing::TemporaryDirectory work("quicksand_restart_cfd_dem");
+  const fs::path whole = work.path() / "whole", pieces = work.path() / "pieces";
+  const fs::path whole_scene = write_scene(work.path(), "whole.toml", column_scene(whole, 0.04));
+  const fs::path pieces_scene = write_scene(work.path(), "pieces.toml", column_scene(pieces, 0.04));
+  const testing::ProgramResult uninterrupted = testing::run_quicksand("run \"" + whole_scene.string() + "\" --quiet");
+  INFO(uninterrupted.out << uninterrupted.err);
+  REQUIRE(uninterrupted.exit_code == 0);
+  // The same packing (the first run made and saved it), then the run in three pieces.
+  fs::create_directories(pieces);
+  fs::copy_file(whole / "packing.txt", pieces / "packing.txt");
+  REQUIRE(testing::run_quicksand("run \"" + pieces_scene.string() + "\" --quiet --end 0.01").exit_code == 0);
+  const testing::ProgramResult second = testing::run_quicksand("run \"" + pieces_scene.string() + "\" --restart --end 0.03");
+  INFO(second.out << second.err);
+  REQUIRE(second.exit_code == 0);
+  CHECK_THAT(second.out, Contains("restarted from") && Contains("at t = 0.01 s"));
+  REQUIRE(testing::run_quicksand("run \"" + pieces_scene.string() + "\" --restart --quiet").exit_code == 0);
+  require_same_cfd_dem_files(whole, pieces);
+  // The spheres did move between the outputs compared.
+  const auto first = io::read_field(whole / "particles_000000.h5", "/particles/position"),
+             last = io::read_field(whole / "particles_000400.h5", "/particles/position");
+  double moved = 0;
+  for (std::size_t c = 0; c < first.values.size(); ++c) moved = std::max(moved, std::abs(last.values[c] - first.values[c]));
+  CHECK(moved > 1e-7);
+
+  // A two-fluid checkpoint is not a CFD-DEM one.
+  const testing::ProgramResult crossed = testing::run_quicksand("run \"" + pieces_scene.string() + "\" --model tfm --restart --end 0.05");
+  CHECK(crossed.exit_code == 2);
+  CHECK_THAT(crossed.err, Contains("written by a CFD-DEM run, and this is a two-fluid run"));
+}
+
+TEST_CASE("a CFD-DEM run killed at any moment continues from its last checkpoint to the uninterrupted end", "[run][restart][cfd-dem]") {
+  testing::TemporaryDirectory work("quicksand_kill_cfd_dem");
+  const fs::path whole = work.path() / "whole";
+  const fs::path whole_scene = write_scene(work.path(), "whole.toml", column_scene(whole, 0.2));
+  const auto started = std::chrono::steady_clock::now();
+  REQUIRE(testing::run_quicksand("run \"" + whole_scene.string() + "\" --quiet").exit_code == 0);
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  for (const double moment : {0.3, 0.75}) {
+    INFO("killed at " << moment << " of the run's wall time");
+    const fs::path killed = work.path() / ("killed_" + std::to_string(static_cast<int>(100 * moment)));
+    const fs::path killed_scene = write_scene(work.path(), killed.filename().string() + ".toml", column_scene(killed, 0.2));
+    fs::create_directories(killed);
+    fs::copy_file(whole / "packing.txt", killed / "packing.txt");
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(QUICKSAND_EXECUTABLE, "quicksand", "run", killed_scene.c_str(), "--quiet", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(moment * run_seconds));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    const bool has_checkpoint = fs::exists(killed / "checkpoint.h5");
+    const testing::ProgramResult resumed =
+        testing::run_quicksand("run \"" + killed_scene.string() + "\" --quiet " + (has_checkpoint ? "--restart" : "--overwrite"));
+    INFO(resumed.out << resumed.err);
+    REQUIRE(resumed.exit_code == 0);
+    require_same_cfd_dem_files(whole, killed);
+  }
+}

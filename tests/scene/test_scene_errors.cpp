@@ -99,8 +99,6 @@ const BrokenScene broken_scenes[] = {
      "bad_two_axis_gravity.toml:6:11 [domain.gravity] [1, -9.81]: has components on two axes, and the hydrostatic start state and the bed's columns lie along one axis of the mesh. Allowed: gravity along one axis of the mesh."},
     {"bad_periodic_equilibrium.toml",
      "bad_periodic_equilibrium.toml:22:13 [initial.bed_state] \"equilibrium\": gravity acts along the periodic axis y, so a bed has no top to load it from. Allowed: bed_state = \"as-filled\", or a domain that is not periodic along gravity."},
-    {"bad_checkpoint_cfd_dem.toml",
-     "bad_checkpoint_cfd_dem.toml:55:20 [output.checkpoint_every] 0.01: CFD-DEM runs write no checkpoint yet (checkpoint and restart are implemented for the two-fluid model). Allowed: no checkpoint_every in a CFD-DEM scene."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_periodic_patch.toml",

@@ -27,6 +27,18 @@ class CfdDem {
   // With `measure`, the last DEM step's forces are measured too (DemEngine::measure_next_forces).
   FluidStepReport advance(long dem_steps, bool measure = false);
 
+  // Checkpoint and restart. save() records the spheres (every array, in the engine's order after
+  // DemEngine::prepare_checkpoint), their contact springs, the engine's time, counters and walls,
+  // and the spheres taken out; the fluid's state goes in checkpoint_vectors(). A restart makes
+  // the run with saved_particles() (and no contact history: resume() sets the springs as saved),
+  // fills checkpoint_vectors() from the file, and calls resume(): the run then goes on as the
+  // saved one does, step for step.
+  void save(io::CheckpointRecord& record);
+  std::vector<io::CheckpointVector> checkpoint_vectors() { return fluid_.checkpoint_vectors(); }
+  static dem::Particles saved_particles(const io::CheckpointRecord& record);
+  static dem::ContactHistory saved_contacts(const io::CheckpointRecord& record);
+  void resume(const io::CheckpointRecord& record);
+
   const ParticleFluid& fluid() const { return fluid_; }
   const dem::DemEngine& dem() const { return dem_; }
   ParticleFluid& fluid() { return fluid_; }

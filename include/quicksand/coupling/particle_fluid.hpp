@@ -22,6 +22,7 @@
 #include "quicksand/closures/drag.hpp"
 #include "quicksand/coupling/particle_cells.hpp"
 #include "quicksand/fluid/flow_solver.hpp"
+#include "quicksand/io/checkpoint.hpp"
 #include "quicksand/grid.hpp"
 #include "quicksand/scene/scene.hpp"
 
@@ -66,6 +67,12 @@ class ParticleFluid {
   // step's velocity, which is what keeps a fine grain's drag stable. Uses the shares of the
   // last deposit or locate.
   void forces(const ParticleView& particles, std::span<Eigen::Vector3d> force);
+
+  // Checkpoint and restart: the fluid's state (velocities, pressure, the deposited fractions), and
+  // after a restart has filled them, restore() makes that state the start of the next step, with
+  // the cell fields the particles read computed from it.
+  std::vector<io::CheckpointVector> checkpoint_vectors();
+  void restore();
 
   const StaggeredGrid& grid() const { return grid_; }
   const FlowState& state() const { return state_; }

@@ -26,6 +26,13 @@
 //                                  positive): mean_effective_stress = tr(sigma)/3 and the normal
 //                                  components effective_stress_xx, _yy, _zz
 //   protocol.csv                   with a [protocol]: one line per pressure step
+//   checkpoint.h5                  the run's whole state (io/checkpoint.hpp, CfdDem::save) every
+//                                  output.checkpoint_every and at the end
+//
+// Restart (options.restart) continues from checkpoint.h5 as the two-fluid run does
+// (tfm/run_two_fluid.hpp), the spheres, their springs and the fluid as saved, and repeats the
+// uninterrupted run bit for bit: at each checkpoint the running run rebuilds its neighbour list
+// and sorts its spheres, as the restarted engine does when it is made from them.
 //
 // One MPI rank (the particles and the fluid cells live together).
 #include <string>

@@ -167,6 +167,25 @@ class DemEngine {
   // Counts as a sort (statistics().sorts): indices change. Returns how many were taken out.
   std::size_t remove_spheres(const std::vector<bool>& remove);
 
+  // Checkpoint and restart. prepare_checkpoint() rebuilds the neighbour list now, sorting the
+  // spheres if the settings sort at all, as an engine made from the saved spheres does at its
+  // construction: the two then list the same pairs in the same order, and the sort being stable,
+  // the same spheres in the same order. resume() gives such an engine (made from the saved spheres,
+  // without a contact history) the saved time, wall positions and counters, the saved springs as
+  // they were (a force evaluation would turn them into the tangent plane once more, which moves
+  // them by round-off), and the saved last forces and torques, which its own evaluation at
+  // construction made without the external force.
+  void prepare_checkpoint() { rebuild_neighbour_list(settings_.sort_every > 0); }
+  struct Resume {
+    double time = 0;
+    ContactHistory springs;
+    std::vector<double> wall_positions;  // [m], one per wall
+    DemStatistics statistics;
+    long list_builds = 0;                // the neighbour list's own count
+    std::vector<Vector3> force, torque;  // per sphere, in the saved order
+  };
+  void resume(const Resume& saved);
+
   // Rebuild the neighbour list now (a test's handle on the history's carry-over).
   void rebuild_neighbour_list(bool sort);
 
@@ -204,6 +223,9 @@ class DemEngine {
   template <class Law, bool Measure> void compute_forces_for(double spring_dt);
   template <class Law, bool Measure, bool OneMaterial> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
+  // The springs of `history` given to the listed pairs and wall contacts they name, as saved
+  // (a force evaluation turns them into the tangent plane, which a spring at rest is already in).
+  void set_springs(const ContactHistory& history);
   // The neighbour list and its pairs' R* and m*, the springs carried by new_index_of_old.
   void build_list(const std::vector<std::size_t>& new_index_of_old);
   void kick(double half_step);

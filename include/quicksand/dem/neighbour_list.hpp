@@ -37,6 +37,9 @@ class NeighbourList {
 
   std::size_t pair_count() const { return first_.size(); }
   long builds() const { return builds_; }
+  // A restarted run's list continues the count of the run it was saved from (the engine sorts
+  // the spheres at every n-th build).
+  void restore_build_count(long builds) { builds_ = builds; }
   double skin() const { return skin_; }
 
   // The listed pairs: i = first[k] < j = second[k]; the nearest image of j is at

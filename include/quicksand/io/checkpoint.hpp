@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "quicksand/petsc.hpp"
+#include "quicksand/scene/scene.hpp"
 
 namespace quicksand::io {
 
@@ -57,5 +58,13 @@ CheckpointRecord read_checkpoint_record(const std::filesystem::path& path, MPI_C
 // Fills each vector from its dataset; the vectors must have the layout they were written with
 // (the same DMDA). Collective.
 void read_checkpoint_vectors(const std::filesystem::path& path, MPI_Comm comm, const std::vector<CheckpointVector>& vectors);
+
+// A run's checkpoint begins with the engine that wrote it ("engine"), the resolved scene it ran
+// ("scene", scene::to_toml) and the time it holds ("time" [s]).
+CheckpointRecord run_checkpoint_record(const scene::Scene& scene, const std::string& engine, double time);
+// The checkpoint in the scene's output directory to restart from, once it is known to be this
+// engine's, of this scene (only time.end may differ) and before `end`; otherwise an InputError
+// (key --restart) that names the file and each setting that differs. Collective.
+CheckpointRecord read_run_checkpoint(const scene::Scene& scene, const std::string& engine, double end, MPI_Comm comm);
 
 }  // namespace quicksand::io

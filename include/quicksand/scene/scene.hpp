@@ -205,7 +205,7 @@ struct Monitor {
 struct Output {
   std::filesystem::path directory;
   double fields_every;  // [s]
-  double checkpoint_every;  // [s]; 0: none (CFD-DEM)
+  double checkpoint_every;  // [s]
   std::vector<std::string> fields;
   std::vector<Probe> probes;
   std::vector<Monitor> monitors;
