@@ -10,8 +10,15 @@ The hydraulic gradient is the excess-pressure gradient over rho_f g, so
 Sand of seed 003 (coarse sand 0.57-1.8 mm, porosity 0.38, water mu = 1.004e-3 Pa s), with the
 D50 of 1 mm as the one diameter a drag law takes. The paper reports K of about 0.0068 m/s.
 
+Checks (verdicts.py): the laws built on Ergun's equation ("ergun", and "gidaspow", Ergun below
+its switch porosity of 0.8) reach the Kozeny-Carman conductivity of Ergun's viscous term,
+    K = rho_f g d^2 eps_f^3 / (150 mu (1 - eps_f)^2)     (Ergun 1952; tfm-numerics.md section 8),
+within 0.1% (at U = 1e-5 m/s the inertial term adds 0.02%); the other laws' K, and every law's
+against the paper's 0.0068 m/s (a graded sand, not one diameter), are reported.
+
 Usage: python3 validation/permeability/run.py [path/to/quicksand]
-Writes validation/permeability/out/gradient.csv (and gradient.png when matplotlib is present).
+Writes validation/permeability/out/gradient.csv, summary.csv and summary.md (and gradient.png
+when matplotlib is present), and exits 1 when a check fails.
 """
 import csv
 import json
@@ -19,6 +26,9 @@ import math
 import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from verdicts import Check, plotting, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 QUICKSAND = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "..", "..", "build", "quicksand")
@@ -56,27 +66,34 @@ def main():
         writer = csv.writer(f)
         writer.writerow(["law", "discharge [m/s]", "hydraulic gradient [-]"])
         writer.writerows(rows)
-    print(f"{'law':16s} {'K [m/s]':>10s} {'K/K_paper':>10s} {'non-Darcy from U [m/s]':>24s} {'R_p':>6s}")
+    k_ergun = RHO_F * G * D ** 2 * EPS_F ** 3 / (150.0 * MU_F * (1.0 - EPS_F) ** 2)
+    checks = []
     for law, k, onset, re in summary:
-        print(f"{law:16s} {k:10.4g} {k / K_PAPER:10.3f} {onset:24.3g} {re:6.2f}")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not found: CSV only")
-        return
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for law in LAWS:
-        ax.loglog([r[1] for r in rows if r[0] == law], [r[2] for r in rows if r[0] == law], label=law)
-    ax.loglog(discharges, [u / K_PAPER for u in discharges], "k--", label="Darcy, K = 0.0068 m/s (seed 003)")
-    ax.set_xlabel("discharge velocity U [m/s]")
-    ax.set_ylabel("hydraulic gradient i [-]")
-    ax.set_title("Fixed bed, d = 1 mm, porosity 0.38")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(HERE, "out", "gradient.png"), dpi=120)
+        if law in ("ergun", "gidaspow"):
+            checks.append(Check(f"{law}: Darcy conductivity K", k, k_ergun,
+                                "Kozeny-Carman from Ergun's viscous term, rho g d^2 eps^3 / (150 mu (1 - eps)^2)", "relative", 0.001, "m/s"))
+        else:
+            checks.append(Check(f"{law}: Darcy conductivity K", k, k_ergun,
+                                "Ergun's K beside a law not built on it, reported", "reported", unit="m/s"))
+        checks.append(Check(f"{law}: K against the paper's", k, K_PAPER,
+                            "seed 003 section 5, a graded sand (0.57-1.8 mm) against one diameter of 1 mm, reported", "reported", unit="m/s"))
+        checks.append(Check(f"{law}: particle Reynolds number where i departs 10% from Darcy", re, 4.0,
+                            "seed 000's claim of a departure at R_p about 1-4 (its R_p and fit are its own), reported", "reported"))
+    pyplot = plotting()
+    if pyplot is not None:
+        fig, ax = pyplot.subplots(figsize=(6, 4.5))
+        for law in LAWS:
+            ax.loglog([r[1] for r in rows if r[0] == law], [r[2] for r in rows if r[0] == law], label=law)
+        ax.loglog(discharges, [u / K_PAPER for u in discharges], "k--", label="Darcy, K = 0.0068 m/s (seed 003)")
+        ax.loglog(discharges, [u / k_ergun for u in discharges], "k:", label="Darcy, Kozeny-Carman (Ergun)")
+        ax.set_xlabel("discharge velocity U [m/s]")
+        ax.set_ylabel("hydraulic gradient i [-]")
+        ax.set_title("Fixed bed, d = 1 mm, porosity 0.38")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(HERE, "out", "gradient.png"), dpi=120)
+    return write_summary(os.path.join(HERE, "out"), "Darcy conductivity of a fixed bed, every drag law (seeds 000, 003)", checks)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

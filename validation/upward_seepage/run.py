@@ -11,8 +11,14 @@ CFD-DEM and as the two-fluid model (--model tfm), from the same file, and writes
                                   gradient of the step at which the heave passed
                                   protocol.failure_heave), Terzaghi's (G_s - 1)(1 - n) at each
                                   engine's initial porosity, and the run time of each
-Seed 003 reports i_c = 1.47 (its experiment 1.16), heave 5.1% at i = 1.26 and a coordination
-number falling from about 9.4 to 4.1 at i_c.
+  out/summary.csv, summary.md     the checks (verdicts.py): each engine's bed holds below
+                                  Terzaghi's (G_s - 1)(1 - n) at its initial porosity and fails at
+                                  the first step at or above it; both engines fail at the same
+                                  step; the paper's figures beside ours, reported (its column is
+                                  another), with the side-by-side table and the run times
+  out/seepage.png                 discharge and heave against the gradient, both engines
+and exits 1 when a check fails. Seed 003 reports i_c = 1.47 (its experiment 1.16), heave 5.1% at
+i = 1.26, K about 0.0068 m/s and a coordination number falling from about 9.4 to 4.1 at i_c.
 
 Usage:
   python3 validation/upward_seepage/run.py [--scene FILE] [--engines cfd-dem,tfm] [--no-run]
@@ -25,6 +31,9 @@ import re
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from verdicts import Check, plotting, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -113,25 +122,72 @@ def main():
     def fmt(v):
         return v if isinstance(v, str) else (f"{v:.4g}" if isinstance(v, float) else str(v))
 
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
-    lines.append("")
-    lines.append("settled: 1 came to rest with a steady discharge, 0 held to hold_max, 2 failed (heave above the limit)")
-    lines.append("")
+    table = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    table += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    notes = ["## The steps side by side", ""] + table + ["",
+             "settled: 1 came to rest with a steady discharge, 0 held to hold_max, 2 failed (heave above the limit)", ""]
+
+    # Terzaghi (seed 002 eq. 15; physics.md): i_c = (G_s - 1)(1 - n), G_s = 2.65 the scene's sand.
+    terzaghi_source = "Terzaghi i_c = (G_s - 1)(1 - n) at the engine's initial porosity (seed 002 eq. 15, physics.md)"
+    checks = []
+    failed_step = {}
     for e, s in steps.items():
-        failed = [r for r in s if r["failed"]]
-        critical = f"{failed[0]['gradient']:.3g} (the bed failed at {failed[0]['pressure']:g} Pa)" if failed else "not reached"
-        last_held = [r for r in s if not r["failed"]]
-        below = f", last step held at i = {last_held[-1]['gradient']:.3g}" if last_held else ""
         n0 = s[0]["porosity"]
-        lines.append(f"- {e}: critical gradient {critical}{below}; Terzaghi (G_s - 1)(1 - n) = {1.65 * (1 - n0):.3g} at n = {n0:.3f}; "
-                     f"run {seconds(e):.0f} s")
-        lines.append(f"  - {summary_line(e)}")
-    text = "\n".join(lines) + "\n"
-    with open(os.path.join(OUT, "summary.md"), "w") as f:
-        f.write(text)
-    print(text)
+        i_terzaghi = 1.65 * (1 - n0)
+        failed = [r for r in s if r["failed"]]
+        held = [r for r in s if not r["failed"]]
+        if held:
+            checks.append(Check(f"{e}: last step held, gradient", held[-1]["gradient"], i_terzaghi, terzaghi_source, "at most"))
+        if failed:
+            failed_step[e] = int(failed[0]["step"])
+            checks.append(Check(f"{e}: first step failed, gradient", failed[0]["gradient"], i_terzaghi, terzaghi_source, "at least"))
+        else:
+            checks.append(Check(f"{e}: the bed failed within the protocol", 0.0, 1.0, "the protocol's steps pass Terzaghi's i_c", "absolute"))
+        # The paper's column: 16 mm wide, 12,309 spheres, its own packing; ours is another.
+        checks.append(Check(f"{e}: critical gradient against the paper's", failed[0]["gradient"] if failed else float("nan"), 1.47,
+                            "seed 003 (LIGGGHTS + OpenFOAM): not at matched settings (its column is 16 mm wide and packed by "
+                            "its own settling), reported", "reported"))
+        darcy = [r for r in held if r["settled"]]
+        if darcy:
+            conductivity = sum(r["discharge_velocity"] / r["gradient"] for r in darcy) / len(darcy)
+            checks.append(Check(f"{e}: hydraulic conductivity K over the settled steps", conductivity, 0.0068,
+                                "seed 003's K; its sand and packing are another column's, reported", "reported", unit="m/s"))
+        notes.append(f"- {e}: Terzaghi's i_c = {i_terzaghi:.3g} at n = {n0:.4f}; run {seconds(e):.0f} s; {summary_line(e)}")
+    if len(failed_step) == 2:
+        checks.append(Check("tfm fails at the step CFD-DEM fails at (step index)", float(failed_step["tfm"]), float(failed_step["cfd-dem"]),
+                            "the CFD-DEM run of the same scene", "absolute", 0.0))
+    if "cfd-dem" in steps and "tfm" in steps:
+        both = [(a, b) for a, b in zip(steps["cfd-dem"], steps["tfm"]) if not a["failed"] and not b["failed"]]
+        if both:
+            worst = max(abs(b["discharge_velocity"] / a["discharge_velocity"] - 1) for a, b in both)
+            checks.append(Check("tfm discharge against CFD-DEM's, largest relative difference over the held steps", worst, 0.0,
+                                "the CFD-DEM run; the engines' beds start at other porosities and their drags are averaged "
+                                "differently, reported", "reported"))
+        dem = steps["cfd-dem"]
+        checks.append(Check("cfd-dem: coordination number at the first step", dem[0]["coordination_number"], 9.4,
+                            "seed 003's initial coordination number; our settling stops at a looser contact network, reported",
+                            "reported"))
+
+    pyplot = plotting()
+    if pyplot is not None:
+        figure, (left, right) = pyplot.subplots(1, 2, figsize=(10, 4))
+        for e, s in steps.items():
+            gradient = [r["gradient"] for r in s]
+            left.plot(gradient, [r["discharge_velocity"] for r in s], "o-", label=e)
+            right.plot(gradient, [100 * r["heave"] for r in s], "o-", label=e)
+            for axis in (left, right):
+                axis.axvline(1.65 * (1 - s[0]["porosity"]), linestyle=":", color="grey")
+        left.set_xlabel("hydraulic gradient i")
+        left.set_ylabel("discharge velocity [m/s]")
+        right.set_xlabel("hydraulic gradient i")
+        right.set_ylabel("heave [%]")
+        right.set_yscale("log")
+        left.legend()
+        right.set_title("dotted: Terzaghi's i_c at each initial porosity", fontsize=9)
+        figure.tight_layout()
+        figure.savefig(os.path.join(OUT, "seepage.png"), dpi=120)
+    return write_summary(OUT, "Upward seepage to fluidization (seed 003), both engines", checks, notes)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

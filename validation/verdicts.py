@@ -1,0 +1,96 @@
+"""Checks with references, tolerances and verdicts, shared by the validation cases.
+
+A case collects Check rows (quicksand's value, the reference, where the reference comes from,
+the tolerance and how it is applied) and calls write_summary(), which writes
+  summary.csv   one row per check: name, value, reference, source, tolerance, verdict
+  summary.md    the same as a table, the case's notes below it
+and returns the process exit code: 0 when every check passed, 1 when one failed. A row whose
+reference cannot be compared at matched settings is written with the verdict "reported" and the
+reason, and does not decide the exit code.
+"""
+import csv
+import math
+import os
+from dataclasses import dataclass
+
+
+@dataclass
+class Check:
+    name: str
+    value: float
+    reference: float
+    source: str
+    # "relative": |value - reference| <= tolerance |reference|; "absolute": <= tolerance;
+    # "at most" / "at least": value <= reference (+ tolerance) / value >= reference (- tolerance);
+    # "reported": no verdict (the source says why).
+    kind: str = "relative"
+    tolerance: float = 0.0
+    unit: str = ""
+
+    def passed(self):
+        if self.kind == "reported":
+            return None
+        if not (math.isfinite(self.value) and math.isfinite(self.reference)):
+            return False
+        if self.kind == "relative":
+            return abs(self.value - self.reference) <= self.tolerance * abs(self.reference)
+        if self.kind == "absolute":
+            return abs(self.value - self.reference) <= self.tolerance
+        if self.kind == "at most":
+            return self.value <= self.reference + self.tolerance
+        if self.kind == "at least":
+            return self.value >= self.reference - self.tolerance
+        raise ValueError(f"unknown check kind {self.kind!r}")
+
+    def verdict(self):
+        passed = self.passed()
+        return "reported" if passed is None else ("pass" if passed else "FAIL")
+
+    def tolerance_text(self):
+        if self.kind == "reported":
+            return "-"
+        if self.kind == "relative":
+            return f"{100 * self.tolerance:g}%"
+        if self.kind == "absolute":
+            return f"+-{self.tolerance:g} {self.unit}".strip()
+        return f"{self.kind} reference" + (f" + {self.tolerance:g}" if self.tolerance else "")
+
+
+def number(v):
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def write_summary(directory, title, checks, notes=()):
+    """Writes summary.csv and summary.md into directory, prints the table; returns the exit code."""
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, "summary.csv"), "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["check", "value", "reference", "unit", "source", "tolerance", "verdict"])
+        for c in checks:
+            writer.writerow([c.name, repr(c.value), repr(c.reference), c.unit, c.source, c.tolerance_text(), c.verdict()])
+    lines = [f"# {title}", "", "| check | quicksand | reference | tolerance | verdict | source |", "|---|---|---|---|---|---|"]
+    for c in checks:
+        unit = f" {c.unit}" if c.unit else ""
+        lines.append(f"| {c.name} | {number(c.value)}{unit} | {number(c.reference)}{unit} | {c.tolerance_text()} | "
+                     f"{'**FAIL**' if c.verdict() == 'FAIL' else c.verdict()} | {c.source} |")
+    failed = [c for c in checks if c.passed() is False]
+    lines += ["", f"{len(checks) - len(failed)} of {len(checks)} checks without a failure; "
+              f"{'all passed' if not failed else 'FAILED: ' + ', '.join(c.name for c in failed)}.", ""]
+    lines += list(notes)
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(directory, "summary.md"), "w") as f:
+        f.write(text)
+    print(text)
+    return 1 if failed else 0
+
+
+def plotting():
+    """matplotlib's pyplot on a file-only backend, or None (with a note) where it is missing."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as pyplot
+        return pyplot
+    except ImportError:
+        print("matplotlib is missing (./setup installs python3-matplotlib): no plots")
+        return None
