@@ -2,11 +2,13 @@
 // (every default filled) and the physics it switches on. Writes nothing.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "commands.hpp"
 #include "quicksand/coupling/particle_cells.hpp"
 #include "quicksand/dem/from_scene.hpp"
+#include "quicksand/dem/size_sampler.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -14,14 +16,22 @@
 namespace quicksand::cli {
 namespace {
 
+// A count to three significant figures: 1.23e+06, 4,365 below ten thousand as it is.
+std::string formatted_count(double count) {
+  char text[32];
+  std::snprintf(text, sizeof text, count < 1e4 ? "%.0f" : "%.3g", count);
+  return text;
+}
+
 // The DEM step a run will take: the smallest sphere of each phase's sizes sets the contact time.
-void print_dem_step(const scene::Scene& s) {
+// Returns the DEM steps per fluid step (0 where the settings are refused).
+long print_dem_step(const scene::Scene& s) {
   dem::DemSettings settings;
   try {
     settings = dem::dem_settings(s);
   } catch (const std::invalid_argument& error) {
     std::cout << "DEM: " << error.what() << "\n";
-    return;
+    return 0;
   }
   const double contact_time = dem::scene_contact_time(s, settings);
   const double stable = settings.time_step_safety * contact_time;
@@ -30,10 +40,47 @@ void print_dem_step(const scene::Scene& s) {
   std::cout << "DEM: contact time " << contact_time << " s of the smallest sphere, stable step " << stable << " s ("
             << settings.time_step_safety << " of it); " << substeps << " DEM steps of " << s.time.dt / static_cast<double>(substeps)
             << " s per fluid step of " << s.time.dt << " s\n";
+  return substeps;
 }
 
 }  // namespace
 namespace {
+
+// What the run pays for, in counts (the benchmarks give the cost of each: validation/benchmark_*):
+// cells and unknowns, the steps to time.end at the largest step, and for CFD-DEM the spheres the
+// initial regions hold and the DEM steps they take.
+void print_cost(const scene::Scene& s, long dem_substeps) {
+  const long cells = s.mesh.cell_count();
+  const auto phases = static_cast<long>(s.solids.size()) + 1;
+  const double steps = std::ceil(s.time.end / (s.time.adaptive ? s.time.dt_max : s.time.dt) * (1.0 - 1e-12));
+  std::cout << "cost: " << cells << " cells x " << phases << " phases";
+  if (s.model == scene::Model::tfm) {
+    const long unknowns = phases * s.domain.dimension + phases;  // velocities, pressure, solids fractions
+    std::cout << " (" << unknowns << " unknowns a cell in the coupled iteration's system), at least " << steps
+              << " steps to time.end at " << (s.time.adaptive ? "dt_max" : "the fixed dt") << ": " << formatted_count(steps * static_cast<double>(cells))
+              << " cell-steps\n";
+    return;
+  }
+  // The spheres: each region's solids volume over the mean sphere's, per phase.
+  double spheres = 0.0;
+  for (const scene::InitialRegion& region : s.initial.regions) {
+    double volume = 1.0;
+    for (int a = 0; a < s.domain.dimension; ++a) {
+      const double low = std::max(region.box.min[a], s.domain.origin[static_cast<std::size_t>(a)]);
+      const double high = std::min(region.box.max[a], s.domain.origin[static_cast<std::size_t>(a)] + s.domain.length[static_cast<std::size_t>(a)]);
+      volume *= std::max(0.0, high - low);
+    }
+    for (std::size_t m = 0; m < s.solids.size(); ++m) {
+      const scene::SolidPhase& phase = s.solids[m];
+      const double mean = phase.size_distribution ? dem::SizeSampler(*phase.size_distribution).mean_volume()
+                                                  : M_PI / 6.0 * std::pow(phase.diameter, 3);
+      spheres += region.eps_s.at(m) * volume / mean;
+    }
+  }
+  std::cout << ", about " << formatted_count(spheres) << " spheres (the regions' solids volume over the mean sphere's), " << steps
+            << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(spheres * steps * static_cast<double>(dem_substeps))
+            << " particle-steps\n";
+}
 
 void print_mesh(const scene::Scene& s) {
   const char* axis_names[3] = {"x", "y", "z"};
@@ -119,14 +166,16 @@ int check_command(const std::vector<std::string>& arguments) {
     for (const auto& line : physics.describe()) std::cout << line << "\n";
     print_mesh(s);
     print_patches(s);
+    long dem_substeps = 0;
     if (s.model == scene::Model::cfd_dem) {
       const coupling::CellSizeCheck cells = coupling::check_cell_size(s);
       std::cout << "fluid cells: the smallest " << cells.smallest_cell << " m, " << cells.ratio() << " of the largest particle diameter ("
                 << cells.largest_diameter << " m)\n";
       const std::string warning = cells.warning(file);
       if (!warning.empty()) std::cerr << warning << "\n";
-      print_dem_step(s);
+      dem_substeps = print_dem_step(s);
     }
+    print_cost(s, dem_substeps);
     std::cout << "scene OK\n";
     return 0;
   } catch (const InputError& error) {

@@ -19,6 +19,7 @@ SizeSampler::SizeSampler(const scene::SizeDistribution& distribution) : sieves_(
     const double mean_cube = high > low ? (std::pow(high, 4) - std::pow(low, 4)) / (4.0 * (high - low)) : low * low * low;
     // Spheres per unit mass in the class go as 1/mean(d^3).
     number_fractions_.push_back(fractions[i] / mean_cube);
+    mean_cubes_.push_back(mean_cube);
     total += fractions[i];
   }
   if (std::abs(total - 1.0) > 1e-6)
@@ -32,6 +33,12 @@ SizeSampler::SizeSampler(const scene::SizeDistribution& distribution) : sieves_(
     cumulative_.push_back(running);
   }
   cumulative_.back() = 1.0;
+}
+
+double SizeSampler::mean_volume() const {
+  double mean_cube = 0.0;
+  for (std::size_t i = 0; i < number_fractions_.size(); ++i) mean_cube += number_fractions_[i] * mean_cubes_[i];
+  return M_PI / 6.0 * mean_cube;
 }
 
 SizeSampler SizeSampler::single(double diameter) { return SizeSampler(scene::SizeDistribution{{diameter, diameter}, {1.0}}); }

@@ -179,6 +179,14 @@ TEST_CASE("every example scene passes quicksand check", "[scene][examples][cli]"
   const auto column = testing::run_quicksand("check \"" + (examples / "upward_seepage_column.toml").string() + "\"");
   CHECK_THAT(column.out, Contains("2.22222 of the largest particle diameter") && Contains("contact time 2.839") &&
                              Contains("18 DEM steps of 5.55556e-06 s per fluid step"));
+  // The cost: 8 x 8 x 16 mm of sand at eps_s = 0.62 over the mean sphere of the sieve curve
+  // (number-weighted mean of d^3 over the classes, uniform in d: 1,536; the settled packing has
+  // 1,527), 3 s in steps of 1e-4 s of 18 DEM steps each.
+  CHECK_THAT(column.out, Contains("cost: 24 cells x 2 phases, about 1536 spheres") && Contains("30000 fluid steps to time.end of 18 DEM steps each"));
+  // The coarse pipe: 97 x 45 cells, 2 phases: 2 x 2 velocities + 1 pressure + 1 fraction = 6 unknowns a cell;
+  // 0.25 s at dt_max = 1e-3 s.
+  const auto coarse = testing::run_quicksand("check \"" + (examples / "leaking_pipe_2d_coarse.toml").string() + "\"");
+  CHECK_THAT(coarse.out, Contains("cost: 4365 cells x 2 phases (6 unknowns a cell in the coupled iteration's system), at least 250 steps"));
 }
 
 TEST_CASE("the DEM wall's material is the first solid's, with the keys [dem.wall] gives replaced", "[scene][dem]") {

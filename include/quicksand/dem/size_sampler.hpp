@@ -35,10 +35,13 @@ class SizeSampler {
   double largest_diameter() const { return sieves_.back(); }
   // Number fraction of class i: the mass fraction over the class's mean sphere volume, normalised.
   const std::vector<double>& number_fractions() const { return number_fractions_; }
+  // The mean volume of a drawn sphere [m3]: pi/6 times the number-weighted mean of d^3.
+  double mean_volume() const;
 
  private:
   std::vector<double> sieves_;
   std::vector<double> number_fractions_;
+  std::vector<double> mean_cubes_;  // per class: the mean of d^3 [m3]
   std::vector<double> cumulative_;
 };
 
