@@ -25,7 +25,9 @@ function(quicksand_test_folder folder library)
     QUICKSAND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     QUICKSAND_EXECUTABLE="$<TARGET_FILE:quicksand>")
   add_dependencies(test_${folder} quicksand)
-  catch_discover_tests(test_${folder} TEST_PREFIX "${folder}: ")
+  # A name that does not reach Catch whole (CMake splits a ';' out of it) matches no test case
+  # and would pass without running: refused.
+  catch_discover_tests(test_${folder} TEST_PREFIX "${folder}: " PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
 endfunction()
 
 quicksand_test_folder(closures quicksand_closures)
@@ -41,9 +43,11 @@ quicksand_test_folder(protocol quicksand_core)
 
 # The two-fluid cases once more with the segregated outer coupling in every scene (the scenes'
 # own is anderson): each verification holds for every coupling (tests/support/coupling_option.hpp).
-catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, segregated: " EXTRA_ARGS -- -test_coupling segregated)
+catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, segregated: " EXTRA_ARGS -- -test_coupling segregated
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
 # And with the coupled iteration (every equation of a sweep solved as one system).
-catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled: " EXTRA_ARGS -- -test_coupling coupled)
+catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled: " EXTRA_ARGS -- -test_coupling coupled
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"

@@ -180,15 +180,26 @@ void write_checkpoint(const std::filesystem::path& path, MPI_Comm comm, const Ch
     }
     file.close(Where{part, ""}, "close the file");
   });
+  // The vectors through PETSc's viewer, every rank its part. A file gone meanwhile (a directory
+  // removed, a full disk) is an output error like the writers', HDF5's own report kept quiet.
   PetscViewer viewer = nullptr;
-  QS_CHECK(PetscViewerHDF5Open(comm, part.c_str(), FILE_MODE_APPEND, &viewer));
-  QS_CHECK(PetscViewerHDF5PushGroup(viewer, state_group));
-  for (const CheckpointVector& v : vectors) {
-    const NamedForViewer named(v.vector, v.name);
-    QS_CHECK(VecView(v.vector, viewer));
+  QS_CHECK(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));  // PETSc's message goes into the exception alone
+  QuietHdf5Errors quiet;
+  try {
+    QS_CHECK(PetscViewerHDF5Open(comm, part.c_str(), FILE_MODE_APPEND, &viewer));
+    QS_CHECK(PetscViewerHDF5PushGroup(viewer, state_group));
+    for (const CheckpointVector& v : vectors) {
+      const NamedForViewer named(v.vector, v.name);
+      QS_CHECK(VecView(v.vector, viewer));
+    }
+    QS_CHECK(PetscViewerHDF5PopGroup(viewer));
+    QS_CHECK(PetscViewerDestroy(&viewer));
+  } catch (const std::runtime_error& e) {
+    if (viewer != nullptr) PetscViewerDestroy(&viewer);
+    PetscPopErrorHandler();
+    throw OutputError("cannot write the fields into " + part.string() + ": " + e.what());
   }
-  QS_CHECK(PetscViewerHDF5PopGroup(viewer));
-  QS_CHECK(PetscViewerDestroy(&viewer));
+  QS_CHECK(PetscPopErrorHandler());
   on_rank_zero(comm, [&] {
     std::error_code error;
     std::filesystem::rename(part, path, error);

@@ -46,6 +46,14 @@ std::string column_list(const std::vector<CsvColumn>& columns) {
   return list;
 }
 
+// The folder of a CSV file, made when missing.
+void make_parent(const std::filesystem::path& path) {
+  if (!path.has_parent_path()) return;
+  std::error_code error;
+  std::filesystem::create_directories(path.parent_path(), error);
+  if (error) throw OutputError("cannot make the folder " + path.parent_path().string() + ": " + error.message());
+}
+
 [[noreturn]] void fail_io(const std::filesystem::path& path, const std::string& action) {
   throw OutputError("cannot " + action + " " + path.string() + ": " + std::strerror(errno));
 }
@@ -97,7 +105,7 @@ std::string csv_header(const std::vector<CsvColumn>& columns) {
 
 CsvWriter::CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns)
     : path_(std::move(path)), columns_(checked_columns(path_, std::move(columns))) {
-  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path());
+  make_parent(path_);
   file_.reset(std::fopen(path_.c_str(), "wb"));
   if (!file_) fail_io(path_, "create");
   std::setvbuf(file_.get(), nullptr, _IONBF, 0);
@@ -106,7 +114,7 @@ CsvWriter::CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns)
 
 CsvWriter::CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns, CsvRestart restart)
     : path_(std::move(path)), columns_(checked_columns(path_, std::move(columns))) {
-  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path());
+  make_parent(path_);
   const std::string header = csv_header(columns_);
   std::string text = header + "\n";
   if (std::filesystem::exists(path_)) text += kept_rows(path_, header, columns_.size(), restart.time);
@@ -121,12 +129,15 @@ CsvWriter::CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns,
         std::fflush(rewritten.get()) != 0) {
       const int error = errno;
       rewritten.reset();
-      std::filesystem::remove(temporary);
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
       errno = error;
       fail_io(temporary, "write");
     }
   }
-  std::filesystem::rename(temporary, path_);
+  std::error_code renamed;
+  std::filesystem::rename(temporary, path_, renamed);
+  if (renamed) throw OutputError("cannot rename " + temporary.string() + " to " + path_.filename().string() + ": " + renamed.message());
   file_.reset(std::fopen(path_.c_str(), "ab"));
   if (!file_) fail_io(path_, "open");
   std::setvbuf(file_.get(), nullptr, _IONBF, 0);

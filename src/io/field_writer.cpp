@@ -293,7 +293,9 @@ class H5Output {
   void commit() {
     fields_.close(Where{temporary_path(), "/fields"}, "close the group");
     file_.close(Where{temporary_path(), ""}, "close the file");
-    std::filesystem::rename(temporary_path(), final_path_);
+    std::error_code error;
+    std::filesystem::rename(temporary_path(), final_path_, error);
+    if (error) throw OutputError("cannot rename " + temporary_path().string() + " to " + final_path_.filename().string() + ": " + error.message());
     temporary_.release();
   }
 

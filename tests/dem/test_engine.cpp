@@ -208,21 +208,29 @@ TEST_CASE("periodic positions wrap at a rebuild, and a moving wall pushes", "[de
                   std::invalid_argument);
 }
 
-TEST_CASE("a sphere over a wall's opening falls through it and is taken out; its neighbours keep their springs", "[dem][boundaries]") {
+namespace {
+
+// A floor at z = 0 with a slot 2 mm wide around x = 6 mm, in an 8 x 4 mm box open below.
+DemSettings slotted_floor() {
   DemSettings settings = open_box(ContactLaw::hertz_mindlin, sand(0.6, 0.5));
   settings.domain.origin = Vector3(0, 0, -5e-3);
   settings.domain.length = Vector3(8e-3, 4e-3, 10e-3);
   settings.gravity = Vector3(0, 0, -9.81);
-  // A floor at z = 0 with a slot 2 mm wide around x = 6 mm.
   PlaneWall floor{2, false, 0.0, 0.0, {}};
   floor.openings.push_back({{5e-3, 7e-3}, {0.0, 4e-3}});
   settings.walls = {floor};
   settings.time_step = 2e-6;
+  return settings;
+}
+
+}  // namespace
+
+TEST_CASE("a sphere over a wall's opening falls through it, and the spheres beside it stay on the wall", "[dem][boundaries]") {
   Particles p;
-  p.add_sphere(Vector3(1.5e-3, 2e-3, radius), radius, density, 0);  // two on the floor, touching
+  p.add_sphere(Vector3(1.5e-3, 2e-3, radius), radius, density, 0);  // on the floor
   p.add_sphere(Vector3(2.5e-3, 2e-3, radius), radius, density, 0, Vector3(0.01, 0, 0));
   p.add_sphere(Vector3(6e-3, 2e-3, 1e-3), radius, density, 0);       // over the slot
-  DemEngine engine(settings, p);
+  DemEngine engine(slotted_floor(), p);
   // Free fall from z = 1 mm to z = -3 mm: sqrt(2 * 4 mm / g) = 28.6 ms.
   engine.run(15000);
   const auto index_of = [&](std::int64_t id) {
@@ -233,17 +241,31 @@ TEST_CASE("a sphere over a wall's opening falls through it and is taken out; its
   const Particles& q = engine.particles();
   CHECK(q.position[index_of(2)].z() == Approx(1e-3 - 0.5 * 9.81 * 0.03 * 0.03).epsilon(1e-6));  // fell freely through
   CHECK(q.position[index_of(0)].z() == Approx(radius).epsilon(1e-3));                          // held by the floor
+  CHECK(q.position[index_of(1)].z() == Approx(radius).epsilon(1e-3));
+}
+
+TEST_CASE("taking a sphere out keeps the other spheres' contact springs", "[dem][boundaries]") {
+  // Two spheres on the floor pressed 1 um into each other, sliding past each other along y, and a
+  // third over the slot: after a few steps their contact and both floor contacts hold springs.
+  Particles p;
+  p.add_sphere(Vector3(1.5e-3, 2e-3, radius), radius, density, 0, Vector3(0, 0.01, 0));
+  p.add_sphere(Vector3(2.499e-3, 2e-3, radius), radius, density, 0, Vector3(0, -0.01, 0));
+  p.add_sphere(Vector3(6e-3, 2e-3, 1e-3), radius, density, 0);
+  DemEngine engine(slotted_floor(), p);
+  engine.run(20);
   const ContactHistory before = engine.contact_history();
-  REQUIRE(before.pairs.size() == 1);  // the pair on the floor
-  std::vector<bool> out(q.size(), false);
-  out[index_of(2)] = true;
+  REQUIRE(before.pairs.size() == 1);
+  REQUIRE(before.walls.size() == 2);
+  std::vector<bool> out(engine.particles().size(), false);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = engine.particles().id[i] == 2;
   CHECK(engine.remove_spheres(out) == 1);
   REQUIRE(engine.particles().size() == 2);
-  CHECK(index_of(2) == 2);
   const ContactHistory after = engine.contact_history();
   REQUIRE(after.pairs.size() == 1);
+  CHECK(after.pairs[0].first == before.pairs[0].first);
   CHECK(after.pairs[0].spring == before.pairs[0].spring);
-  CHECK(after.walls.size() == before.walls.size());
+  REQUIRE(after.walls.size() == 2);
+  for (std::size_t w = 0; w < 2; ++w) CHECK(after.walls[w].spring == before.walls[w].spring);
   engine.run(100);  // and it goes on
   CHECK(engine.particles().position[0].z() == Approx(radius).epsilon(1e-3));
 }

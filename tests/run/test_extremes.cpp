@@ -199,6 +199,8 @@ TEST_CASE("a run whose output directory is removed while it runs stops with exit
   INFO(message);
   CHECK(testing::read_text(work.path() / "code.txt") == "2\n");
   CHECK_THAT(message, Contains("[output.directory] \"" + output.string() + "\": the run's outputs can no longer be written"));
-  CHECK_THAT(message, Contains("No such file or directory"));
+  // The file that could not be made, in the directory that went (the system's reason after it
+  // depends on which call found it gone: HDF5's stat, or the open).
+  CHECK_THAT(message, Contains("can no longer be written (") && Contains(output.string() + "/"));
   CHECK(message.find('\n') == message.size() - 1);
 }
