@@ -154,6 +154,23 @@ void require_listed_files_read(const fs::path& directory) {
   CHECK(items > 0);
 }
 
+// `quicksand run SCENE --quiet`, killed with SIGKILL after `seconds` of wall time.
+void run_killed_after(const fs::path& scene, double seconds) {
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(QUICKSAND_EXECUTABLE, "quicksand", "run", scene.c_str(), "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+}
+
 }  // namespace
 
 TEST_CASE("a two-fluid run continued from its checkpoint repeats the uninterrupted run bit for bit", "[run][restart]") {
@@ -201,19 +218,7 @@ TEST_CASE("a two-fluid run killed at any moment continues from its last checkpoi
     INFO("killed at " << moment << " of the run's wall time");
     const fs::path killed = work.path() / ("killed_" + std::to_string(static_cast<int>(100 * moment)));
     const fs::path killed_scene = write_scene(work.path(), killed.filename().string() + ".toml", scene(killed));
-    const pid_t child = fork();
-    REQUIRE(child >= 0);
-    if (child == 0) {
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(QUICKSAND_EXECUTABLE, "quicksand", "run", killed_scene.c_str(), "--quiet", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::duration<double>(moment * run_seconds));
-    ::kill(child, SIGKILL);
-    int status = 0;
-    ::waitpid(child, &status, 0);
+    run_killed_after(killed_scene, moment * run_seconds);
     // Whatever the kill left is readable, and a restart takes it to the end (a run killed before
     // its first checkpoint has none: it starts again).
     if (fs::exists(killed / "fields.xmf")) require_listed_files_read(killed);
@@ -458,19 +463,7 @@ TEST_CASE("a CFD-DEM run killed at any moment continues from its last checkpoint
     const fs::path killed_scene = write_scene(work.path(), killed.filename().string() + ".toml", column_scene(killed, 0.2));
     fs::create_directories(killed);
     fs::copy_file(whole / "packing.txt", killed / "packing.txt");
-    const pid_t child = fork();
-    REQUIRE(child >= 0);
-    if (child == 0) {
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(QUICKSAND_EXECUTABLE, "quicksand", "run", killed_scene.c_str(), "--quiet", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::duration<double>(moment * run_seconds));
-    ::kill(child, SIGKILL);
-    int status = 0;
-    ::waitpid(child, &status, 0);
+    run_killed_after(killed_scene, moment * run_seconds);
     const bool has_checkpoint = fs::exists(killed / "checkpoint.h5");
     const testing::ProgramResult resumed =
         testing::run_quicksand("run \"" + killed_scene.string() + "\" --quiet " + (has_checkpoint ? "--restart" : "--overwrite"));
