@@ -25,6 +25,10 @@ CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settin
     fluid_.forces({{p.position, p.radius}, p.velocity}, fluid_force_);
     for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
   });
+  // The particles in the cells from the start: the fluid's state at t = 0, and the run's outputs
+  // there, hold the bed (the first step deposits them again, where they still are).
+  fluid_.deposit(particle_view());
+  sorts_located_ = dem_.statistics().sorts;
 }
 
 namespace {

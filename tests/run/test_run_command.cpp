@@ -536,6 +536,12 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
     if (energy[k] < energy[calmest]) calmest = k;
   CAPTURE(calmest, energy[calmest]);
   CHECK(-floor[calmest] == Approx(spheres * buoyant_weight_each).epsilon(0.02));
+  // The fluid's state at t = 0 holds the bed already: the lower two cell layers (the spheres fill
+  // 0-4.5 mm of 8) are packed, the top layer clear water.
+  const io::StoredField start = io::read_field(out / "fields_000000.h5", "eps_f");
+  REQUIRE(start.values.size() == 16);
+  for (std::size_t c = 0; c < 4; ++c) CHECK(start.values[c] < 0.6);
+  for (std::size_t c = 12; c < 16; ++c) CHECK(start.values[c] == 1.0);
   const io::StoredField position = io::read_field(out / "particles_000000.h5", "/particles/position");
   double moment = 0.0;
   for (std::size_t i = 0; i < radius.values.size(); ++i) moment += buoyant_weight_each * position.values[3 * i + 2];
