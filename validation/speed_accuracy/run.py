@@ -2,8 +2,9 @@
 """The speed-accuracy trade on the leaking pipe at 27 kPa (seed 001): what a cheaper run costs.
 
 Runs the pipe's first END seconds in variants of mesh, time step and convection scheme, two at a
-time on two cores, and measures each against the reference run (the paper's mesh, its dt_max of
-1e-3 s and superbee) in the quantities seed 001 reports:
+time on two cores, and measures each against the baseline run (the paper's mesh, its dt_max of
+1e-3 s and superbee; a baseline, not a converged answer: its rows are 5 mm at the slot) in the
+quantities seed 001 reports:
   slot flow       the fluid volume flow through the slot at END (monitor_slot_flow.csv);
   excess pressure the centreline profile at END, its largest difference over the reference's peak;
   porosity        the centreline profile at END, its largest difference (absolute).
@@ -34,7 +35,7 @@ PAPER = os.path.join(ROOT, "examples", "leaking_pipe_2d.toml")
 COARSE = os.path.join(ROOT, "examples", "leaking_pipe_2d_coarse.toml")
 # name, scene, {key: value} replaced in the scene text ("key = ..." lines)
 VARIANTS = [
-    ("paper mesh (reference)", PAPER, {}),
+    ("paper mesh (baseline)", PAPER, {}),
     ("coarse mesh", COARSE, {}),
     ("coarse, dt_max 3e-4 s", COARSE, {"dt_max": "3.0e-4"}),
     ("coarse, dt_max 3e-3 s", COARSE, {"dt_max": "3.0e-3"}),
@@ -122,7 +123,7 @@ def main():
              "| variant | cells | wall [s] | slot flow | centreline p_excess (of the peak) | centreline porosity |", "|---|---|---|---|---|---|"]
     for name, n, seconds, e_flow, e_p, e_n in rows:
         lines.append(f"| {name} | {n} | {seconds:.0f} | {100 * e_flow:+.2f}% | {100 * e_p:.2f}% | {e_n:.4f} |")
-    lines += ["", "Errors against the reference run (the paper's mesh); wall times of two runs at a time on two cores."]
+    lines += ["", "Differences from the baseline run (the paper's mesh); wall times of two runs at a time on two cores."]
     text = "\n".join(lines) + "\n"
     with open(os.path.join(OUT, "speed_accuracy.md"), "w") as f:
         f.write(text)
