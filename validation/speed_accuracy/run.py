@@ -2,9 +2,9 @@
 """The speed-accuracy trade on the leaking pipe at 27 kPa (seed 001): what a cheaper run costs.
 
 Runs the pipe's first END seconds in variants of mesh, time step and convection scheme, two at a
-time on two cores, and measures each against the baseline run (the paper's mesh, its dt_max of
-1e-3 s and superbee; a baseline, not a converged answer: its rows are 5 mm at the slot) in the
-quantities seed 001 reports:
+time on two cores, and measures each against the reference run (the paper's columns, 0.155 mm at
+the slot, with the coarse example's rows, 0.73 mm at the slot: fine in both directions where the
+jet starts; dt_max 1e-3 s, superbee) in the quantities seed 001 reports:
   slot flow       the fluid volume flow through the slot at END (monitor_slot_flow.csv);
   excess pressure the centreline profile at END, its largest difference over the reference's peak;
   porosity        the centreline profile at END, its largest difference (absolute).
@@ -13,7 +13,7 @@ out/speed_accuracy.png (each error against wall time), and exits 1 when a run fa
 are reported, not judged: they are what the README's advice on settings rests on.
 
 Usage: python3 validation/speed_accuracy/run.py [--end T] [--no-run]
-About 4 minutes on two cores at the default END = 0.05 s.
+About 2 minutes on two cores at the default END = 0.05 s, 4 at 0.1 s.
 """
 import argparse
 import concurrent.futures
@@ -33,10 +33,15 @@ from verdicts import plotting  # noqa: E402
 
 PAPER = os.path.join(ROOT, "examples", "leaking_pipe_2d.toml")
 COARSE = os.path.join(ROOT, "examples", "leaking_pipe_2d_coarse.toml")
-# name, scene, {key: value} replaced in the scene text ("key = ..." lines)
+# The rows of the two examples: the coarse one's graded from 0.73 mm at the slot, the paper's 5 mm.
+GRADED_ROWS = "[mesh.y]\nzones = [\n  { length = 0.05, cells = 20, grading = 8.0 },\n  { length = 0.25, cells = 25 },\n]\n"
+UNIFORM_ROWS = "[mesh.y]\nzones = [{ length = 0.3, cells = 60 }]\n"
+# name, scene, {key: value} replaced in the scene text ("key = ..." lines; "[mesh.y]" the table)
 VARIANTS = [
-    ("paper mesh (baseline)", PAPER, {}),
+    ("fine columns and rows at the slot (reference)", PAPER, {"[mesh.y]": GRADED_ROWS}),
+    ("paper's mesh (5 mm rows)", PAPER, {}),
     ("coarse mesh", COARSE, {}),
+    ("coarse columns, 5 mm rows", COARSE, {"[mesh.y]": UNIFORM_ROWS}),
     ("coarse, dt_max 3e-4 s", COARSE, {"dt_max": "3.0e-4"}),
     ("coarse, dt_max 3e-3 s", COARSE, {"dt_max": "3.0e-3"}),
     ("coarse, upwind", COARSE, {"convection": '"upwind"'}),
@@ -47,7 +52,10 @@ def scene_text(scene, changes, directory):
     text = open(scene).read()
     text = re.sub(r'\ndirectory = "[^"]*"', f'\ndirectory = "{directory}"', text)
     for key, value in changes.items():
-        text, count = re.subn(rf"\n{key} = [^\n#]*", f"\n{key} = {value} ", text, count=1)
+        if key.startswith("["):  # a whole table
+            text, count = re.subn(r"\[mesh\.y\]\nzones = (\[[^\n]*\]\n|\[\n.*?\n\]\n)", lambda m: value, text, count=1, flags=re.S)
+        else:
+            text, count = re.subn(rf"\n{key} = [^\n#]*", f"\n{key} = {value} ", text, count=1)
         if count != 1:
             sys.exit(f"speed_accuracy: {scene} has no {key} to change")
     return text
@@ -123,7 +131,7 @@ def main():
              "| variant | cells | wall [s] | slot flow | centreline p_excess (of the peak) | centreline porosity |", "|---|---|---|---|---|---|"]
     for name, n, seconds, e_flow, e_p, e_n in rows:
         lines.append(f"| {name} | {n} | {seconds:.0f} | {100 * e_flow:+.2f}% | {100 * e_p:.2f}% | {e_n:.4f} |")
-    lines += ["", "Differences from the baseline run (the paper's mesh); wall times of two runs at a time on two cores."]
+    lines += ["", "Errors against the reference run (the first row); wall times of two runs at a time on two cores."]
     text = "\n".join(lines) + "\n"
     with open(os.path.join(OUT, "speed_accuracy.md"), "w") as f:
         f.write(text)
