@@ -49,8 +49,12 @@ def run(scene, engine, directory, end):
     text = re.sub(r'\ndirectory = "[^"]*"', "", text)
     text = text.replace("[output]\n", f'[output]\ndirectory = "{directory}"\n', 1) if "[output]\n" in text else \
         text + f'\n[output]\ndirectory = "{directory}"\n'
-    # A relative packing file (CFD-DEM) is read from beside the scene: keep it there.
-    copy = os.path.join(os.path.dirname(os.path.abspath(scene)), f".side_by_side_{engine}_{os.path.basename(scene)}")
+    # The copy goes into the output folder; a relative packing file (the one path a scene reads
+    # from beside itself) is made absolute so that it still names the same file.
+    here = os.path.dirname(os.path.abspath(scene))
+    text = re.sub(r'\nfile = "([^"/][^"]*)"', lambda m: f'\nfile = "{os.path.join(here, m.group(1))}"', text)
+    os.makedirs(directory, exist_ok=True)
+    copy = os.path.join(os.path.dirname(directory), f"{engine}.toml")
     with open(copy, "w") as f:
         f.write(text)
     command = [QUICKSAND, "run", copy, "--model", engine, "--overwrite", "--quiet"] + (["--end", str(end)] if end else [])
@@ -58,8 +62,6 @@ def run(scene, engine, directory, end):
     started = time.time()
     result = subprocess.run(command, capture_output=True, text=True)
     elapsed = time.time() - started
-    os.remove(copy)
-    os.makedirs(directory, exist_ok=True)
     with open(os.path.join(directory, "run.log"), "w") as f:
         f.write(result.stdout + result.stderr)
     if result.returncode != 0:

@@ -191,8 +191,7 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM dm = grid_.phase_dm();
   scatter_iterate(state, old, k);
-  QS_CHECK(DMGlobalToLocalBegin(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
-  QS_CHECK(DMGlobalToLocalEnd(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
+  QS_CHECK(DMGlobalToLocal(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
 
   OuterIterationReport report;
   QS_CHECK(MatZeroEntries(coupled_matrix_));
@@ -218,10 +217,7 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
       });
     }
   }
-  double weight = 0;
-  QS_CHECK(MPI_Allreduce(&momentum_weight_, &weight, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
-  scale += weight;
-  report.momentum_residual = scale > 0 ? residual / scale : residual;
+  report.momentum_residual = normalised_momentum_residual(residual, scale);
   assemble_coupled_continuity(dt, report.continuity_residual, report.solids_residual);
   QS_CHECK(MatAssemblyBegin(coupled_matrix_, MAT_FINAL_ASSEMBLY));
   QS_CHECK(MatAssemblyEnd(coupled_matrix_, MAT_FINAL_ASSEMBLY));

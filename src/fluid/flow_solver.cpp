@@ -750,10 +750,7 @@ void FlowSolver::correct(FlowState& state) {
 void FlowSolver::scatter_iterate(const FlowState& state, const FlowState& old, const FlowCoefficients& k) {
   const int dim = grid_.dimension();
   DM dm = grid_.phase_dm();
-  auto to_local = [](DM from, Vec global, Vec local) {
-    QS_CHECK(DMGlobalToLocalBegin(from, global, INSERT_VALUES, local));
-    QS_CHECK(DMGlobalToLocalEnd(from, global, INSERT_VALUES, local));
-  };
+  auto to_local = [](DM from, Vec global, Vec local) { QS_CHECK(DMGlobalToLocal(from, global, INSERT_VALUES, local)); };
   to_local(dm, state.fractions, local_fractions_);
   to_local(dm, old.fractions, local_old_fractions_);
   to_local(dm, k.viscosity, local_viscosity_);
@@ -783,14 +780,19 @@ void FlowSolver::add_momentum_residual(Vec velocity, double& residual, double& s
   scale += norm;
 }
 
+double FlowSolver::normalised_momentum_residual(double residual, double scale) const {
+  // sum |M u - b| over sum |diag(M) u| (MFiX), plus the weight of the phases so that a state
+  // at rest is measured against the forces it balances.
+  double weight = 0;
+  QS_CHECK(MPI_Allreduce(&momentum_weight_, &weight, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  scale += weight;
+  return scale > 0 ? residual / scale : residual;
+}
+
 OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old, const FlowCoefficients& k, double dt) {
   const int dim = grid_.dimension();
   DM dm = grid_.phase_dm();
   scatter_iterate(state, old, k);
-  auto to_local = [](DM from, Vec global, Vec local) {
-    QS_CHECK(DMGlobalToLocalBegin(from, global, INSERT_VALUES, local));
-    QS_CHECK(DMGlobalToLocalEnd(from, global, INSERT_VALUES, local));
-  };
 
   OuterIterationReport report;
   double residual = 0, scale = 0;
@@ -808,16 +810,11 @@ OuterIterationReport FlowSolver::iterate(FlowState& state, const FlowState& old,
     QS_CHECK(KSPGetIterationNumber(momentum_ksp_, &iterations));
     report.momentum_iterations += iterations;
   }
-  // sum |M u - b| over sum |diag(M) u| (MFiX), plus the weight of the phases so that a state
-  // at rest is measured against the forces it balances.
-  double weight = 0;
-  QS_CHECK(MPI_Allreduce(&momentum_weight_, &weight, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
-  scale += weight;
-  report.momentum_residual = scale > 0 ? residual / scale : residual;
+  report.momentum_residual = normalised_momentum_residual(residual, scale);
 
   for (int a = 0; a < dim; ++a) {
-    to_local(dm, state.velocity[a], local_velocity_[a]);
-    to_local(dm, d_[a], local_d_[a]);
+    QS_CHECK(DMGlobalToLocal(dm, state.velocity[a], INSERT_VALUES, local_velocity_[a]));
+    QS_CHECK(DMGlobalToLocal(dm, d_[a], INSERT_VALUES, local_d_[a]));
   }
   assemble_pressure_correction(dt);
   PetscReal imbalance = 0;

@@ -125,10 +125,10 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
   std::cout << "; " << scene.output.probes.size() << " probe" << (scene.output.probes.size() == 1 ? "" : "s") << ", "
             << scene.output.monitors.size() << " monitor" << (scene.output.monitors.size() == 1 ? "" : "s") << "\n";
-  // An equilibrium bed's fractions are the balance's, not the regions' eps_s: say by how much.
   if (start_time > 0.0)
     std::cout << "  restarted from " << io::checkpoint_path(scene.output.directory).string() << " at t = " << formatted("%.9g", start_time)
               << " s\n";
+  // An equilibrium bed's fractions are the balance's, not the regions' eps_s: say by how much.
   else if (scene.initial.bed_state == scene::BedState::equilibrium && initial_mass_change != 0.0)
     std::cout << "  initial bed: balanced against its buoyant weight (bed_state = \"equilibrium\"): solids mass "
               << formatted("%+.3g", 100.0 * initial_mass_change) << "% against the regions' eps_s\n";

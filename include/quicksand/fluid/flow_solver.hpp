@@ -141,6 +141,9 @@ class FlowSolver {
   // After assemble_momentum: momentum_residual_ = M u - b, its 1-norm added to `residual` and
   // that of diag(M) u to `scale`.
   void add_momentum_residual(Vec velocity, double& residual, double& scale);
+  // The momentum residual of every axis's sums: residual / (scale + the ranks' momentum_weight_).
+  // Collective.
+  double normalised_momentum_residual(double residual, double scale) const;
   // The coupled system's layout: per point, u of phase m along axis a at m * dim + a, then p,
   // then the fraction of each solid m >= 1.
   PetscInt coupled_velocity(int m, int a) const { return m * grid_.dimension() + a; }
