@@ -76,16 +76,52 @@ void FlowSolver::create_coupled_system() {
   // it comes. The factorisation is most of the cost (80% of a coarse leaking pipe run when each
   // iteration made its own), and the matrix changes little from one iteration, or one step, to
   // the next: an old one preconditions GMRES until GMRES needs more than a few iterations on it.
-  // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, ...).
+  // With coupled_preconditioner = "ilu", GMRES on ILU(1) of each rank's rows instead (block
+  // Jacobi): a tenth of a triangular solve of the LU's per iteration for a few times the
+  // iterations, the factorisation fresh each time. ILU(0) loses the pressure rows' zero diagonal
+  // to the shift and diverges (the coarse leaking pipe's first step); ILU(2) and (3) cost more per
+  // iteration than they save.
+  // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, and
+  // -coupled_sub_pc_factor_levels for the blocks of "ilu").
+  const bool ilu = settings_.coupled_preconditioner == scene::CoupledPreconditioner::ilu;
   QS_CHECK(KSPCreate(grid_.comm(), coupled_ksp_.out()));
   QS_CHECK(KSPSetOptionsPrefix(coupled_ksp_, "coupled_"));
   QS_CHECK(KSPSetType(coupled_ksp_, KSPGMRES));
-  QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, stale_factorisation_iterations));
+  QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT,
+                            ilu ? incomplete_factorisation_iterations : stale_factorisation_iterations));
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
-  QS_CHECK(PCSetType(pc, PCLU));
-  QS_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  if (ilu) {
+    QS_CHECK(KSPGMRESSetRestart(coupled_ksp_, incomplete_factorisation_restart));
+    QS_CHECK(PCSetType(pc, PCBJACOBI));
+  } else {
+    QS_CHECK(PCSetType(pc, PCLU));
+    QS_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  }
   QS_CHECK(KSPSetFromOptions(coupled_ksp_));
+}
+
+void FlowSolver::configure_coupled_blocks() {
+  // The blocks exist once the KSP is set up, and are factorised at the solve: ILU(1), its zero
+  // pivots (the fluid continuity rows hold no pressure) shifted, then the sub-options read so a
+  // user's -coupled_sub_* still decide.
+  QS_CHECK(KSPSetUp(coupled_ksp_));
+  PC pc = nullptr;
+  QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
+  PetscBool block_jacobi = PETSC_FALSE;
+  QS_CHECK(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCBJACOBI, &block_jacobi));
+  if (!block_jacobi) return;  // a user's -coupled_pc_type
+  PetscInt blocks = 0;
+  KSP* block_ksps = nullptr;
+  QS_CHECK(PCBJacobiGetSubKSP(pc, &blocks, nullptr, &block_ksps));
+  for (PetscInt b = 0; b < blocks; ++b) {
+    PC block = nullptr;
+    QS_CHECK(KSPGetPC(block_ksps[b], &block));
+    QS_CHECK(PCSetType(block, PCILU));
+    QS_CHECK(PCFactorSetLevels(block, 1));
+    QS_CHECK(PCFactorSetShiftType(block, MAT_SHIFT_NONZERO));
+    QS_CHECK(KSPSetFromOptions(block_ksps[b]));
+  }
 }
 
 void FlowSolver::coupled_row_begin(const GridIndex& g, PetscInt row) {
@@ -223,10 +259,13 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   QS_CHECK(MatAssemblyEnd(coupled_matrix_, MAT_FINAL_ASSEMBLY));
 
   QS_CHECK(KSPSetOperators(coupled_ksp_, coupled_matrix_, coupled_matrix_));
+  const bool ilu = settings_.coupled_preconditioner == scene::CoupledPreconditioner::ilu;
+  if (ilu && !coupled_factorised_) configure_coupled_blocks();
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
-  // On the factorisation of an earlier iteration while it serves; on a new one when it did not,
-  // or when the last solve needed many iterations on it.
-  for (bool reusing : {coupled_factorised_ && !refactorise_coupled_, false}) {
+  // On the LU factorisation of an earlier iteration while it serves; on a new one when it did
+  // not, or when the last solve needed many iterations on it. An incomplete factorisation is
+  // made new each time.
+  for (bool reusing : {!ilu && coupled_factorised_ && !refactorise_coupled_, false}) {
     QS_CHECK(KSPSetReusePreconditioner(coupled_ksp_, reusing ? PETSC_TRUE : PETSC_FALSE));
     QS_CHECK(VecSet(coupled_correction_, 0.0));
     QS_CHECK(KSPSolve(coupled_ksp_, coupled_rhs_, coupled_correction_));

@@ -18,6 +18,7 @@ FlowSettings flow_settings(const scene::Scene& scene, std::vector<double> phase_
   settings.convection = scene.numerics.convection;
   settings.fraction_convection = scene.numerics.fraction_convection;
   settings.coupled = scene.numerics.coupling == scene::OuterCoupling::coupled;
+  settings.coupled_preconditioner = scene.numerics.coupled_preconditioner;
   return settings;
 }
 

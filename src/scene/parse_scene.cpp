@@ -546,6 +546,12 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
             "a setting of the anderson coupling, and this scene's coupling is \"" + coupling + "\"",
             "no anderson_depth with coupling = \"" + coupling + "\", or coupling = \"anderson\"");
+  const std::string preconditioner = nu.choice_or("coupled_preconditioner", "lu", {"lu", "ilu"});
+  scene.numerics.coupled_preconditioner = preconditioner == "ilu" ? CoupledPreconditioner::ilu : CoupledPreconditioner::lu;
+  if (scene.numerics.coupling != OuterCoupling::coupled && nu.has("coupled_preconditioner"))
+    nu.fail("coupled_preconditioner", "\"" + preconditioner + "\"",
+            "a setting of the coupled coupling's linear solve, and this scene's coupling is \"" + coupling + "\"",
+            "no coupled_preconditioner with coupling = \"" + coupling + "\", or coupling = \"coupled\"");
   // MFiX's defaults are 0.8, 0.5 and 0.5. With the drag implicit in the momentum blocks and the
   // stalled-step watch, 0.7 and 0.8 converge the same steps in fewer outer iterations (the jet
   // benchmark: 11.6 a step against 18.6; the coarse leaking pipe: 20.5 against 25.9).

@@ -116,6 +116,8 @@ std::string_view to_string(PatchType v) {
   return "";
 }
 std::string_view to_string(PressureReference v) { return v == PressureReference::excess ? "excess" : "gauge"; }
+std::string_view to_string(CoupledPreconditioner v) { return v == CoupledPreconditioner::lu ? "lu" : "ilu"; }
+
 std::string_view to_string(OuterCoupling v) {
   switch (v) {
     case OuterCoupling::segregated: return "segregated";
@@ -257,6 +259,7 @@ std::string to_toml(const Scene& s) {
   w.key("extrapolate_first_iterate", s.numerics.extrapolate_first_iterate);
   w.text("coupling", to_string(s.numerics.coupling));
   if (s.numerics.coupling == OuterCoupling::anderson) w.key("anderson_depth", s.numerics.anderson_depth);
+  if (s.numerics.coupling == OuterCoupling::coupled) w.text("coupled_preconditioner", to_string(s.numerics.coupled_preconditioner));
   const std::string closure_factors = "frictional_viscosity = " + number(s.numerics.under_relaxation.frictional_viscosity) +
                                       ", granular_temperature = " + number(s.numerics.under_relaxation.granular_temperature) + " }";
   if (s.numerics.coupling == OuterCoupling::coupled)

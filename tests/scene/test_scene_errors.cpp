@@ -68,6 +68,9 @@ const BrokenScene broken_scenes[] = {
     {"bad_anderson_depth.toml",
      "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
      "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},
+    {"bad_coupled_preconditioner.toml",
+     "bad_coupled_preconditioner.toml:47:26 [numerics.coupled_preconditioner] \"ilu\": a setting of the coupled coupling's linear solve, and "
+     "this scene's coupling is \"anderson\". Allowed: no coupled_preconditioner with coupling = \"anderson\", or coupling = \"coupled\"."},
     {"bad_coupled_relaxation.toml",
      "bad_coupled_relaxation.toml:47:33 [numerics.under_relaxation.momentum] 0.7: a factor of the segregated sweep's solves, and the "
      "coupled iteration solves them together, unrelaxed. Allowed: frictional_viscosity and granular_temperature only with coupling = "

@@ -1,6 +1,7 @@
 #pragma once
 // The solver tests run once with each scene's own outer coupling, and once more with the PETSc
-// options `-test_coupling segregated` and `-test_coupling coupled` (or anderson) after `--`, which overrides it in every scene
+// options `-test_coupling segregated`, `-test_coupling coupled` and `-test_coupling coupled-ilu` (the coupled
+// iteration with coupled_preconditioner = "ilu"; or anderson) after `--`, which overrides it in every scene
 // they parse: each verification holds for every coupling (tests/CMakeLists.txt registers the runs).
 #include <petscsys.h>
 
@@ -22,10 +23,12 @@ inline scene::Scene with_test_coupling(scene::Scene s) {
       s.numerics.coupling = scene::OuterCoupling::segregated;
     else if (coupling == "anderson")
       s.numerics.coupling = scene::OuterCoupling::anderson;
-    else if (coupling == "coupled")
+    else if (coupling == "coupled" || coupling == "coupled-ilu")
       s.numerics.coupling = scene::OuterCoupling::coupled;
     else
-      throw std::invalid_argument("-test_coupling " + coupling + ": segregated, anderson or coupled");
+      throw std::invalid_argument("-test_coupling " + coupling + ": segregated, anderson, coupled or coupled-ilu");
+    s.numerics.coupled_preconditioner =
+        coupling == "coupled-ilu" ? scene::CoupledPreconditioner::ilu : scene::CoupledPreconditioner::lu;
   }
   return s;
 }

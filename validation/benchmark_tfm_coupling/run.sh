@@ -2,8 +2,9 @@
 # The outer couplings of the two-fluid model side by side, on the scenes where the outer
 # iteration is the cost: the coarse leaking pipe (packed, frictional) at 10 and 27 kPa,
 # polydispersity PSD1 (four solid phases), and the jet benchmark as it is and at MFiX's settings.
-# Each scene runs with numerics.coupling = "segregated", "anderson" and "coupled" (or the
-# couplings in $COUPLINGS), one rank, and the script prints one line per run: steps (retried),
+# Each scene runs with numerics.coupling = "segregated", "anderson" and "coupled", and "coupled"
+# with coupled_preconditioner = "ilu" (named coupled-ilu; or the couplings in $COUPLINGS), one
+# rank, and the script prints one line per run: steps (retried),
 # outer and linear iterations per step,
 # mean dt, microseconds per cell per step and wall seconds per simulated second.
 #   validation/benchmark_tfm_coupling/run.sh [--quick]
@@ -22,19 +23,21 @@ trap 'rm -rf "$out"' EXIT
 # scene name, end time, pressure (or "" to keep the scene's)
 run_scene() {
   local scene=$1 name=$2 end=$3 pressure=${4:-}
-  for coupling in ${COUPLINGS:-segregated anderson coupled}; do
-    local file="$out/$name-$coupling.toml"
-    sed -e "s|^directory = .*|directory = \"$out/$name-$coupling\"|" \
+  for variant in ${COUPLINGS:-segregated anderson coupled coupled-ilu}; do
+    local coupling=${variant%-ilu}
+    local file="$out/$name-$variant.toml"
+    sed -e "s|^directory = .*|directory = \"$out/$name-$variant\"|" \
         -e "s|^\[numerics\]|[numerics]\ncoupling = \"$coupling\"|" "$scene" > "$file"
     if [ "$coupling" = coupled ]; then sed -i '/^under_relaxation = /d' "$file"; fi
+    if [ "$variant" = coupled-ilu ]; then sed -i 's|^coupling = "coupled"|&\ncoupled_preconditioner = "ilu"|' "$file"; fi
     if [ -n "$pressure" ]; then
       sed -i "s|^pressure = 27.0e3 |pressure = $pressure |" "$file"
       grep -q "^pressure = $pressure " "$file" || { echo "$scene: no 27 kPa slot pressure to change" >&2; exit 2; }
     fi
     grep -q "^coupling = \"$coupling\"" "$file" || { echo "$scene: no [numerics] table to set the coupling in" >&2; exit 2; }
     local line
-    line=$("$exe" run "$file" --end "$end" --quiet 2>&1 | grep '^summary:') || { echo "$name ($coupling): the run failed" >&2; exit 1; }
-    printf '%-28s %-10s %s\n' "$name" "$coupling" "${line#summary: }"
+    line=$("$exe" run "$file" --end "$end" --quiet 2>&1 | grep '^summary:') || { echo "$name ($variant): the run failed" >&2; exit 1; }
+    printf '%-28s %-12s %s\n' "$name" "$variant" "${line#summary: }"
   done
 }
 

@@ -64,6 +64,7 @@ struct FlowSettings {
   // The whole linearised system of a sweep solved at once (numerics.coupling = "coupled"): built
   // with the solver, used by iterate_coupled().
   bool coupled = false;
+  scene::CoupledPreconditioner coupled_preconditioner = scene::CoupledPreconditioner::lu;
   // A body force on the fluid per unit volume at a point [N/m3] (manufactured solutions); none when empty.
   std::function<std::array<double, 3>(const std::array<double, 3>& x)> fluid_body_force;
 };
@@ -199,6 +200,11 @@ class FlowSolver {
   // solve; at the second the solve is repeated on a new one.
   static constexpr PetscInt refactorise_after_iterations = 8;
   static constexpr PetscInt stale_factorisation_iterations = 30;
+  // GMRES on ILU(1): restarted after 60 (the coarse leaking pipe at 27 kPa needs about 30 a
+  // solve, the paper's mesh about 110), given up after 400.
+  static constexpr PetscInt incomplete_factorisation_restart = 60;
+  static constexpr PetscInt incomplete_factorisation_iterations = 400;
+  void configure_coupled_blocks();
 };
 
 }  // namespace quicksand

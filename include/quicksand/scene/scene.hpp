@@ -164,6 +164,8 @@ struct UnderRelaxation {
 };
 
 enum class OuterCoupling { segregated, anderson, coupled };
+// What GMRES on the coupled iteration's system is preconditioned with.
+enum class CoupledPreconditioner { lu, ilu };
 
 struct Numerics {
   Convection convection;           // momentum
@@ -186,6 +188,11 @@ struct Numerics {
   // sweeps kept). Both converge to the same solution of the same discrete equations.
   OuterCoupling coupling = OuterCoupling::anderson;
   int anderson_depth = 5;
+  // The coupled coupling's linear solve: `lu`, GMRES on a sparse LU factorisation (MUMPS) kept
+  // while it serves; `ilu`, GMRES on a fresh incomplete factorisation ILU(1) each iteration
+  // (per rank: block Jacobi across ranks), cheaper per solve and slower to converge as the mesh
+  // grows (numbers in the README).
+  CoupledPreconditioner coupled_preconditioner = CoupledPreconditioner::lu;
 };
 
 struct Probe {
@@ -323,6 +330,7 @@ std::string_view to_string(PatchType);
 std::string_view to_string(PressureReference);
 std::string_view to_string(Convection);
 std::string_view to_string(OuterCoupling);
+std::string_view to_string(CoupledPreconditioner);
 std::string_view to_string(VoidFraction);
 
 }  // namespace quicksand::scene
