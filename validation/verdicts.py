@@ -53,11 +53,15 @@ class Check:
             return f"{100 * self.tolerance:g}%"
         if self.kind == "absolute":
             return f"+-{self.tolerance:g} {self.unit}".strip()
-        return f"{self.kind} reference" + (f" + {self.tolerance:g}" if self.tolerance else "")
+        sign = "-" if self.kind == "at least" else "+"
+        return f"{self.kind} reference" + (f" {sign} {self.tolerance:g}" if self.tolerance else "")
 
 
 def number(v):
-    return f"{v:.4g}" if isinstance(v, float) else str(v)
+    """A value for the table; "-" for a reference that is not a number (a reported row's)."""
+    if isinstance(v, float):
+        return f"{v:.4g}" if math.isfinite(v) else "-"
+    return str(v)
 
 
 def write_summary(directory, title, checks, notes=()):
@@ -71,7 +75,8 @@ def write_summary(directory, title, checks, notes=()):
     lines = [f"# {title}", "", "| check | quicksand | reference | tolerance | verdict | source |", "|---|---|---|---|---|---|"]
     for c in checks:
         unit = f" {c.unit}" if c.unit else ""
-        lines.append(f"| {c.name} | {number(c.value)}{unit} | {number(c.reference)}{unit} | {c.tolerance_text()} | "
+        reference = number(c.reference) + (unit if math.isfinite(c.reference) else "")
+        lines.append(f"| {c.name} | {number(c.value)}{unit} | {reference} | {c.tolerance_text()} | "
                      f"{'**FAIL**' if c.verdict() == 'FAIL' else c.verdict()} | {c.source} |")
     failed = [c for c in checks if c.passed() is False]
     lines += ["", f"{len(checks) - len(failed)} of {len(checks)} checks without a failure; "
