@@ -28,18 +28,21 @@ class Check:
     unit: str = ""
 
     def passed(self):
+        """True, False, or None for a reported row. A Python bool: a value read with numpy or
+        h5py compares to a numpy bool, which `is False` does not match."""
         if self.kind == "reported":
             return None
-        if not (math.isfinite(self.value) and math.isfinite(self.reference)):
+        value, reference = float(self.value), float(self.reference)
+        if not (math.isfinite(value) and math.isfinite(reference)):
             return False
         if self.kind == "relative":
-            return abs(self.value - self.reference) <= self.tolerance * abs(self.reference)
+            return bool(abs(value - reference) <= self.tolerance * abs(reference))
         if self.kind == "absolute":
-            return abs(self.value - self.reference) <= self.tolerance
+            return bool(abs(value - reference) <= self.tolerance)
         if self.kind == "at most":
-            return self.value <= self.reference + self.tolerance
+            return bool(value <= reference + self.tolerance)
         if self.kind == "at least":
-            return self.value >= self.reference - self.tolerance
+            return bool(value >= reference - self.tolerance)
         raise ValueError(f"unknown check kind {self.kind!r}")
 
     def verdict(self):

@@ -57,6 +57,49 @@ CellLayout::AxisSpan CellLayout::span_along(int axis, double x, double r) const 
   return span;
 }
 
+double sphere_fraction_below(double s) {
+  if (s <= -1.0) return 0.0;
+  if (s >= 1.0) return 1.0;
+  return (1.0 + s) * (1.0 + s) * (2.0 - s) / 4.0;
+}
+
+void CellLayout::axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out) const {
+  out.clear();
+  const std::vector<double>& nodes = nodes_[static_cast<std::size_t>(axis)];
+  const std::size_t n = nodes.size() - 1;
+  const bool periodic = periodic_[static_cast<std::size_t>(axis)];
+  const double low = nodes.front(), high = nodes.back(), length = high - low;
+  if (periodic && (x < low || x >= high)) {
+    x = low + std::fmod(x - low, length);
+    if (x < low) x += length;
+  }
+  const auto add = [&](std::size_t cell, double share) {
+    if (share <= 0.0) return;
+    for (auto& entry : out)
+      if (entry.first == cell) {
+        entry.second += share;
+        return;
+      }
+    out.emplace_back(cell, share);
+  };
+  // Each image of the sphere across a periodic side (the centre is in the box, so one on each
+  // side at most), and the cells each image reaches; beyond a wall the outermost cell's faces
+  // reach to infinity.
+  const std::array<double, 3> periodic_shifts{-length, 0.0, length}, no_shift{0.0, 0.0, 0.0};
+  for (const double shift : periodic ? periodic_shifts : no_shift) {
+    const double centre = x + shift;
+    if (periodic && (centre + r <= low || centre - r >= high)) continue;
+    const std::size_t first = centre - r <= low ? 0 : index_along(axis, std::min(centre - r, high));
+    const std::size_t last = centre + r >= high ? n - 1 : index_along(axis, std::max(centre + r, low));
+    for (std::size_t c = first; c <= last; ++c) {
+      const double face_low = (c == 0 && !periodic) ? -std::numeric_limits<double>::infinity() : nodes[c];
+      const double face_high = (c + 1 == n && !periodic) ? std::numeric_limits<double>::infinity() : nodes[c + 1];
+      add(c, sphere_fraction_below((face_high - centre) / r) - sphere_fraction_below((face_low - centre) / r));
+    }
+    if (!periodic) break;
+  }
+}
+
 std::size_t CellLayout::cell_of(const std::array<double, 3>& x) const {
   const std::size_t i = index_along(0, x[0]), j = index_along(1, x[1]), k = index_along(2, x[2]);
   return (k * cells(1) + j) * cells(0) + i;
@@ -130,6 +173,14 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
     };
     if (method == scene::VoidFraction::centroid) {
       add(layout.cell_of(centre), 1.0);
+      first_[p + 1] = cell_.size();
+      continue;
+    }
+    if (method == scene::VoidFraction::smooth) {
+      for (int a = 0; a < 3; ++a) layout.axis_shares(a, centre[static_cast<std::size_t>(a)], r, axis_shares_[static_cast<std::size_t>(a)]);
+      for (const auto& [k, share_z] : axis_shares_[2])
+        for (const auto& [j, share_y] : axis_shares_[1])
+          for (const auto& [i, share_x] : axis_shares_[0]) add(layout.index(i, j, k), share_x * share_y * share_z);
       first_[p + 1] = cell_.size();
       continue;
     }

@@ -644,7 +644,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
             "a DEM step of at least time.dt / 100000 = " + format_number(scene.time.dt / 100000.0) + " s, or 0 to choose");
   scene.dem.time_step_safety = de.number_or("time_step_safety", 0.2, Range{0.0, 1.0, true, false, "-"});
   scene.dem.skin = de.number_or("skin", 0.3, positive("-, fraction of the largest diameter"));
-  scene.dem.void_fraction = de.choice_or("void_fraction", "divided", {"divided", "centroid"}) == "divided" ? VoidFraction::divided : VoidFraction::centroid;
+  const std::string void_fraction = de.choice_or("void_fraction", "divided", {"divided", "smooth", "centroid"});
+  scene.dem.void_fraction = void_fraction == "divided" ? VoidFraction::divided
+                          : void_fraction == "smooth"  ? VoidFraction::smooth
+                                                       : VoidFraction::centroid;
   scene.dem.substeps = static_cast<int>(de.integer_or("substeps", 0, 0, 100000));
   scene.dem.wall = phases > 0 ? scene.solids.front().dem : DemMaterial{};
   if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"), scene.dem.wall);

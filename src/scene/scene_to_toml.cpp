@@ -136,7 +136,14 @@ std::string_view to_string(Convection v) {
   }
   return "";
 }
-std::string_view to_string(VoidFraction v) { return v == VoidFraction::divided ? "divided" : "centroid"; }
+std::string_view to_string(VoidFraction v) {
+  switch (v) {
+    case VoidFraction::centroid: return "centroid";
+    case VoidFraction::divided: return "divided";
+    case VoidFraction::smooth: return "smooth";
+  }
+  return "";
+}
 
 std::string to_toml(const Scene& s) {
   const int n = s.domain.dimension;

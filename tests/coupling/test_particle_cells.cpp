@@ -1,4 +1,4 @@
-// Which fluid cells a sphere's volume belongs to (centroid and divided void fraction).
+// Which fluid cells a sphere's volume belongs to (centroid, divided and smooth void fraction).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -111,6 +111,63 @@ TEST_CASE("divided void fraction conserves each sphere's volume: faces, corners,
   CHECK(((periodic[0] % 4 == 0 && periodic[1] % 4 == 3) || (periodic[0] % 4 == 3 && periodic[1] % 4 == 0)));
   // Into the wall: all of it in the cells of the lowest layer (k = 0).
   for (std::size_t c : cells.cells_of(4)) CHECK(c / 16 == 0);
+}
+
+TEST_CASE("smooth void fraction: the share beyond a face is the spherical cap's, and moves continuously", "[coupling]") {
+  // The same scan as the divided rule's above: here the share is the cap's volume fraction to
+  // round-off at every position, and a step of R/400 moves it by at most the cap's largest slope
+  // (3/4 of the sphere per radius, at the centre) times the step, where the 100-point rule jumps
+  // by 0.01 as a sample point crosses.
+  const CellLayout layout(uniform_mesh({2, 1, 1}, 4e-3), {false, false, false});
+  const double R = 0.6e-3;
+  double worst = 0, largest_step = 0, last = -1;
+  for (int step = -400; step <= 400; ++step) {
+    const double h = R * step / 400.0;
+    Cloud cloud;
+    cloud.add(4e-3 - h, 2e-3, 2e-3, R);
+    ParticleCells cells;
+    cells.update(layout, cloud.spheres(), scene::VoidFraction::smooth);
+    double share_beyond = 0, total = 0;
+    for (std::size_t e = 0; e < cells.cells_of(0).size(); ++e) {
+      total += cells.shares_of(0)[e];
+      if (cells.cells_of(0)[e] == 1) share_beyond += cells.shares_of(0)[e];
+    }
+    CHECK(total == Approx(1.0).epsilon(1e-14));
+    worst = std::max(worst, std::abs(share_beyond - beyond_plane(h, R)));
+    if (last >= 0) largest_step = std::max(largest_step, std::abs(share_beyond - last));
+    last = share_beyond;
+  }
+  CHECK(worst <= 1e-14);
+  CHECK(largest_step <= 0.75 / 400.0 * (1.0 + 1e-9));
+  CHECK(coupling::sphere_fraction_below(0.0) == 0.5);
+  CHECK(coupling::sphere_fraction_below(-0.5) == Approx(0.15625).epsilon(1e-15));  // (1/2)^2 (5/2) / 4
+  CHECK(coupling::sphere_fraction_below(-2.0) == 0.0);
+  CHECK(coupling::sphere_fraction_below(2.0) == 1.0);
+}
+
+TEST_CASE("smooth void fraction: the product of the axes' shares at a corner, across a periodic side and into a wall", "[coupling]") {
+  // 4 mm cells, x periodic. At the corner of eight cells, centred on it, each cell holds an
+  // eighth (the product's (1/2)^3; the exact overlap is an eighth too, by symmetry). Across the
+  // periodic side at x = 0, 0.1 mm past it: the cap beyond x = 0 lies in the last cell along x.
+  // Pressed 0.2 mm into the wall at z = 0: all of it in the lowest layer.
+  const CellLayout layout(uniform_mesh({4, 4, 4}, 4e-3), {true, false, false});
+  Cloud cloud;
+  cloud.add(8e-3, 8e-3, 8e-3, 0.9e-3);
+  cloud.add(0.1e-3, 6e-3, 6e-3, 0.7e-3);
+  cloud.add(10e-3, 10e-3, 0.4e-3, 0.6e-3);
+  ParticleCells cells;
+  cells.update(layout, cloud.spheres(), scene::VoidFraction::smooth);
+  REQUIRE(cells.cells_of(0).size() == 8);
+  for (double share : cells.shares_of(0)) CHECK(share == Approx(0.125).epsilon(1e-14));
+  const auto periodic = cells.cells_of(1);
+  REQUIRE(periodic.size() == 2);
+  for (std::size_t e = 0; e < 2; ++e) {
+    const double expected = periodic[e] % 4 == 3 ? beyond_plane(0.1e-3, 0.7e-3) : 1.0 - beyond_plane(0.1e-3, 0.7e-3);
+    CHECK(cells.shares_of(1)[e] == Approx(expected).epsilon(1e-13));
+  }
+  for (std::size_t c : cells.cells_of(2)) CHECK(c / 16 == 0);
+  const auto wall = cells.shares_of(2);
+  CHECK(std::accumulate(wall.begin(), wall.end(), 0.0) == Approx(1.0).epsilon(1e-14));
 }
 
 TEST_CASE("gathering from cells is the transpose of depositing to them", "[coupling]") {

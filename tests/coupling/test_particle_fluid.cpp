@@ -55,7 +55,7 @@ TEST_CASE("CFD-DEM fluid through a fixed lattice of particles: the pressure grad
   const double d = 1.9e-3, U = 2.0e-3, rho_f = 1000.0, mu_f = 1.0e-3, g = 9.81;
   const double eps_s = 8.0 * M_PI / 6.0 * d * d * d / (4e-3 * 4e-3 * 4e-3), eps_f = 1.0 - eps_s;  // 0.449 solids
   for (const char* law : {"ergun", "di-felice", "syamlal-obrien"})
-    for (const char* method : {"centroid", "divided"}) {
+    for (const char* method : {"centroid", "divided", "smooth"}) {
       CAPTURE(law, method);
       const scene::Scene s = scene::parse_scene(column_scene(law, method), "column.toml");
       coupling::ParticleFluid fluid(PETSC_COMM_WORLD, s);
@@ -97,11 +97,11 @@ TEST_CASE("CFD-DEM fluid through a random packing: the pressure drop is the two-
   // scene, a uniform bed at that fraction, has the drag law's gradient beta U / eps_f^2 (its
   // fixed-bed test checks that to 1e-8). The particles' cells hold fractions that scatter about
   // the mean (0.29 to 0.31 here), and the drag is convex in the fraction, so the bed's excess
-  // pressure drop is a little above the uniform bed's: 0.8% (centroid) and 1.2% (divided) here;
+  // pressure drop is a little above the uniform bed's: 0.8% (centroid), 1.2% (divided and smooth) here;
   // with 1 mm spheres (cells of 4 diameters, fractions 0.26 to 0.34) it is 3.7 to 4.7%. The
   // 2% agreement asked of the two engines holds where the cells hold enough particles.
   const double d = 0.5e-3, U = 2.0e-3, rho_f = 1000.0, mu_f = 1.0e-3, g = 9.81, fraction = 0.3;
-  for (const char* method : {"centroid", "divided"}) {
+  for (const char* method : {"centroid", "divided", "smooth"}) {
     CAPTURE(method);
     const scene::Scene s = scene::parse_scene(column_scene("syamlal-obrien", method), "column.toml");
     dem::Domain domain;

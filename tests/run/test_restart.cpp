@@ -171,6 +171,13 @@ void run_killed_after(const fs::path& scene, double seconds) {
   ::waitpid(child, &status, 0);
 }
 
+// A kill that came after the run's last checkpoint, the one at its end (on a loaded machine the
+// killed run can outpace the timed one), left a finished run: its --restart is refused because
+// there is nothing left to run, and its files are the whole run's.
+bool run_had_finished(const testing::ProgramResult& restart) {
+  return restart.exit_code == 2 && restart.err.find("not before the end") != std::string::npos;
+}
+
 }  // namespace
 
 TEST_CASE("a two-fluid run continued from its checkpoint repeats the uninterrupted run bit for bit", "[run][restart]") {
@@ -226,7 +233,7 @@ TEST_CASE("a two-fluid run killed at any moment continues from its last checkpoi
     const testing::ProgramResult resumed =
         testing::run_quicksand("run \"" + killed_scene.string() + "\" --quiet " + (has_checkpoint ? "--restart" : "--overwrite"));
     INFO(resumed.out << resumed.err);
-    REQUIRE(resumed.exit_code == 0);
+    REQUIRE((resumed.exit_code == 0 || run_had_finished(resumed)));
     require_same_files(whole, killed);
     require_listed_files_read(killed);
   }
@@ -468,7 +475,7 @@ TEST_CASE("a CFD-DEM run killed at any moment continues from its last checkpoint
     const testing::ProgramResult resumed =
         testing::run_quicksand("run \"" + killed_scene.string() + "\" --quiet " + (has_checkpoint ? "--restart" : "--overwrite"));
     INFO(resumed.out << resumed.err);
-    REQUIRE(resumed.exit_code == 0);
+    REQUIRE((resumed.exit_code == 0 || run_had_finished(resumed)));
     require_same_cfd_dem_files(whole, killed);
   }
 }

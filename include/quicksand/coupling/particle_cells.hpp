@@ -3,9 +3,13 @@
 //
 // A sphere's volume is shared among fluid cells, either all of it to the cell that holds its
 // centre (the centroid method: cheap, but the cell's solid fraction jumps as a sphere crosses a
-// face), or divided among the cells its volume overlaps (the divided method: a fixed set of
-// sample points of equal volume inside the sphere, each counted in the cell that holds it, as
-// CFDEM's divided void fraction does). The same shares then carry every per-particle quantity to
+// face), or divided among the cells its volume overlaps: by a fixed set of sample points of
+// equal volume inside the sphere, each counted in the cell that holds it (the divided method, as
+// CFDEM's divided void fraction does: a cell's fraction still moves in steps of a hundredth of a
+// sphere as the points cross a face), or by the exact volume of the sphere between each pair of
+// a cell's faces along each axis, the shares the product over the three axes (the smooth method:
+// continuous in the sphere's position, exact where one face cuts the sphere, the product an
+// approximation where two or three do). The same shares then carry every per-particle quantity to
 // the cells (solids volume, momentum, drag coefficient) and bring cell values back to the
 // particles, so what the fluid receives and what the particles feel are each other's transpose:
 // the fluid's drag reaction is minus the sum of the particles' drags to round-off.
@@ -16,6 +20,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,6 +52,11 @@ class CellLayout {
   };
   AxisSpan span_along(int axis, double x, double r) const;
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return (k * cells(1) + j) * cells(0) + i; }
+  // The share of a sphere of radius r centred at x (along one axis) in each cell along that axis
+  // it reaches: the sphere's volume between the cell's two faces over its whole volume (a part
+  // beyond a wall counts in the cell next to it, one beyond a periodic side in the other end's
+  // cell). Replaces `out`'s contents; the shares sum to 1.
+  void axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out) const;
 
  private:
   std::size_t index_along(int axis, double x) const;
@@ -89,7 +99,12 @@ class ParticleCells {
  private:
   std::vector<std::size_t> first_, cell_;
   std::vector<double> share_;
+  std::array<std::vector<std::pair<std::size_t, double>>, 3> axis_shares_;  // the smooth method's, kept between spheres
 };
+
+// The fraction of a sphere's volume below a plane at s radii from its centre (s in [-1, 1]): the
+// spherical cap's (1 + s)^2 (2 - s) / 4, 0 below the sphere and 1 above it.
+double sphere_fraction_below(double s);
 
 // Fluid cells against particles: unresolved CFD-DEM averages over cells that hold several
 // particles, and the papers keep cells at least 2-4 particle diameters wide (below that, a

@@ -24,7 +24,7 @@ enum class Slip { no_slip, free_slip };
 enum class PatchType { wall, pressure_inflow, velocity_inflow, pressure_outflow };
 enum class PressureReference { excess, gauge };  // excess over the initial hydrostatic pressure there, or as given
 enum class Convection { upwind, superbee, minmod, van_leer };
-enum class VoidFraction { centroid, divided };
+enum class VoidFraction { centroid, divided, smooth };
 
 struct Fluid {
   double density;    // rho_f [kg/m3]
