@@ -13,6 +13,7 @@
 #include "quicksand/coupling/run_cfd_dem.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/petsc.hpp"
+#include "quicksand/run/engine.hpp"
 #include "quicksand/scene/scene.hpp"
 #include "quicksand/tfm/run_two_fluid.hpp"
 
@@ -110,23 +111,14 @@ int run_command(const std::vector<std::string>& arguments) {
   try {
     const scene::Scene s = scene::load_scene(file, model);
     output_directory = s.output.directory.string();
-    if (s.model == scene::Model::cfd_dem) {
-      const coupling::CfdDemSummary summary = coupling::run_cfd_dem(s, options);
-      report(std::cout, "summary: " + summary.text() + "\n");
-      return 0;
-    }
-    const tfm::RunSummary summary = tfm::run_two_fluid(s, options);
-    report(std::cout, "summary: " + summary.text() + "\n");
+    const std::string summary = s.model == scene::Model::cfd_dem ? coupling::run_cfd_dem(s, options) : tfm::run_two_fluid(s, options);
+    report(std::cout, "summary: " + summary + "\n");
     return 0;
   } catch (const InputError& error) {
     report(std::cerr, std::string(error.what()) + "\n");
     return input_error_exit_code;
-  } catch (const coupling::CfdDemGaveUp& failure) {
-    report(std::cout, "summary: " + failure.summary.text() + "\n");
-    report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");
-    return gave_up_exit_code;
-  } catch (const tfm::RunGaveUp& failure) {
-    report(std::cout, "summary: " + failure.summary.text() + "\n");
+  } catch (const run::RunGaveUp& failure) {
+    report(std::cout, "summary: " + failure.summary + "\n");
     report(std::cerr, std::string("quicksand run: ") + failure.what() + "\n");
     return gave_up_exit_code;
   } catch (const OutputError& failure) {

@@ -8,6 +8,7 @@
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/fluid/initial_state.hpp"
+#include "quicksand/numerics/outer_convergence.hpp"
 
 namespace quicksand::coupling {
 namespace {
@@ -199,28 +200,27 @@ void ParticleFluid::write_deposit() {
 FluidStepReport ParticleFluid::advance(double dt) {
   FluidStepReport report;
   flow_.begin_step();
-  const double tolerance = scene_.numerics.tolerance;
+  numerics::OuterIteration outer_iteration(scene_.numerics.max_outer_iterations, scene_.numerics.tolerance);
   try {
-    for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
+    for (int outer = 1;; ++outer) {
       report.outer_iterations = outer;
       const OuterIterationReport flow = flow_.iterate(state_, old_, coefficients_, dt);
       flow_.apply_boundary_values(state_);
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;
       report.linear_iterations += flow.momentum_iterations + flow.pressure_iterations;
-      if (!std::isfinite(report.momentum_residual) || !std::isfinite(report.continuity_residual)) {
-        report.failure = "a residual is not finite";
-        break;
-      }
-      if (report.momentum_residual < tolerance && report.continuity_residual < tolerance) {
+      const numerics::OuterIteration::Verdict verdict = outer_iteration.judge(outer, {report.momentum_residual, report.continuity_residual});
+      if (verdict == numerics::OuterIteration::Verdict::converged) {
         report.converged = true;
         old_.copy_from(state_);
         update_cell_fields();
         return report;
       }
+      if (verdict == numerics::OuterIteration::Verdict::failed) {
+        report.failure = outer_iteration.failure();
+        break;
+      }
     }
-    if (report.failure.empty())
-      report.failure = "the outer iteration did not converge in " + std::to_string(scene_.numerics.max_outer_iterations) + " iterations";
   } catch (const NumericalFailure& failure) {
     report.failure = failure.what();
   }

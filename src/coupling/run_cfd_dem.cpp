@@ -3,7 +3,6 @@
 #include "quicksand/io/checkpoint.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -18,12 +17,11 @@
 #include "quicksand/io/run_output.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
 #include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/run/run.hpp"
 
 namespace quicksand::coupling {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 constexpr double pi = 3.14159265358979323846;
 
@@ -59,10 +57,7 @@ struct Schedule {
 
 // What the bed looks like now: its height and porosity from the solids' centroid (as the
 // two-fluid model reads its cells), and the fastest sphere.
-struct BedState {
-  double height = 0, porosity = 0, fastest_speed = 0;
-};
-BedState bed_state(const dem::Particles& p, const scene::Scene& scene) {
+run::BedReading bed_state(const dem::Particles& p, const scene::Scene& scene) {
   double volume = 0.0, moment = 0.0, fastest = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double v = 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
@@ -70,7 +65,7 @@ BedState bed_state(const dem::Particles& p, const scene::Scene& scene) {
     moment += v * p.position[i].z();
     fastest = std::max(fastest, p.velocity[i].norm());
   }
-  BedState bed;
+  run::BedReading bed;
   const double bottom = scene.domain.origin[2];
   bed.height = volume > 0.0 ? protocol::bed_height(bottom, moment / volume) : 0.0;
   bed.porosity = bed.height > 0.0 ? protocol::bed_porosity(volume, scene.domain.length[0] * scene.domain.length[1], bed.height) : 1.0;
@@ -100,7 +95,7 @@ class DemMonitors {
 
   void write(const CfdDem& coupled, double initial_height) {
     const dem::DemEngine& engine = coupled.dem();
-    const BedState bed = bed_state(engine.particles(), scene_);
+    const run::BedReading bed = bed_state(engine.particles(), scene_);
     row_ = {static_cast<double>(engine.particles().size()), static_cast<double>(coupled.removed()), engine.coordination_number(),
             engine.translational_kinetic_energy(), engine.rotational_kinetic_energy(),
             bed.fastest_speed, bed.height, bed.height / initial_height - 1.0, bed.porosity,
@@ -184,267 +179,234 @@ std::string CfdDemSummary::text() const {
          " wall s per simulated s" + (protocol.empty() ? "" : ", protocol: " + protocol);
 }
 
-CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options) {
-  const Clock::time_point started = Clock::now();
-  MPI_Comm comm = PETSC_COMM_WORLD;
-  int ranks = 1;
-  QS_CHECK(MPI_Comm_size(comm, &ranks));
-  if (ranks != 1)
-    throw InputError({"command line"}, "mpirun -n", std::to_string(ranks), "CFD-DEM runs on one MPI rank",
-                     "one rank (quicksand run without mpirun), or --model tfm");
-  const bool talk = !options.quiet;
-  const std::string file = scene.file.string();
-  if (scene.domain.dimension != 3)
-    throw InputError({file}, "domain.dimension", std::to_string(scene.domain.dimension), "CFD-DEM's particles are spheres in a 3D box",
-                     "dimension = 3, or --model tfm");
+namespace {
 
-  scene::TimeControl time = scene.time;
-  if (options.end_time) time.end = *options.end_time;
-  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options, comm);
-  std::optional<io::CheckpointRecord> checkpoint;
-  if (options.restart) checkpoint = io::read_run_checkpoint(scene, engine_name, time.end, comm);
-
-  // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
-  // stable one of the smallest sphere the sizes allow (what quicksand check prints).
-  dem::DemSettings settings;
-  try {
-    settings = dem::dem_settings(scene);
-  } catch (const std::invalid_argument& error) {
-    throw InputError({file}, "closures.contact", "", error.what(), "a scene the DEM engine can run");
-  }
-  settings.threads = options.threads;
-  const double contact_time = dem::scene_contact_time(scene, settings);
-  const double stable = settings.time_step_safety * contact_time;
-  const double wanted = scene.dem.time_step > 0.0 ? scene.dem.time_step : stable;
-  if (wanted > stable * (1.0 + 1e-12))
-    throw InputError({file}, "dem.time_step", formatted("%g", wanted), "above the largest stable DEM step " + formatted("%.4g", stable) + " s (" +
-                         formatted("%g", settings.time_step_safety) + " x the contact time " + formatted("%.4g", contact_time) + " s)",
-                     "a step of at most " + formatted("%.4g", stable) + " s, or 0 for that step");
-  const long substeps = scene.dem.substeps > 0 ? scene.dem.substeps : std::max(1L, static_cast<long>(std::ceil(time.dt / wanted * (1.0 - 1e-12))));
-  settings.time_step = time.dt / static_cast<double>(substeps);
-  if (settings.time_step > stable * (1.0 + 1e-12))
-    throw InputError({file}, "dem.substeps", std::to_string(substeps),
-                     "time.dt / substeps = " + formatted("%.4g", settings.time_step) + " s is above the largest stable DEM step " +
-                         formatted("%.4g", stable) + " s",
-                     "at least " + std::to_string(static_cast<long>(std::ceil(time.dt / stable))) + " substeps, or 0 to choose");
-
-  // The particles at t = 0, or at the checkpoint's time.
-  const std::filesystem::path packing_file = packing_path(scene);
-  if (talk) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
-  dem::ScenePacking packing;
-  if (checkpoint) {
+// CFD-DEM as a run's engine: fluid steps of the scene's fixed dt, each filled by whole DEM steps
+// with the fluid held (the last one only as many as reach the end), and no retry: a fluid step
+// that does not converge ends the run.
+class CfdDemEngine final : public run::Engine {
+ public:
+  CfdDemEngine(MPI_Comm comm, const scene::Scene& scene, const RunOptions& options, const run::Start& start)
+      : scene_(scene), time_(start.time), talk_(start.talk), start_time_(start.checkpoint ? start.checkpoint->number("time") : 0.0) {
+    const std::string file = scene.file.string();
+    // The DEM step, before anything is made: dt_fluid split into equal steps no longer than the
+    // stable one of the smallest sphere the sizes allow (what quicksand check prints).
     try {
-      packing.particles = CfdDem::saved_particles(*checkpoint);
-      CfdDem::saved_contacts(*checkpoint);  // read here for its message; resume() sets the springs
-    } catch (const std::runtime_error& error) {
-      throw InputError({file}, "--restart", checkpoint->file.string(), std::string("cannot restart from it: ") + error.what(),
-                       "the checkpoint.h5 of a CFD-DEM run of this scene");
+      settings_ = dem::dem_settings(scene);
+    } catch (const std::invalid_argument& error) {
+      throw InputError({file}, "closures.contact", "", error.what(), "a scene the DEM engine can run");
     }
-    packing.loaded = true;
-    if (talk)
-      std::cout << "  restarted from " << checkpoint->file.string() << " at t = " << formatted("%.9g", checkpoint->number("time")) << " s: "
-                << packing.particles.size() << " spheres\n";
-  } else {
-    packing = dem::scene_packing(scene, packing_file);
-  }
-  if (talk && !checkpoint) {
-    if (packing.loaded)
-      std::cout << "  packing: " << packing.particles.size() << " spheres read from " << packing_file.string() << "\n";
-    else
-      std::cout << "  packing: " << packing.particles.size() << " spheres inserted and settled in " << formatted("%.3g", packing.settle_time)
-                << " s (" << packing.settle_steps << " steps, " << formatted("%.3g", packing.settle_seconds) << " s of wall time), saved to "
-                << packing_file.string() << "\n";
+    settings_.threads = options.threads;
+    const double contact_time = dem::scene_contact_time(scene, settings_);
+    stable_ = settings_.time_step_safety * contact_time;
+    const double wanted = scene.dem.time_step > 0.0 ? scene.dem.time_step : stable_;
+    if (wanted > stable_ * (1.0 + 1e-12))
+      throw InputError({file}, "dem.time_step", formatted("%g", wanted),
+                       "above the largest stable DEM step " + formatted("%.4g", stable_) + " s (" +
+                           formatted("%g", settings_.time_step_safety) + " x the contact time " + formatted("%.4g", contact_time) + " s)",
+                       "a step of at most " + formatted("%.4g", stable_) + " s, or 0 for that step");
+    substeps_ = scene.dem.substeps > 0 ? scene.dem.substeps : std::max(1L, static_cast<long>(std::ceil(time_.dt / wanted * (1.0 - 1e-12))));
+    settings_.time_step = time_.dt / static_cast<double>(substeps_);
+    if (settings_.time_step > stable_ * (1.0 + 1e-12))
+      throw InputError({file}, "dem.substeps", std::to_string(substeps_),
+                       "time.dt / substeps = " + formatted("%.4g", settings_.time_step) + " s is above the largest stable DEM step " +
+                           formatted("%.4g", stable_) + " s",
+                       "at least " + std::to_string(static_cast<long>(std::ceil(time_.dt / stable_))) + " substeps, or 0 to choose");
+
+    // The particles at t = 0, or at the checkpoint's time.
+    const std::filesystem::path packing_file = packing_path(scene);
+    if (talk_) std::cout << "quicksand run: " << (scene.title.empty() ? file : scene.title) << "\n" << std::flush;
+    if (start.checkpoint) {
+      const io::CheckpointRecord& checkpoint = *start.checkpoint;
+      try {
+        packing_.particles = CfdDem::saved_particles(checkpoint);
+        CfdDem::saved_contacts(checkpoint);  // read here for its message; resume() sets the springs
+      } catch (const std::runtime_error& error) {
+        throw InputError({file}, "--restart", checkpoint.file.string(), std::string("cannot restart from it: ") + error.what(),
+                         "the checkpoint.h5 of a CFD-DEM run of this scene");
+      }
+      packing_.loaded = true;
+      if (talk_)
+        std::cout << "  restarted from " << checkpoint.file.string() << " at t = " << formatted("%.9g", start_time_) << " s: "
+                  << packing_.particles.size() << " spheres\n";
+    } else {
+      packing_ = dem::scene_packing(scene, packing_file);
+      if (talk_) {
+        if (packing_.loaded)
+          std::cout << "  packing: " << packing_.particles.size() << " spheres read from " << packing_file.string() << "\n";
+        else
+          std::cout << "  packing: " << packing_.particles.size() << " spheres inserted and settled in " << formatted("%.3g", packing_.settle_time)
+                    << " s (" << packing_.settle_steps << " steps, " << formatted("%.3g", packing_.settle_seconds)
+                    << " s of wall time), saved to " << packing_file.string() << "\n";
+      }
+    }
+    try {
+      coupled_ = std::make_unique<CfdDem>(comm, scene, settings_, packing_.particles, packing_.history);
+    } catch (const std::invalid_argument& error) {
+      throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");
+    }
+    if (start.checkpoint) {
+      io::read_checkpoint_vectors(start.checkpoint->file, comm, coupled_->checkpoint_vectors());
+      coupled_->resume(*start.checkpoint);
+    }
+    fields_.emplace(coupled_->fluid());
+    particle_writer_.emplace(scene.output.directory, "particles");
+    if (start.checkpoint) particle_writer_->keep_earlier_outputs(static_cast<long>(start.checkpoint->number("step")));
+    dem_monitors_.emplace(scene, coupled_->dem(), start.checkpoint ? std::optional<io::CsvRestart>(io::CsvRestart{start_time_}) : std::nullopt);
+    dem_schedule_ = schedule(scene.dem.monitor_every);
+    QS_CHECK(DMCreateLocalVector(fields_->grid().phase_dm(), local_fractions_.out()));
   }
 
-  std::unique_ptr<CfdDem> made;
-  try {
-    made = std::make_unique<CfdDem>(comm, scene, settings, packing.particles, packing.history);
-  } catch (const std::invalid_argument& error) {
-    throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");
+  io::FlowFields& fields() override { return *fields_; }
+  MPI_Comm comm() const override { return fields_->grid().comm(); }
+  double time() const override { return coupled_->time(); }
+  bool finished() const override { return coupled_->time() >= time_.end * (1.0 - 1e-12); }
+  std::size_t add_output_schedule(double every) override {
+    schedules_.push_back(schedule(every));
+    return schedules_.size() - 1;
   }
-  CfdDem& coupled = *made;
-  std::optional<io::OutputRestart> output_restart;
-  if (checkpoint) {
-    io::read_checkpoint_vectors(checkpoint->file, comm, coupled.checkpoint_vectors());
-    coupled.resume(*checkpoint);
-    output_restart = io::OutputRestart{checkpoint->number("time"), static_cast<long>(checkpoint->number("step"))};
-  }
-  const double start_time = output_restart ? output_restart->time : 0.0;
-  const long steps_before = output_restart ? output_restart->step : 0;
-  ParticleFluidFields fields(coupled.fluid());
-  io::RunOutput output(fields, scene, output_restart);
-  io::ParticleWriter particle_writer(scene.output.directory, "particles");
-  if (output_restart) particle_writer.keep_earlier_outputs(output_restart->step);
-  DemMonitors dem_monitors(scene, coupled.dem(), output_restart ? std::optional<io::CsvRestart>(io::CsvRestart{start_time}) : std::nullopt);
-  // The heave's reference is the bed at t = 0: a checkpoint keeps it.
-  const double initial_height =
-      checkpoint ? checkpoint->number("dem.initial_height") : bed_state(coupled.dem().particles(), scene).height;
+  bool output_due(std::size_t index) override { return schedules_[index].due(coupled_->time()); }
 
-  std::optional<protocol::SteppedPressure> steps;
-  std::optional<protocol::ProtocolWriter> protocol_writer;
-  OwnedVec local_fractions;
-  QS_CHECK(DMCreateLocalVector(fields.grid().phase_dm(), local_fractions.out()));
-  if (scene.protocol.enabled) {
-    steps.emplace(scene.protocol, 0.0);
-    if (checkpoint) steps->restore(*checkpoint);
-    coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-    const std::vector<io::CsvColumn> extra{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"},
-                                           {"kinetic_energy_rotational", "J"}};
-    if (checkpoint)
-      protocol_writer.emplace(scene.output.directory / "protocol.csv", extra, steps->step());
-    else
-      protocol_writer.emplace(scene.output.directory / "protocol.csv", extra);
+  run::StepTaken step() override {
+    // The last fluid step takes only the DEM steps that reach the end (at most one DEM step past
+    // it, where time.dt does not divide the run): a run stops at --end, not a fluid step later.
+    const double remaining = time_.end - coupled_->time();
+    const long dem_steps = remaining < time_.dt * (1.0 - 1e-12)
+                               ? std::clamp(static_cast<long>(std::ceil(remaining / settings_.time_step * (1.0 - 1e-9))), 1L, substeps_)
+                               : substeps_;
+    const double t_next = coupled_->time() + static_cast<double>(dem_steps) * settings_.time_step;
+    const bool measure = t_next + 1e-9 * dem_schedule_.every >= dem_schedule_.next;
+    particle_steps_ += static_cast<double>(coupled_->dem().particles().size()) * static_cast<double>(dem_steps);
+    const FluidStepReport report = coupled_->advance(dem_steps, measure);
+    outer_iterations_ += report.outer_iterations;
+    // Nothing moved: the state of the last step is the last good one.
+    if (!report.converged)
+      return {true, "the fluid step at t = " + formatted("%.6g", coupled_->time()) + " s did not converge (" + report.failure + ")",
+              time_.dt, report.outer_iterations};
+    ++fluid_steps_;
+    const long capped = coupled_->fluid().capped_cells();
+    if (capped > 0 && most_capped_ == 0)
+      std::cerr << "quicksand run: warning: at t = " << formatted("%.6g", coupled_->time()) << " s the particles' deposit in " << capped
+                << " fluid cell" << (capped == 1 ? "" : "s") << " was above a solids fraction of "
+                << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction)
+                << " and was held there (spheres overlapping, or cells too small for them); the summary gives the most in one step"
+                << std::endl;
+    most_capped_ = std::max(most_capped_, capped);
+    return {false, {}, static_cast<double>(dem_steps) * settings_.time_step, report.outer_iterations};
   }
 
-  if (talk) {
-    std::cout << "  CFD-DEM, " << scene.mesh.cell_count() << " fluid cells (" << scene.mesh.axes[0].cells() << " x " << scene.mesh.axes[1].cells()
-              << " x " << scene.mesh.axes[2].cells() << "), " << packing.particles.size() << " spheres, bed "
-              << formatted("%.4g", initial_height) << " m at porosity " << formatted("%.3f", bed_state(coupled.dem().particles(), scene).porosity)
-              << "\n  t = " << start_time << " -> " << time.end << " s, fluid dt = " << time.dt << " s, " << substeps << " DEM steps of "
-              << formatted("%.3g", settings.time_step) << " s each (stable " << formatted("%.3g", stable) << " s), " << settings.threads
-              << " thread" << (settings.threads == 1 ? "" : "s") << "\n  output: " << scene.output.directory.string() << ", fields every "
-              << scene.output.fields_every << " s:";
+  run::BedReading bed() override {
+    run::BedReading bed = bed_state(coupled_->dem().particles(), scene_);
+    if (scene_.protocol.enabled) {
+      QS_CHECK(DMGlobalToLocal(fields_->grid().phase_dm(), fields_->state().fractions, INSERT_VALUES, local_fractions_));
+      bed.discharge = io::discharge_velocity(*fields_, local_fractions_, scene_.protocol.patch_index);
+    }
+    return bed;
+  }
+  void set_patch_pressure(int patch, double pressure) override { coupled_->fluid().set_patch_pressure(patch, pressure); }
+  std::vector<io::CsvColumn> protocol_columns() const override {
+    return {{"coordination_number", "1"}, {"kinetic_energy_translational", "J"}, {"kinetic_energy_rotational", "J"}};
+  }
+  std::vector<double> protocol_values() const override {
+    const dem::DemEngine& engine = coupled_->dem();
+    return {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()};
+  }
+
+  void write_state(double time, long step) override {
+    write_particles(*particle_writer_, coupled_->dem().particles(), coupled_->dem().settings().domain, time, step);
+  }
+  void write_monitors(bool at_start, double initial_height) override {
+    if (at_start || dem_schedule_.due(coupled_->time())) dem_monitors_->write(*coupled_, initial_height);
+  }
+
+  void print_header(const io::RunOutput& output, double start_time) const override {
+    std::cout << "  CFD-DEM, " << scene_.mesh.cell_count() << " fluid cells (" << scene_.mesh.axes[0].cells() << " x "
+              << scene_.mesh.axes[1].cells() << " x " << scene_.mesh.axes[2].cells() << "), " << packing_.particles.size() << " spheres, bed "
+              << formatted("%.4g", bed_state(coupled_->dem().particles(), scene_).height) << " m at porosity "
+              << formatted("%.3f", bed_state(coupled_->dem().particles(), scene_).porosity) << "\n  t = " << start_time << " -> " << time_.end
+              << " s, fluid dt = " << time_.dt << " s, " << substeps_ << " DEM steps of " << formatted("%.3g", settings_.time_step)
+              << " s each (stable " << formatted("%.3g", stable_) << " s), " << settings_.threads << " thread"
+              << (settings_.threads == 1 ? "" : "s") << "\n  output: " << scene_.output.directory.string() << ", fields every "
+              << scene_.output.fields_every << " s:";
     for (const auto& q : output.field_quantities()) std::cout << " " << q.name;
     if (!output.omitted_quantities().empty()) {
       std::cout << " (no";
       for (const auto& name : output.omitted_quantities()) std::cout << " " << name;
       std::cout << " in CFD-DEM)";
     }
-    std::cout << "; particles with the fields; dem.csv every " << scene.dem.monitor_every << " s";
-    if (steps) std::cout << "; protocol on " << scene.protocol.patch << ", " << scene.protocol.pressures.size() << " steps";
+    std::cout << "; particles with the fields; dem.csv every " << scene_.dem.monitor_every << " s";
+    if (scene_.protocol.enabled) std::cout << "; protocol on " << scene_.protocol.patch << ", " << scene_.protocol.pressures.size() << " steps";
     std::cout << "\n" << std::flush;
   }
-
-  long step = steps_before;  // fluid steps of the whole run: they name the outputs
-  auto write_state = [&](double t) {
-    output.write_fields(fields, t, step);
-    write_particles(particle_writer, coupled.dem().particles(), coupled.dem().settings().domain, t, step);
-  };
-  auto save_checkpoint = [&] {
-    io::CheckpointRecord record = io::run_checkpoint_record(scene, engine_name, coupled.time());
-    record.set("step", static_cast<double>(step));
-    record.set("dem.initial_height", initial_height);
-    if (steps) steps->save(record);
-    coupled.save(record);
-    io::write_checkpoint(io::checkpoint_path(scene.output.directory), comm, record, coupled.checkpoint_vectors());
-  };
-  if (!checkpoint) {
-    write_state(0.0);
-    for (std::size_t p = 0; p < scene.output.probes.size(); ++p) output.write_probe(fields, p, 0.0);
-    output.write_monitors(fields, 0.0, true);
-    dem_monitors.write(coupled, initial_height);
-  }
-  const double setup_seconds = seconds_since(started);
-
-  // Each schedule's next time after the start (t = 0, or the checkpoint's).
-  auto schedule = [&](double every) { return Schedule{every, (std::floor(start_time / every + 1e-9) + 1.0) * every}; };
-  Schedule field_schedule = schedule(scene.output.fields_every);
-  Schedule dem_schedule = schedule(scene.dem.monitor_every);
-  Schedule checkpoint_schedule = schedule(scene.output.checkpoint_every);
-  std::vector<Schedule> probe_schedules;
-  for (const auto& probe : scene.output.probes) probe_schedules.push_back(schedule(probe.every));
-
-  const Clock::time_point loop_started = Clock::now();
-  const numerics::ProgressLine progress(time.end, start_time);
-  double last_progress = -1.0;
-  long outer_iterations = 0, most_capped = 0;
-  double particle_steps = 0.0;  // sum over DEM steps of the spheres stepped
-  auto summarise = [&]() {
+  std::string summary(const run::RunTimes& times) const override {
     CfdDemSummary s;
-    s.particles = static_cast<long>(coupled.dem().particles().size());
-    s.removed = coupled.removed();
-    s.cells = scene.mesh.cell_count();
-    s.fluid_steps = step - steps_before;
-    s.dem_steps = coupled.dem().statistics().steps;
-    s.substeps = substeps;
-    s.fluid_dt = time.dt;
-    s.dem_dt = settings.time_step;
-    s.outer_iterations_per_step = s.fluid_steps > 0 ? static_cast<double>(outer_iterations) / static_cast<double>(s.fluid_steps) : 0.0;
-    s.most_capped_cells = most_capped;
-    s.start_time = start_time;
-    s.end_time = coupled.time();
-    s.setup_seconds = setup_seconds;
-    s.wall_seconds = seconds_since(loop_started);
-    const dem::DemStatistics& d = coupled.dem().statistics();
+    s.particles = static_cast<long>(coupled_->dem().particles().size());
+    s.removed = coupled_->removed();
+    s.cells = scene_.mesh.cell_count();
+    s.fluid_steps = fluid_steps_;
+    s.dem_steps = coupled_->dem().statistics().steps;
+    s.substeps = substeps_;
+    s.fluid_dt = time_.dt;
+    s.dem_dt = settings_.time_step;
+    s.outer_iterations_per_step = s.fluid_steps > 0 ? static_cast<double>(outer_iterations_) / static_cast<double>(s.fluid_steps) : 0.0;
+    s.most_capped_cells = most_capped_;
+    s.start_time = times.start_time;
+    s.end_time = times.end_time;
+    s.setup_seconds = times.setup_seconds;
+    s.wall_seconds = times.loop_seconds;
+    const dem::DemStatistics& d = coupled_->dem().statistics();
     s.dem_seconds = d.contact_seconds + d.neighbour_seconds + d.integration_seconds;
-    s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(particle_steps) / s.wall_seconds : 0.0;
-    s.wall_per_simulated_second = s.end_time > start_time ? s.wall_seconds / (s.end_time - start_time) : 0.0;
-    s.packing_loaded = packing.loaded;
-    s.field_outputs = output.field_outputs();
-    s.protocol = steps ? steps->outcome() : std::string();
-    return s;
-  };
-
-  while (coupled.time() < time.end * (1.0 - 1e-12)) {
-    // The last fluid step takes only the DEM steps that reach the end (at most one DEM step past
-    // it, where time.dt does not divide the run): a run stops at --end, not a fluid step later.
-    const double remaining = time.end - coupled.time();
-    const long dem_steps =
-        remaining < time.dt * (1.0 - 1e-12)
-            ? std::clamp(static_cast<long>(std::ceil(remaining / settings.time_step * (1.0 - 1e-9))), 1L, substeps)
-            : substeps;
-    const double t_next = coupled.time() + static_cast<double>(dem_steps) * settings.time_step;
-    const bool measure = t_next + 1e-9 * dem_schedule.every >= dem_schedule.next;
-    particle_steps += static_cast<double>(coupled.dem().particles().size()) * static_cast<double>(dem_steps);
-    const FluidStepReport report = coupled.advance(dem_steps, measure);
-    outer_iterations += report.outer_iterations;
-    if (!report.converged) {
-      // Nothing moved: the state of the last step is the last good one.
-      if (output.last_field_time() != coupled.time()) write_state(coupled.time());
-      throw CfdDemGaveUp("the fluid step at t = " + formatted("%.6g", coupled.time()) + " s did not converge (" + report.failure + ")",
-                         summarise());
-    }
-    ++step;
-    if (coupled.fluid().capped_cells() > 0 && most_capped == 0)
-      std::cerr << "quicksand run: warning: at t = " << formatted("%.6g", coupled.time()) << " s the particles' deposit in "
-                << coupled.fluid().capped_cells() << " fluid cell" << (coupled.fluid().capped_cells() == 1 ? "" : "s")
-                << " was above a solids fraction of " << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction)
-                << " and was held there (spheres overlapping, or cells too small for them); the summary gives the most in one step"
-                << std::endl;
-    most_capped = std::max(most_capped, coupled.fluid().capped_cells());
-    const double t = coupled.time();
-    if (field_schedule.due(t)) write_state(t);
-    for (std::size_t p = 0; p < probe_schedules.size(); ++p)
-      if (probe_schedules[p].due(t)) output.write_probe(fields, p, t);
-    output.write_monitors(fields, t);
-    if (dem_schedule.due(t)) dem_monitors.write(coupled, initial_height);
-
-    if (steps) {
-      const auto discharge = [&] {
-        QS_CHECK(DMGlobalToLocal(fields.grid().phase_dm(), fields.state().fractions, INSERT_VALUES, local_fractions));
-        return io::discharge_velocity(fields, local_fractions, scene.protocol.patch_index);
-      };
-      const BedState bed = bed_state(coupled.dem().particles(), scene);
-      const protocol::Observation seen{t, bed.fastest_speed,
-                                       discharge(),
-                                       bed.height / initial_height - 1.0};
-      const protocol::Decision decision = steps->observe(seen);
-      if (decision != protocol::Decision::hold) {
-        const protocol::StepRecord& record = steps->last_record();
-        const dem::DemEngine& engine = coupled.dem();
-        protocol_writer->write(record,
-                               protocol::hydraulic_gradient(record.pressure, scene.fluid.density, std::abs(scene.domain.gravity[2]), initial_height),
-                               bed.porosity,
-                               {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()});
-        if (talk) std::cout << "  protocol: " << steps->describe_last() << std::endl;
-        if (decision == protocol::Decision::finished) break;
-        coupled.fluid().set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-      }
-    }
-    // After the step's outputs and the protocol's decision: a restart continues with the next step.
-    if (checkpoint_schedule.due(t) && coupled.time() < time.end * (1.0 - 1e-12)) save_checkpoint();
-    if (talk) {
-      const double wall = seconds_since(loop_started);
-      if (last_progress < 0.0 || wall - last_progress >= 1.0) {
-        last_progress = wall;
-        std::cout << progress.format(t, time.dt, report.outer_iterations, wall) << "  KE "
-                  << formatted("%.2e", coupled.dem().translational_kinetic_energy()) << " J" << std::endl;
-      }
-    }
+    s.particle_steps_per_second = s.wall_seconds > 0 ? particle_steps_ / s.wall_seconds : 0.0;
+    s.wall_per_simulated_second = s.end_time > s.start_time ? s.wall_seconds / (s.end_time - s.start_time) : 0.0;
+    s.packing_loaded = packing_.loaded;
+    s.field_outputs = times.field_outputs;
+    s.protocol = times.protocol;
+    return s.text();
   }
-  if (output.last_field_time() != coupled.time()) write_state(coupled.time());
-  save_checkpoint();  // the run can be continued to a later end
-  return summarise();
+  std::string progress_suffix() const override {
+    return "  KE " + formatted("%.2e", coupled_->dem().translational_kinetic_energy()) + " J";
+  }
+
+  void save(io::CheckpointRecord& record) override { coupled_->save(record); }
+  std::vector<io::CheckpointVector> checkpoint_vectors() override { return coupled_->checkpoint_vectors(); }
+
+ private:
+  // A schedule's next time after the start (t = 0, or the checkpoint's).
+  Schedule schedule(double every) const { return Schedule{every, (std::floor(start_time_ / every + 1e-9) + 1.0) * every}; }
+
+  const scene::Scene& scene_;
+  scene::TimeControl time_;
+  bool talk_;
+  double start_time_;
+  dem::DemSettings settings_;
+  double stable_ = 0;
+  long substeps_ = 1;
+  dem::ScenePacking packing_;
+  std::unique_ptr<CfdDem> coupled_;
+  std::optional<ParticleFluidFields> fields_;
+  std::optional<io::ParticleWriter> particle_writer_;
+  std::optional<DemMonitors> dem_monitors_;
+  Schedule dem_schedule_{1.0, 1.0};
+  std::vector<Schedule> schedules_;
+  OwnedVec local_fractions_;
+  long fluid_steps_ = 0, outer_iterations_ = 0, most_capped_ = 0;
+  double particle_steps_ = 0.0;  // sum over DEM steps of the spheres stepped
+};
+
+}  // namespace
+
+std::string run_cfd_dem(const scene::Scene& scene, const RunOptions& options) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  int ranks = 1;
+  QS_CHECK(MPI_Comm_size(comm, &ranks));
+  if (ranks != 1)
+    throw InputError({"command line"}, "mpirun -n", std::to_string(ranks), "CFD-DEM runs on one MPI rank",
+                     "one rank (quicksand run without mpirun), or --model tfm");
+  if (scene.domain.dimension != 3)
+    throw InputError({scene.file.string()}, "domain.dimension", std::to_string(scene.domain.dimension),
+                     "CFD-DEM's particles are spheres in a 3D box", "dimension = 3, or --model tfm");
+  return run::run_scene(scene, options, engine_name,
+                        [&](const run::Start& start) { return std::make_unique<CfdDemEngine>(comm, scene, options, start); });
 }
 
 }  // namespace quicksand::coupling

@@ -1,5 +1,6 @@
 #include "quicksand/numerics/outer_convergence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -42,6 +43,36 @@ std::string OuterConvergenceWatch::explanation() const {
                   "iterations, and at that rate would need about %.0f more (at most %d in all)",
                   before_, now_, window_, std::ceil(projected_more_), max_outer_);
   return text;
+}
+
+OuterIteration::OuterIteration(int max_outer_iterations, double tolerance)
+    : max_outer_(max_outer_iterations), tolerance_(tolerance), watch_(max_outer_iterations) {}
+
+OuterIteration::Verdict OuterIteration::judge(int iteration, std::initializer_list<double> residuals, bool settled) {
+  worst_ = 0;
+  bool passed = settled;
+  for (const double r : residuals) {
+    if (!std::isfinite(r)) {
+      failure_ = "a residual is not finite";
+      failure_kind_ = StepFailure::residual_grew;
+      return Verdict::failed;
+    }
+    worst_ = std::max(worst_, r);
+    passed = passed && r < tolerance_;
+  }
+  if (passed) return Verdict::converged;
+  watch_.record(worst_ / tolerance_);
+  if (watch_.hopeless()) {
+    failure_ = watch_.explanation();
+    failure_kind_ = StepFailure::outer_not_converged;
+    return Verdict::failed;
+  }
+  if (iteration >= max_outer_) {
+    failure_ = "the outer iteration did not converge in " + std::to_string(max_outer_) + " iterations";
+    failure_kind_ = StepFailure::outer_not_converged;
+    return Verdict::failed;
+  }
+  return Verdict::iterate;
 }
 
 }  // namespace quicksand::numerics

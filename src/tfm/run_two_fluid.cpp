@@ -1,9 +1,9 @@
 #include "quicksand/tfm/run_two_fluid.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "quicksand/errors.hpp"
 #include "quicksand/format.hpp"
@@ -11,13 +11,10 @@
 #include "quicksand/protocol/stepped_pressure.hpp"
 #include "quicksand/io/checkpoint.hpp"
 #include "quicksand/io/run_output.hpp"
+#include "quicksand/run/run.hpp"
 
 namespace quicksand::tfm {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // The two-fluid model as the outputs read it.
 class TwoFluidFields final : public io::FlowFields {
@@ -38,11 +35,8 @@ class TwoFluidFields final : public io::FlowFields {
 // The bed as the protocol sees it: height and porosity from the solids' centroid (the same
 // reading CFD-DEM makes of its particles), the fastest solids velocity on a face between two
 // cells that both hold solids (a face above a bed's surface carries no solids, and its solids
-// velocity means nothing), and the discharge through the patch.
-struct BedState {
-  double height = 0, porosity = 0, fastest_speed = 0, discharge = 0;
-};
-BedState bed_state(const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene, int patch) {
+// velocity means nothing), and with a protocol the discharge through its patch.
+run::BedReading bed_state(const io::FlowFields& fields, Vec local_fractions, const scene::Scene& scene) {
   const StaggeredGrid& grid = fields.grid();
   const int dimension = grid.dimension(), vertical = dimension - 1, phases = grid.phases();
   std::array<double, 3> local{0.0, 0.0, 0.0};  // solids volume, its moment, fastest speed
@@ -77,11 +71,12 @@ BedState bed_state(const io::FlowFields& fields, Vec local_fractions, const scen
   double area = 1.0;
   for (int a = 0; a < dimension; ++a)
     if (a != vertical) area *= scene.domain.length[static_cast<std::size_t>(a)];
-  BedState bed;
+  run::BedReading bed;
   bed.height = sums[0] > 0.0 ? protocol::bed_height(scene.domain.origin[static_cast<std::size_t>(vertical)], sums[1] / sums[0]) : 0.0;
   bed.porosity = bed.height > 0.0 ? protocol::bed_porosity(sums[0], area, bed.height) : 1.0;
   bed.fastest_speed = fastest;
-  bed.discharge = io::discharge_velocity(fields, local_fractions, patch);  // the fractions scattered above
+  // The fractions scattered above.
+  if (scene.protocol.enabled) bed.discharge = io::discharge_velocity(fields, local_fractions, scene.protocol.patch_index);
   return bed;
 }
 
@@ -110,7 +105,7 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
   return r;
 }
 
-void print_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks,
+void print_run_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks,
                   double initial_mass_change, double start_time) {
   std::string mesh;
   for (int a = 0; a < scene.domain.dimension; ++a) mesh += (a ? " x " : "") + std::to_string(scene.mesh.axes[a].cells());
@@ -135,24 +130,98 @@ void print_header(const scene::Scene& scene, const scene::TimeControl& time, con
   std::cout << std::flush;
 }
 
-// What a checkpoint of this driver holds besides the model's own: the clock's position and the
-// count of accepted steps (which names the field outputs), and the protocol's state.
 constexpr const char* engine_name = "two-fluid";
 
-void write_run_checkpoint(const scene::Scene& scene, TwoFluidModel& model, const numerics::TimeStepController& clock, long step,
-                          const std::optional<protocol::SteppedPressure>& steps, double initial_height) {
-  const numerics::TimeStepController::Position position = clock.position();
-  io::CheckpointRecord record = io::run_checkpoint_record(scene, engine_name, position.time);
-  record.set("time_carry", position.time_carry);
-  record.set("dt", position.dt);
-  record.set("step", static_cast<double>(step));
-  if (steps) {
-    steps->save(record);
-    record.set("protocol.initial_height", initial_height);
+// The two-fluid model as a run's engine: its clock the adaptive time step controller, which lands
+// on output times and retries a failed step at half its size.
+class TwoFluidEngine final : public run::Engine {
+ public:
+  TwoFluidEngine(const scene::Scene& scene, const run::Start& start)
+      : scene_(scene), time_(start.time), talk_(start.talk), model_(PETSC_COMM_WORLD, scene), fields_(model_),
+        clock_(start.time, scene.numerics.max_outer_iterations, 0.0, policy()) {
+    if (start.checkpoint) {
+      const io::CheckpointRecord& checkpoint = *start.checkpoint;
+      io::read_checkpoint_vectors(checkpoint.file, model_.grid().comm(), model_.checkpoint_vectors());
+      model_.restore(checkpoint);
+      clock_.resume({checkpoint.number("time"), checkpoint.number("time_carry"), checkpoint.number("dt")});
+    }
+    QS_CHECK(DMCreateLocalVector(model_.grid().phase_dm(), local_fractions_.out()));
   }
-  model.save(record);
-  io::write_checkpoint(io::checkpoint_path(scene.output.directory), model.grid().comm(), record, model.checkpoint_vectors());
-}
+
+  io::FlowFields& fields() override { return fields_; }
+  MPI_Comm comm() const override { return model_.grid().comm(); }
+  double time() const override { return clock_.time(); }
+  bool finished() const override { return clock_.finished(); }
+  std::size_t add_output_schedule(double every) override { return clock_.add_output_schedule(every); }
+  bool output_due(std::size_t schedule) override { return clock_.output_due(schedule); }
+
+  run::StepTaken step() override {
+    for (;;) {
+      const double dt = clock_.next_dt();
+      const StepReport report = model_.advance(dt);
+      linear_iterations_ += static_cast<long>(report.linear_iterations);
+      clipped_fractions_ += report.clipped_fractions;
+      if (report.converged) {
+        clock_.accept(report.outer_iterations);
+        return {false, {}, dt, report.outer_iterations};
+      }
+      // The model restored the start of the step.
+      if (clock_.reject(report.failure_kind, report.outer_iterations, report.failure) == numerics::AfterFailure::give_up)
+        return {true, clock_.give_up_message(), dt, report.outer_iterations};
+      if (talk_)
+        std::cout << "  step at t = " << formatted("%.5g", clock_.time()) << " s with dt = " << formatted("%.2g", dt) << " s failed after "
+                  << report.outer_iterations << " outer iterations (" << report.failure << "); retrying with dt = "
+                  << formatted("%.2g", clock_.next_dt()) << " s" << std::endl;
+    }
+  }
+
+  run::BedReading bed() override { return bed_state(fields_, local_fractions_, scene_); }
+  void set_patch_pressure(int patch, double pressure) override { model_.set_patch_pressure(patch, pressure); }
+
+  void print_header(const io::RunOutput& output, double start_time) const override {
+    int ranks = 1;
+    QS_CHECK(MPI_Comm_size(model_.grid().comm(), &ranks));
+    print_run_header(scene_, time_, output, ranks, model_.initial_mass_change(), start_time);
+  }
+  std::string summary(const run::RunTimes& times) const override {
+    RunSummary summary = summarise(clock_, model_.grid(), scene_.mesh.cell_count(), linear_iterations_, clipped_fractions_,
+                                   times.start_time, times.setup_seconds, times.loop_seconds, times.field_outputs);
+    summary.protocol = times.protocol;
+    return summary.text();
+  }
+  std::string progress_suffix() const override {
+    const long retries = clock_.statistics().retries;
+    return retries > 0 ? "  (" + std::to_string(retries) + " retried)" : std::string();
+  }
+
+  // Besides the model's own: the clock's position (its summation carry and step size).
+  void save(io::CheckpointRecord& record) override {
+    const numerics::TimeStepController::Position position = clock_.position();
+    record.set("time_carry", position.time_carry);
+    record.set("dt", position.dt);
+    model_.save(record);
+  }
+  std::vector<io::CheckpointVector> checkpoint_vectors() override { return model_.checkpoint_vectors(); }
+
+ private:
+  // Grow the step after any step that converged in half the allowed outer iterations: on the
+  // benchmark jet this lets dt reach dt_max (mean 7.8e-4 s against 2.3e-4 s with a third) for
+  // 19.5 instead of 16.5 iterations a step, a third of the wall time per simulated second.
+  static numerics::TimeStepPolicy policy() {
+    numerics::TimeStepPolicy policy;
+    policy.growth_iteration_fraction = 0.5;
+    return policy;
+  }
+
+  const scene::Scene& scene_;
+  scene::TimeControl time_;
+  bool talk_;
+  TwoFluidModel model_;
+  TwoFluidFields fields_;
+  numerics::TimeStepController clock_;
+  OwnedVec local_fractions_;
+  long linear_iterations_ = 0, clipped_fractions_ = 0;
+};
 
 }  // namespace
 
@@ -168,153 +237,9 @@ std::string RunSummary::text() const {
 }
 
 
-RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
-  const Clock::time_point started = Clock::now();
-  MPI_Comm comm = PETSC_COMM_WORLD;
-  int rank = 0, ranks = 1;
-  QS_CHECK(MPI_Comm_rank(comm, &rank));
-  QS_CHECK(MPI_Comm_size(comm, &ranks));
-  const bool talk = rank == 0 && !options.quiet;
-
-  scene::TimeControl time = scene.time;
-  if (options.end_time) {
-    const double end = *options.end_time;
-    if (!std::isfinite(end) || end <= 0.0)
-      throw InputError({"command line"}, "--end", formatted("%g", end), "the run starts at t = 0", "a time > 0 (s)");
-    time.end = end;
-  }
-  const io::OutputDirectoryLock output_lock = io::prepare_output_directory(scene, options, comm);
-
-  TwoFluidModel two_fluid(comm, scene);
-  TwoFluidFields model(two_fluid);
-  std::optional<io::CheckpointRecord> checkpoint;
-  std::optional<io::OutputRestart> output_restart;
-  if (options.restart) {
-    checkpoint = io::read_run_checkpoint(scene, engine_name, time.end, comm);
-    io::read_checkpoint_vectors(checkpoint->file, comm, two_fluid.checkpoint_vectors());
-    two_fluid.restore(*checkpoint);
-    output_restart = io::OutputRestart{checkpoint->number("time"), static_cast<long>(checkpoint->number("step"))};
-  }
-  const double start_time = output_restart ? output_restart->time : 0.0;
-  // The accepted steps before this run's first: field outputs are named by the run's whole count.
-  const long steps_before = output_restart ? output_restart->step : 0;
-  io::RunOutput output(model, scene, output_restart);
-  // Grow the step after any step that converged in half the allowed outer iterations: on the
-  // benchmark jet this lets dt reach dt_max (mean 7.8e-4 s against 2.3e-4 s with a third) for
-  // 19.5 instead of 16.5 iterations a step, a third of the wall time per simulated second.
-  numerics::TimeStepPolicy policy;
-  policy.growth_iteration_fraction = 0.5;
-  numerics::TimeStepController clock(time, scene.numerics.max_outer_iterations, 0.0, policy);
-  if (checkpoint)
-    clock.resume({checkpoint->number("time"), checkpoint->number("time_carry"), checkpoint->number("dt")});
-  const std::size_t field_schedule = clock.add_output_schedule(scene.output.fields_every);
-  const std::size_t checkpoint_schedule = clock.add_output_schedule(scene.output.checkpoint_every);
-  std::vector<std::size_t> probe_schedules;
-  for (const auto& probe : scene.output.probes) probe_schedules.push_back(clock.add_output_schedule(probe.every));
-  // The stepped-pressure protocol: the first step's pressure from the start.
-  std::optional<protocol::SteppedPressure> steps;
-  std::optional<protocol::ProtocolWriter> protocol_writer;
-  OwnedVec local_fractions;
-  double initial_height = 0.0;
-  const int vertical = scene.domain.dimension - 1;
-  if (scene.protocol.enabled) {
-    QS_CHECK(DMCreateLocalVector(two_fluid.grid().phase_dm(), local_fractions.out()));
-    steps.emplace(scene.protocol, 0.0);
-    if (checkpoint) {
-      // The bed's initial height, the heave's reference, is the t = 0 state's: the checkpoint keeps it.
-      steps->restore(*checkpoint);
-      initial_height = checkpoint->number("protocol.initial_height");
-    } else {
-      initial_height = bed_state(model, local_fractions, scene, scene.protocol.patch_index).height;
-    }
-    two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-    if (!(initial_height > 0.0))
-      throw InputError({scene.file.string()}, "protocol", "", "the protocol watches a bed, and the initial regions hold no solids",
-                       "an [[initial.regions]] entry with solids");
-    io::on_rank_zero(comm, [&] {
-      if (checkpoint)
-        protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{}, steps->step());
-      else
-        protocol_writer.emplace(scene.output.directory / "protocol.csv", std::vector<io::CsvColumn>{});
-    });
-  }
-  if (talk) print_header(scene, time, output, ranks, two_fluid.initial_mass_change(), start_time);
-  auto save_checkpoint = [&] {
-    write_run_checkpoint(scene, two_fluid, clock, steps_before + clock.statistics().steps, steps, initial_height);
-  };
-
-  if (!checkpoint) {
-    output.write_fields(model, 0.0, 0);
-    for (std::size_t p = 0; p < probe_schedules.size(); ++p) output.write_probe(model, p, 0.0);
-    output.write_monitors(model, 0.0, true);
-  }
-  const double setup_seconds = seconds_since(started);
-
-  const Clock::time_point loop_started = Clock::now();
-  const numerics::ProgressLine progress(time.end, start_time);
-  double last_progress = -1.0;
-  long linear_iterations = 0, clipped_fractions = 0;
-  const long cells = scene.mesh.cell_count();
-  while (!clock.finished()) {
-    const double dt = clock.next_dt();
-    const StepReport report = two_fluid.advance(dt);
-    linear_iterations += static_cast<long>(report.linear_iterations);
-    clipped_fractions += report.clipped_fractions;
-    if (!report.converged) {
-      if (clock.reject(report.failure_kind, report.outer_iterations, report.failure) == numerics::AfterFailure::give_up) {
-        // The model restored the start of the step: the last good state.
-        if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), steps_before + clock.statistics().steps);
-        const RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, start_time, setup_seconds,
-                                             seconds_since(loop_started), output.field_outputs());
-        throw RunGaveUp(clock.give_up_message(), summary);
-      }
-      if (talk)
-        std::cout << "  step at t = " << formatted("%.5g", clock.time()) << " s with dt = " << formatted("%.2g", dt)
-                  << " s failed after " << report.outer_iterations << " outer iterations (" << report.failure
-                  << "); retrying with dt = " << formatted("%.2g", clock.next_dt()) << " s" << std::endl;
-      continue;
-    }
-    clock.accept(report.outer_iterations);
-    const long step = steps_before + clock.statistics().steps;
-    if (clock.output_due(field_schedule)) output.write_fields(model, clock.time(), step);
-    for (std::size_t p = 0; p < probe_schedules.size(); ++p)
-      if (clock.output_due(probe_schedules[p])) output.write_probe(model, p, clock.time());
-    output.write_monitors(model, clock.time());
-    if (steps) {
-      const BedState bed = bed_state(model, local_fractions, scene, scene.protocol.patch_index);
-      const protocol::Observation seen{clock.time(), bed.fastest_speed, bed.discharge, bed.height / initial_height - 1.0};
-      const protocol::Decision decision = steps->observe(seen);
-      if (decision != protocol::Decision::hold) {
-        const protocol::StepRecord& record = steps->last_record();
-        const double gradient = protocol::hydraulic_gradient(record.pressure, scene.fluid.density,
-                                                             std::abs(scene.domain.gravity[static_cast<std::size_t>(vertical)]), initial_height);
-        io::on_rank_zero(comm, [&] { protocol_writer->write(record, gradient, bed.porosity, {}); });
-        if (talk) std::cout << "  protocol: " << steps->describe_last() << std::endl;
-        if (decision == protocol::Decision::finished) break;
-        two_fluid.set_patch_pressure(scene.protocol.patch_index, steps->pressure());
-      }
-    }
-    // After the step's outputs and the protocol's decision: a restart continues with the next step.
-    if (clock.output_due(checkpoint_schedule) && !clock.finished()) save_checkpoint();
-    if (talk) {
-      // One line a step, but not more than one a second.
-      const double wall = seconds_since(loop_started);
-      if (last_progress < 0.0 || wall - last_progress >= 1.0 || clock.finished()) {
-        last_progress = wall;
-        std::cout << progress.format(clock.time(), dt, report.outer_iterations, wall);
-        if (clock.statistics().retries > 0) std::cout << "  (" << clock.statistics().retries << " retried)";
-        std::cout << std::endl;
-      }
-    }
-  }
-  // An end between two output times (--end) still leaves its state on disk, and a checkpoint
-  // there lets the run be continued to a later end.
-  if (output.last_field_time() != clock.time()) output.write_fields(model, clock.time(), steps_before + clock.statistics().steps);
-  save_checkpoint();
-  RunSummary summary = summarise(clock, two_fluid.grid(), cells, linear_iterations, clipped_fractions, start_time, setup_seconds,
-                                 seconds_since(loop_started), output.field_outputs());
-  if (steps) summary.protocol = steps->outcome();
-  return summary;
+std::string run_two_fluid(const scene::Scene& scene, const RunOptions& options) {
+  return run::run_scene(scene, options, engine_name,
+                        [&](const run::Start& start) { return std::make_unique<TwoFluidEngine>(scene, start); });
 }
 
 }  // namespace quicksand::tfm

@@ -632,7 +632,7 @@ StepReport TwoFluidModel::advance(double dt) {
   flow_.begin_step();
   const bool solids_move = !physics_.fluid_only;
   const double tolerance = scene_.numerics.tolerance;
-  numerics::OuterConvergenceWatch watch(scene_.numerics.max_outer_iterations);
+  numerics::OuterIteration outer_iteration(scene_.numerics.max_outer_iterations, tolerance);
   if (anderson_) anderson_->restart();
   combined_ = false;
   double previous_worst = 0;
@@ -640,7 +640,7 @@ StepReport TwoFluidModel::advance(double dt) {
   const bool coupled = scene_.numerics.coupling == scene::OuterCoupling::coupled;
   double damping = 1.0;  // the coupled iteration's fraction of the correction taken
   try {
-    for (int outer = 1; outer <= scene_.numerics.max_outer_iterations; ++outer) {
+    for (int outer = 1;; ++outer) {
       report.outer_iterations = outer;
       if (anderson_) pack(state_, iterate_);
       // The solids stress relaxed from the second iteration on: Schaeffer's mu ~ 1/sqrt(I2D), and
@@ -673,11 +673,6 @@ StepReport TwoFluidModel::advance(double dt) {
         report.failure_kind = numerics::StepFailure::fraction_out_of_bounds;
         break;
       }
-      if (!std::isfinite(report.momentum_residual) || !std::isfinite(report.continuity_residual)) {
-        report.failure = "a residual is not finite";
-        report.failure_kind = numerics::StepFailure::residual_grew;
-        break;
-      }
       // The coupled iteration's residuals fall fast where the sweeps' crawl, and its last
       // corrections can still move a fraction by 1e-3 when they pass (the coarse leaking pipe at
       // dt = 1e-3 s): step after step that moved its loose pocket's edge, 0.34 in porosity at 0.1 s
@@ -685,19 +680,20 @@ StepReport TwoFluidModel::advance(double dt) {
       // fraction change to fall below 10 x tolerance: 0.012 then (anderson's 0.015), for 10.6
       // outer iterations a step instead of 8.5 over the first 45 ms (with 1 x tolerance: 16.1).
       const bool settled = !coupled || flow.largest_fraction_change < coupled_fraction_change_factor * tolerance;
-      if (report.momentum_residual < tolerance && report.continuity_residual < tolerance && report.solids_residual < tolerance && settled) {
+      const numerics::OuterIteration::Verdict verdict =
+          outer_iteration.judge(outer, {report.momentum_residual, report.continuity_residual, report.solids_residual}, settled);
+      if (verdict == numerics::OuterIteration::Verdict::converged) {
         report.converged = true;
         for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecCopy(old_.velocity[a], previous_velocity_[a]));
         previous_dt_ = dt;
         return report;
       }
-      const double worst = std::max({report.momentum_residual, report.continuity_residual, report.solids_residual});
-      watch.record(worst / tolerance);
-      if (watch.hopeless()) {
-        report.failure = watch.explanation();
-        report.failure_kind = numerics::StepFailure::outer_not_converged;
+      if (verdict == numerics::OuterIteration::Verdict::failed) {
+        report.failure = outer_iteration.failure();
+        report.failure_kind = outer_iteration.failure_kind();
         break;
       }
+      const double worst = outer_iteration.worst();
       // The next iterate: the sweep's result, or Anderson's combination of the last sweeps.
       if (anderson_) accelerate(outer == 1, outer > 1 && worst > previous_worst);
       // The coupled iteration is Newton's on the frozen coefficients; where a coefficient or an
@@ -715,8 +711,6 @@ StepReport TwoFluidModel::advance(double dt) {
       }
       previous_worst = worst;
     }
-    if (report.failure.empty()) report.failure = "the outer iteration did not converge in " +
-                                                 std::to_string(scene_.numerics.max_outer_iterations) + " iterations";
   } catch (const NumericalFailure& failure) {
     report.failure = failure.what();
     report.failure_kind = numerics::StepFailure::residual_grew;  // a linear solve that diverged

@@ -57,3 +57,41 @@ TEST_CASE("a converged iterate is never hopeless", "[numerics][outer]") {
   for (int k = 1; k <= 10; ++k) watch.record(0.5);  // below the tolerance, however flat
   CHECK_FALSE(watch.hopeless());
 }
+
+TEST_CASE("the outer iteration's verdict: converged, on, or failed with why", "[numerics][outer]") {
+  using quicksand::numerics::OuterIteration;
+  using Verdict = OuterIteration::Verdict;
+  using quicksand::numerics::StepFailure;
+  {
+    // Every residual below the tolerance, and the caller's condition met: converged; either one
+    // short of it: on.
+    OuterIteration outer(50, 1e-3);
+    CHECK(outer.judge(1, {2e-3, 5e-4}) == Verdict::iterate);
+    CHECK(outer.worst() == 2e-3);
+    CHECK(outer.judge(2, {9e-4, 5e-4}, false) == Verdict::iterate);
+    CHECK(outer.judge(3, {9e-4, 5e-4}) == Verdict::converged);
+  }
+  {
+    OuterIteration outer(50, 1e-3);
+    CHECK(outer.judge(1, {1e-2, std::nan("")}) == Verdict::failed);
+    CHECK(outer.failure() == "a residual is not finite");
+    CHECK(outer.failure_kind() == StepFailure::residual_grew);
+  }
+  {
+    // Falling, but not there by the last iteration allowed (5: before the watch's first check).
+    OuterIteration outer(5, 1e-3);
+    for (int k = 1; k < 5; ++k) CHECK(outer.judge(k, {1e-3 * (10.0 - k)}) == Verdict::iterate);
+    CHECK(outer.judge(5, {2e-3}) == Verdict::failed);
+    CHECK(outer.failure() == "the outer iteration did not converge in 5 iterations");
+    CHECK(outer.failure_kind() == StepFailure::outer_not_converged);
+  }
+  {
+    // Stuck at 2 x tolerance from the start: the watch gives it up at its first check, iteration
+    // 10 (no fall over the window 5..10).
+    OuterIteration outer(50, 1e-3);
+    int k = 1;
+    for (; k < 10; ++k) REQUIRE(outer.judge(k, {2e-3}) == Verdict::iterate);
+    CHECK(outer.judge(k, {2e-3}) == Verdict::failed);
+    CHECK_THAT(outer.failure(), Contains("stalled"));
+  }
+}

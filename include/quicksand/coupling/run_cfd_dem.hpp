@@ -1,6 +1,7 @@
 #pragma once
-// A CFD-DEM run from a scene: the initial packing (dem::scene_packing), then fluid steps of a
-// fixed dt, each filled by DEM steps with the fluid held (CfdDem), and the scene's outputs, all
+// A CFD-DEM run from a scene: the initial packing (dem::scene_packing), then run/run.hpp's loop
+// over fluid steps of a fixed dt, each filled by DEM steps with the fluid held (CfdDem), and the
+// scene's outputs, all
 // into scene.output.directory. The fluid's files are the two-fluid model's, under the same names
 // (see include/quicksand/tfm/run_two_fluid.hpp), so the two engines compare column by column:
 //
@@ -66,17 +67,11 @@ struct CfdDemSummary {
   std::string text() const;
 };
 
-// The run gave up (a fluid step that does not converge even with the DEM steps split); its last
-// good state is written.
-class CfdDemGaveUp : public NumericalFailure {
- public:
-  CfdDemGaveUp(const std::string& message, CfdDemSummary summary_) : NumericalFailure(message), summary(summary_) {}
-  CfdDemSummary summary;
-};
-
-// Throws InputError before anything is written for what the scene or the command line cannot
-// do (an output directory holding an earlier run, more than one rank, a DEM step above the
-// stable one, a packing that cannot be made), CfdDemGaveUp as above.
-CfdDemSummary run_cfd_dem(const scene::Scene& scene, const RunOptions& options);
+// Runs the scene with CFD-DEM (run::run_scene over a fixed fluid step of whole DEM steps) and
+// returns the summary line. Throws InputError before anything is written for what the scene or
+// the command line cannot do (more than one rank, a box that is not 3D; then, with the output
+// directory prepared, a DEM step above the stable one, a packing that cannot be made), and what
+// run_scene throws; run::RunGaveUp when a fluid step does not converge.
+std::string run_cfd_dem(const scene::Scene& scene, const RunOptions& options);
 
 }  // namespace quicksand::coupling

@@ -10,7 +10,10 @@
 //   ratio = R_k / R_k-w;   stalled when ratio >= 1;
 //   otherwise the iterations still needed at that rate are  w ln(R_k) / ln(1 / ratio),
 //   and the step is hopeless when k + that exceeds max_outer.
+#include <initializer_list>
 #include <string>
+
+#include "quicksand/numerics/time_step_controller.hpp"
 
 namespace quicksand::numerics {
 
@@ -35,6 +38,40 @@ class OuterConvergenceWatch {
   double before_ = 0;          // R a window before the latest check
   bool hopeless_ = false;
   double projected_more_ = 0;  // iterations still needed at the latest window's rate
+};
+
+// The outer loop of a time step as both engines run it (the two-fluid model's step, CFD-DEM's
+// fluid step): after each iteration its normalised residuals go in, and out comes whether the
+// step has converged (every residual below the tolerance, and whatever else the caller waits
+// for settled), should iterate on, or has failed, with why:
+//
+//   OuterIteration outer(max_outer, tolerance);
+//   for (int k = 1;; ++k) {
+//     iterate();
+//     const auto verdict = outer.judge(k, {momentum, continuity});
+//     if (verdict == OuterIteration::Verdict::converged) return success;
+//     if (verdict == OuterIteration::Verdict::failed) return failure(outer.failure(), outer.failure_kind());
+//   }
+//
+// It fails on a residual that is not a number or infinite, on a watch that finds the step
+// hopeless (OuterConvergenceWatch), and at max_outer iterations without converging.
+class OuterIteration {
+ public:
+  enum class Verdict { converged, iterate, failed };
+  OuterIteration(int max_outer_iterations, double tolerance);
+  Verdict judge(int iteration, std::initializer_list<double> residuals, bool settled = true);
+  // The last judged iteration's worst residual (not over the tolerance).
+  double worst() const { return worst_; }
+  const std::string& failure() const { return failure_; }
+  StepFailure failure_kind() const { return failure_kind_; }
+
+ private:
+  int max_outer_;
+  double tolerance_;
+  OuterConvergenceWatch watch_;
+  double worst_ = 0;
+  std::string failure_;
+  StepFailure failure_kind_ = StepFailure::outer_not_converged;
 };
 
 }  // namespace quicksand::numerics

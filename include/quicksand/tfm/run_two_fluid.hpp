@@ -1,6 +1,7 @@
 #pragma once
-// A two-fluid run from a scene: the time loop of time_step_controller.hpp around
-// TwoFluidModel::advance, and the scene's outputs, all into scene.output.directory:
+// A two-fluid run from a scene: run/run.hpp's loop over the two-fluid model, its clock the time
+// step controller (time_step_controller.hpp) around TwoFluidModel::advance, and the scene's
+// outputs, all into scene.output.directory:
 //
 //   fields.xmf, fields_<step>.h5   fields at t = 0, every output.fields_every and at the end of the
 //                                  run (also the last good state of a run that gives up); <step>
@@ -71,19 +72,9 @@ struct RunSummary {
   std::string text() const;
 };
 
-// The run gave up: the time step would fall below dt_min (or a fixed step failed). The last good
-// state is written; what() is the controller's give-up message.
-class RunGaveUp : public NumericalFailure {
- public:
-  RunGaveUp(const std::string& message, RunSummary summary_) : NumericalFailure(message), summary(summary_) {}
-  RunSummary summary;
-};
-
-// Runs the scene with the two-fluid model on PETSC_COMM_WORLD (collective). Throws InputError,
-// before anything is written, when the output directory holds an earlier run's .xmf and
-// options.overwrite is false, for an end_time that is not > 0, and for a restart without a
-// checkpoint, from one of another scene (naming the settings that differ) or from one at or
-// after the end; RunGaveUp when the time step controller gives up.
-RunSummary run_two_fluid(const scene::Scene& scene, const RunOptions& options);
+// Runs the scene with the two-fluid model (run::run_scene, its engine the model with the
+// adaptive time step controller) on PETSC_COMM_WORLD (collective); returns the summary line.
+// Throws what run_scene throws.
+std::string run_two_fluid(const scene::Scene& scene, const RunOptions& options);
 
 }  // namespace quicksand::tfm
