@@ -6,11 +6,12 @@ the tolerance and how it is applied) and calls write_summary(), which writes
   summary.md    the same as a table, the case's notes below it
 and returns the process exit code: 0 when every check passed, 1 when one failed. A row whose
 reference cannot be compared at matched settings is written with the verdict "reported" and the
-reason, and does not decide the exit code.
+reason, and does not decide the exit code. read_csv reads quicksand's CSV outputs for the cases.
 """
 import csv
 import math
 import os
+import re
 from dataclasses import dataclass
 
 
@@ -90,6 +91,15 @@ def write_summary(directory, title, checks, notes=()):
         f.write(text)
     print(text)
     return 1 if failed else 0
+
+
+def read_csv(path):
+    """A quicksand CSV (a monitor, dem.csv, protocol.csv, a region's) as one dict a row, keyed by
+    the column names without their units ("time [s]" -> "time")."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names = [re.sub(r" \[.*\]$", "", h) for h in rows[0]]
+    return [dict(zip(names, map(float, r))) for r in rows[1:]]
 
 
 def plotting():

@@ -47,7 +47,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -164,13 +164,6 @@ def ergun_velocity(n, i, d):
     return 2.0 * i / (a + math.sqrt(a * a + 4.0 * b * i))
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [re.sub(r" \[.*\]$", "", h) for h in rows[0]]
-    return [dict(zip(names, map(float, r))) for r in rows[1:]]
-
-
 def run(name, text, model):
     path = os.path.join(OUT, f"{name}.toml")
     with open(path, "w") as f:
@@ -284,7 +277,6 @@ def main():
     args = parser.parse_args()
     os.makedirs(OUT, exist_ok=True)
     checks, table, curves = [], [], {}
-    ergun_source = "Ergun 1952 in head-loss form (physics.md section 3)"
     for d in DIAMETERS:
         for packing in PACKINGS:
             label = f"{d * 1e3:g} mm, {packing}"

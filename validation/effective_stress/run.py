@@ -21,14 +21,13 @@ Writes out/cfd-dem-<state>/, out/tfm-<state>/, out/summary.csv, out/summary.md a
 out/effective_stress.png; exits 1 when a check fails. About a minute on one core.
 """
 import argparse
-import csv
 import os
 import re
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -122,13 +121,6 @@ friction = 0.2
 rest_energy = 1.0e-7
 max_time = 3.0
 """ + regions
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [re.sub(r" \[.*\]$", "", h) for h in rows[0]]
-    return [dict(zip(names, map(float, r))) for r in rows[1:]]
 
 
 def run(engine, state, excess):

@@ -33,20 +33,13 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SCENE = os.path.join(ROOT, "examples", "upward_seepage_column.toml")
 QUICKSAND = os.environ.get("QUICKSAND", os.path.join(ROOT, "build", "quicksand"))
 OUT = os.path.join(HERE, "out")
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [re.sub(r" \[.*\]$", "", h) for h in rows[0]]
-    return [dict(zip(names, map(float, r))) for r in rows[1:]]
 
 
 def run(engine, scene_file):
