@@ -10,6 +10,7 @@
 #include "quicksand/dem/from_scene.hpp"
 #include "quicksand/dem/size_sampler.hpp"
 #include "quicksand/errors.hpp"
+#include "quicksand/format.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
 
@@ -97,6 +98,25 @@ void print_mesh(const scene::Scene& s) {
   std::cout << ")\n";
 }
 
+// A centrifuge model's prototype (scene.hpp's Centrifuge): lengths N times the model's, the same
+// stresses and pressures, a head difference h of the model N h of the prototype; time N times
+// the model's for the grains' dynamics, and for seepage with the viscosity scaled (N^2 without).
+void print_centrifuge(const scene::Scene& s) {
+  if (!s.centrifuge.enabled) return;
+  const scene::Centrifuge& c = s.centrifuge;
+  const double n = c.g_level;
+  const double g = std::abs(s.domain.gravity[static_cast<std::size_t>(s.domain.dimension - 1)]);
+  std::cout << "centrifuge: " << n << " g (gravity " << g << " m/s2), fluid viscosity " << s.fluid.viscosity << " Pa s"
+            << (c.scale_viscosity ? " (" + formatted("%g", n) + " x the scene's " + formatted("%g", c.given_viscosity) + ")" : " (not scaled)")
+            << "\n  prototype: a box of";
+  for (int a = 0; a < s.domain.dimension; ++a) std::cout << (a ? " x " : " ") << n * s.domain.length[static_cast<std::size_t>(a)];
+  std::cout << " m; the same stresses and pressures; a head difference of h in the model is " << n
+            << " h; 1 s of the model is " << n << " s of the prototype's grain motion and "
+            << (c.scale_viscosity ? formatted("%g", n) : formatted("%g", n * n)) << " s of its seepage";
+  const double end = s.time.end;
+  std::cout << " (this run's " << end << " s: " << n * end << " s)\n";
+}
+
 // Which faces of the mesh a patch covers: a patch is made of whole faces, those whose centres lie
 // inside its range, so a user sees when a slot narrower than the cells disappears.
 void print_patches(const scene::Scene& s) {
@@ -165,6 +185,7 @@ int check_command(const std::vector<std::string>& arguments) {
     std::cout << "# physics this scene switches on\n";
     for (const auto& line : physics.describe()) std::cout << line << "\n";
     print_mesh(s);
+    print_centrifuge(s);
     print_patches(s);
     long dem_substeps = 0;
     if (s.model == scene::Model::cfd_dem) {

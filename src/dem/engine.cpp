@@ -449,15 +449,25 @@ void DemEngine::kick(double half_step) {
 void DemEngine::step() {
   const double dt = time_step_;
   auto start = Clock::now();
-  // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt
-  kick(0.5 * dt);
+  // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt: in one pass, which
+  // saves the threads a fork and a join a step (the same arithmetic as kick() and then a drift).
   Particles& p = particles_;
   {
     Vector3* position = p.position.data();
-    const Vector3* velocity = p.velocity.data();
+    Vector3* velocity = p.velocity.data();
+    Vector3* angular_velocity = p.angular_velocity.data();
+    const Vector3* force = p.force.data();
+    const Vector3* torque = p.torque.data();
+    const double* mass = p.mass.data();
+    const double* inertia = p.inertia.data();
+    const double half_step = 0.5 * dt;
     const std::size_t n = p.size();
     QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
-    for (std::size_t i = 0; i < n; ++i) position[i] += dt * velocity[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      velocity[i] += (half_step / mass[i]) * force[i];
+      angular_velocity[i] += (half_step / inertia[i]) * torque[i];
+      position[i] += dt * velocity[i];
+    }
   }
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
   statistics_.integration_seconds += seconds_since(start);
@@ -547,6 +557,25 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const PairLaw<Law> one_law = pair_law<Law>(pair_laws_[0]);
   const PairLaw<Law> one_wall_law = pair_law<Law>(pair_laws_[stride - 1]);
 
+  // Each thread's first row. With one material the rows split where the pairs split evenly (in
+  // a settled bed a row near the floor lists more pairs than one at the ragged top); and as every
+  // listed pair has i < j, a thread's rows from r on touch no sphere below r, so its own force
+  // arrays need clearing and summing only from there. Otherwise OpenMP's static schedule deals
+  // the rows, and a thread's arrays are cleared and summed whole.
+  std::size_t* first_row = thread_first_row_.data();
+  if (threads > 1) {
+    if (thread_first_row_.size() != static_cast<std::size_t>(threads)) {
+      thread_first_row_.assign(static_cast<std::size_t>(threads), 0);
+      first_row = thread_first_row_.data();
+    }
+    for (int t = 0; t < threads; ++t) {
+      const std::uint64_t target = static_cast<std::uint64_t>(row_start[n]) * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(threads);
+      first_row[t] = OneMaterial && !Measure ? static_cast<std::size_t>(std::lower_bound(row_start.begin(),
+                                                                                         row_start.begin() + static_cast<std::ptrdiff_t>(n), target) -
+                                                                        row_start.begin())
+                                             : 0;
+    }
+  }
   QUICKSAND_OMP(omp parallel num_threads(threads) if (threads > 1) reduction(+ : contacts))
   {
 #ifdef _OPENMP
@@ -558,7 +587,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
     Vector3* force_out = thread == 0 ? force : thread_forces_[thread - 1].data();
     Vector3* torque_out = thread == 0 ? torque : thread_torques_[thread - 1].data();
     if (thread > 0)
-      for (std::size_t i = 0; i < n; ++i) force_out[i].setZero(), torque_out[i].setZero();
+      for (std::size_t i = first_row[thread]; i < n; ++i) force_out[i].setZero(), torque_out[i].setZero();
     QUICKSAND_OMP(omp for schedule(static))
     for (std::size_t i = 0; i < n; ++i) {
       force[i] = mass[i] * gravity;
@@ -578,7 +607,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
       const std::size_t team = 1;
 #endif
       const std::size_t me = static_cast<std::size_t>(thread);
-      const std::size_t rows_begin = n * me / team, rows_end = n * (me + 1) / team;
+      const std::size_t rows_begin = team > 1 ? first_row[me] : 0, rows_end = me + 1 < team ? first_row[me + 1] : n;
       const std::uint32_t* first = list_.first().data();
       for (std::uint32_t k = row_start[rows_begin], pairs_end = row_start[rows_end]; k < pairs_end; ++k) {
         const std::uint32_t i = first[k], j = second[k];
@@ -652,6 +681,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
       QUICKSAND_OMP(omp for schedule(static))
       for (std::size_t i = 0; i < n; ++i)
         for (int t = 0; t < threads - 1; ++t) {
+          if (i < first_row[t + 1]) continue;  // below the rows of thread t + 1: untouched
           force[i] += thread_forces_[t][i];
           torque[i] += thread_torques_[t][i];
         }

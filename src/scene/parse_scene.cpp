@@ -377,6 +377,23 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   check_density(fluid, scene.fluid.density);
   scene.fluid.viscosity = fluid.number("viscosity", positive("Pa s"));
   fluid.finish();
+  if (auto centrifuge = top.table_if("centrifuge")) {
+    Centrifuge& c = scene.centrifuge;
+    c.enabled = true;
+    c.g_level = centrifuge->number("g_level", Range{1.0, 1000.0, false, false, "-"});
+    c.scale_viscosity = centrifuge->boolean("scale_viscosity");
+    c.given_gravity = scene.domain.gravity;
+    c.given_viscosity = scene.fluid.viscosity;
+    for (double& g : scene.domain.gravity) {
+      g *= c.g_level;
+      if (std::abs(g) > strongest_gravity)
+        centrifuge->fail("g_level", format_number(c.g_level),
+                         "domain.gravity times it is stronger than any centrifuge's (a component above 10,000 g)",
+                         "a g_level of at most " + format_number(std::floor(strongest_gravity / std::abs(g / c.g_level))));
+    }
+    if (c.scale_viscosity) scene.fluid.viscosity *= c.g_level;
+    centrifuge->finish();
+  }
   auto solids = top.tables("solids");
   for (std::size_t i = 0; i < solids.size(); ++i) {
     scene.solids.push_back(read_solid(solids[i], i));

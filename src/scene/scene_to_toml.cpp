@@ -156,7 +156,8 @@ std::string to_toml(const Scene& s) {
   w.key("dimension", n);
   w.key("origin", numbers(s.domain.origin.data(), n));
   w.key("length", numbers(s.domain.length.data(), n));
-  w.key("gravity", numbers(s.domain.gravity.data(), n));
+  // A centrifuge's scene gives its gravity at 1 g, and the [centrifuge] table multiplies it.
+  w.key("gravity", numbers(s.centrifuge.enabled ? s.centrifuge.given_gravity.data() : s.domain.gravity.data(), n));
   std::vector<std::string> periodic;
   for (int a = 0; a < n; ++a)
     if (s.domain.periodic[a]) periodic.emplace_back(axis_names[a]);
@@ -172,7 +173,12 @@ std::string to_toml(const Scene& s) {
 
   w.section("fluid");
   w.key("density", s.fluid.density);
-  w.key("viscosity", s.fluid.viscosity);
+  w.key("viscosity", s.centrifuge.enabled ? s.centrifuge.given_viscosity : s.fluid.viscosity);
+  if (s.centrifuge.enabled) {
+    w.section("centrifuge");
+    w.key("g_level", s.centrifuge.g_level);
+    w.key("scale_viscosity", s.centrifuge.scale_viscosity);
+  }
   for (const auto& p : s.solids) {
     w.entry("solids");
     w.text("name", p.name);

@@ -137,6 +137,11 @@ long TableReader::integer_or(std::string_view key, long fallback, long min, long
   return static_cast<long>(integer->get());
 }
 
+bool TableReader::boolean(std::string_view key) {
+  require_present(key, "true or false");
+  return boolean_or(key, false);
+}
+
 bool TableReader::boolean_or(std::string_view key, bool fallback) {
   const toml::node* value = node(key);
   if (value == nullptr) return fallback;

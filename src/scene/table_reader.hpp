@@ -40,6 +40,7 @@ class TableReader {
   double number_or(std::string_view key, double fallback, const Range& range);
   long integer(std::string_view key, long min, long max);
   long integer_or(std::string_view key, long fallback, long min, long max);
+  bool boolean(std::string_view key);
   bool boolean_or(std::string_view key, bool fallback);
   std::string text(std::string_view key);
   std::string text_or(std::string_view key, std::string fallback);

@@ -68,6 +68,9 @@ const BrokenScene broken_scenes[] = {
     {"bad_anderson_depth.toml",
      "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
      "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},
+    {"bad_centrifuge_g_level.toml", "bad_centrifuge_g_level.toml:54:11 [centrifuge.g_level] 0.5: out of range. Allowed: a number in [1, 1000]."},
+    {"bad_centrifuge_viscosity.toml",
+     "bad_centrifuge_viscosity.toml:53:1 [centrifuge.scale_viscosity]: missing required key. Allowed: true or false."},
     {"bad_coupled_preconditioner.toml",
      "bad_coupled_preconditioner.toml:47:26 [numerics.coupled_preconditioner] \"ilu\": a setting of the coupled coupling's linear solve, and "
      "this scene's coupling is \"anderson\". Allowed: no coupled_preconditioner with coupling = \"anderson\", or coupling = \"coupled\"."},

@@ -241,6 +241,7 @@ class DemEngine {
   std::vector<Vector3> wall_springs_;  // sphere i, wall w at i * walls + w
   // The forces and torques threads 1, 2, ... add up before they are summed into the spheres'.
   std::vector<std::vector<Vector3>> thread_forces_, thread_torques_;
+  std::vector<std::size_t> thread_first_row_;  // each thread's first row of the pair list (compute_forces_with)
   double time_ = 0;
   double time_step_ = 0;
   double largest_stable_time_step_ = 0;

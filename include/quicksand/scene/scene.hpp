@@ -28,7 +28,21 @@ enum class VoidFraction { centroid, divided, smooth };
 
 struct Fluid {
   double density;    // rho_f [kg/m3]
-  double viscosity;  // mu_f [Pa s]
+  double viscosity;  // mu_f [Pa s]; a centrifuge's scaled one (below)
+};
+
+// A centrifuge model ([centrifuge]; seed 002's levee at 100 g): the scene is the model at its own
+// scale, and gravity acts N times as the scene gives it, so that a model of lengths L / N carries
+// the stresses of a prototype of lengths L. With scale_viscosity the pore fluid is also N times
+// as viscous, which keeps the Darcy conductivity k rho_f g / mu_f of the prototype and puts the
+// seepage on the dynamics' time scale (both N times faster in the model). domain.gravity and
+// fluid.viscosity hold the model's values; given_* what the scene wrote.
+struct Centrifuge {
+  bool enabled = false;
+  double g_level = 1.0;  // N
+  bool scale_viscosity = false;
+  Vector given_gravity{};      // [m/s2]
+  double given_viscosity = 0;  // [Pa s]
 };
 
 // A sieve curve: class i holds mass_fractions[i] of the phase, diameters uniform between
@@ -289,6 +303,7 @@ struct Scene {
   Domain domain;
   Mesh mesh;
   Fluid fluid;
+  Centrifuge centrifuge;
   std::vector<SolidPhase> solids;
   Closures closures;
   Initial initial;
