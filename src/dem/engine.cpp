@@ -430,8 +430,9 @@ void DemEngine::build_list(const std::vector<std::size_t>& new_index_of_old) {
   ++statistics_.list_builds;
 }
 
-void DemEngine::kick(double half_step) {
+void DemEngine::kick(double half_step, double drift_step) {
   Particles& p = particles_;
+  Vector3* position = p.position.data();
   Vector3* velocity = p.velocity.data();
   Vector3* angular_velocity = p.angular_velocity.data();
   const Vector3* force = p.force.data();
@@ -439,36 +440,22 @@ void DemEngine::kick(double half_step) {
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
   const std::size_t n = p.size();
+  const bool drift = drift_step != 0.0;
   QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
   for (std::size_t i = 0; i < n; ++i) {
     velocity[i] += (half_step / mass[i]) * force[i];
     angular_velocity[i] += (half_step / inertia[i]) * torque[i];
+    if (drift) position[i] += drift_step * velocity[i];
   }
 }
 
 void DemEngine::step() {
   const double dt = time_step_;
   auto start = Clock::now();
-  // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt: in one pass, which
-  // saves the threads a fork and a join a step (the same arithmetic as kick() and then a drift).
+  // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt, in one pass (a fork
+  // and a join of the threads less a step than a kick and then a drift).
+  kick(0.5 * dt, dt);
   Particles& p = particles_;
-  {
-    Vector3* position = p.position.data();
-    Vector3* velocity = p.velocity.data();
-    Vector3* angular_velocity = p.angular_velocity.data();
-    const Vector3* force = p.force.data();
-    const Vector3* torque = p.torque.data();
-    const double* mass = p.mass.data();
-    const double* inertia = p.inertia.data();
-    const double half_step = 0.5 * dt;
-    const std::size_t n = p.size();
-    QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
-    for (std::size_t i = 0; i < n; ++i) {
-      velocity[i] += (half_step / mass[i]) * force[i];
-      angular_velocity[i] += (half_step / inertia[i]) * torque[i];
-      position[i] += dt * velocity[i];
-    }
-  }
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
   statistics_.integration_seconds += seconds_since(start);
 

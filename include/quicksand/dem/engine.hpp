@@ -228,7 +228,8 @@ class DemEngine {
   void set_springs(const ContactHistory& history);
   // The neighbour list and its pairs' R* and m*, the springs carried by new_index_of_old.
   void build_list(const std::vector<std::size_t>& new_index_of_old);
-  void kick(double half_step);
+  // v += F half_step / m and w += T half_step / I; then, unless drift_step is 0, x += v drift_step.
+  void kick(double half_step, double drift_step = 0.0);
   bool sort_due() const;
 
   DemSettings settings_;
