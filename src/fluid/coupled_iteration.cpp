@@ -76,11 +76,14 @@ void FlowSolver::create_coupled_system() {
   // it comes. The factorisation is most of the cost (80% of a coarse leaking pipe run when each
   // iteration made its own), and the matrix changes little from one iteration, or one step, to
   // the next: an old one preconditions GMRES until GMRES needs more than a few iterations on it.
-  // With coupled_preconditioner = "ilu", GMRES on ILU(1) of each rank's rows instead (block
-  // Jacobi): a tenth of a triangular solve of the LU's per iteration for a few times the
-  // iterations, the factorisation fresh each time. ILU(0) loses the pressure rows' zero diagonal
-  // to the shift and diverges (the coarse leaking pipe's first step); ILU(2) and (3) cost more per
-  // iteration than they save.
+  // With coupled_preconditioner = "ilu", GMRES on ILU(2) of each rank's rows instead (block
+  // Jacobi), in reverse Cuthill-McKee order, the factorisation fresh each time: a fraction of a
+  // triangular solve of the LU's per iteration for a few times the iterations. The order decides
+  // it on the paper's mesh, whose 0.155 mm columns beside 5 mm rows couple the unknowns of a row
+  // strongly: there ILU(1) in the grid's order took 213 GMRES iterations a step, twice the LU's
+  // time, and ILU(2) in RCM order 59, the LU's time; on the coarse pipe 283 and 139. ILU(0) loses
+  // the pressure rows' zero diagonal to the shift and diverges (the coarse leaking pipe's first
+  // step); ILU(1) in RCM order clipped fractions there, ILU(3) took a retried step.
   // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, and
   // -coupled_sub_pc_factor_levels for the blocks of "ilu").
   const bool ilu = settings_.coupled_preconditioner == scene::CoupledPreconditioner::ilu;
@@ -102,9 +105,9 @@ void FlowSolver::create_coupled_system() {
 }
 
 void FlowSolver::configure_coupled_blocks() {
-  // The blocks exist once the KSP is set up, and are factorised at the solve: ILU(1), its zero
-  // pivots (the fluid continuity rows hold no pressure) shifted, then the sub-options read so a
-  // user's -coupled_sub_* still decide.
+  // The blocks exist once the KSP is set up, and are factorised at the solve: ILU(2) in RCM
+  // order, its zero pivots (the fluid continuity rows hold no pressure) shifted, then the
+  // sub-options read so a user's -coupled_sub_* still decide.
   QS_CHECK(KSPSetUp(coupled_ksp_));
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
@@ -118,7 +121,8 @@ void FlowSolver::configure_coupled_blocks() {
     PC block = nullptr;
     QS_CHECK(KSPGetPC(block_ksps[b], &block));
     QS_CHECK(PCSetType(block, PCILU));
-    QS_CHECK(PCFactorSetLevels(block, 1));
+    QS_CHECK(PCFactorSetLevels(block, 2));
+    QS_CHECK(PCFactorSetMatOrderingType(block, MATORDERINGRCM));
     QS_CHECK(PCFactorSetShiftType(block, MAT_SHIFT_NONZERO));
     QS_CHECK(KSPSetFromOptions(block_ksps[b]));
   }

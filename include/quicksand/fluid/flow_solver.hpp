@@ -200,8 +200,8 @@ class FlowSolver {
   // solve; at the second the solve is repeated on a new one.
   static constexpr PetscInt refactorise_after_iterations = 8;
   static constexpr PetscInt stale_factorisation_iterations = 30;
-  // GMRES on ILU(1): restarted after 60 (the coarse leaking pipe at 27 kPa needs about 30 a
-  // solve, the paper's mesh about 110), given up after 400.
+  // GMRES on ILU(2): restarted after 60 (the coarse leaking pipe at 27 kPa and the paper's mesh
+  // need about 15 and 26 a solve), given up after 400.
   static constexpr PetscInt incomplete_factorisation_restart = 60;
   static constexpr PetscInt incomplete_factorisation_iterations = 400;
   void configure_coupled_blocks();

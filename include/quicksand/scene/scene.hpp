@@ -203,9 +203,9 @@ struct Numerics {
   OuterCoupling coupling = OuterCoupling::anderson;
   int anderson_depth = 5;
   // The coupled coupling's linear solve: `lu`, GMRES on a sparse LU factorisation (MUMPS) kept
-  // while it serves; `ilu`, GMRES on a fresh incomplete factorisation ILU(1) each iteration
-  // (per rank: block Jacobi across ranks), cheaper per solve and slower to converge as the mesh
-  // grows (numbers in the README).
+  // while it serves; `ilu`, GMRES on a fresh incomplete factorisation ILU(2) in reverse
+  // Cuthill-McKee order each iteration (per rank: block Jacobi across ranks), cheaper per
+  // iteration for more iterations (numbers in validation/benchmark_tfm_coupling/README.md).
   CoupledPreconditioner coupled_preconditioner = CoupledPreconditioner::lu;
 };
 
