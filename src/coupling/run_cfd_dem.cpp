@@ -258,7 +258,6 @@ class CfdDemEngine final : public run::Engine {
   }
 
   io::FlowFields& fields() override { return *fields_; }
-  MPI_Comm comm() const override { return fields_->grid().comm(); }
   double time() const override { return coupled_->time(); }
   bool finished() const override { return coupled_->time() >= time_.end * (1.0 - 1e-12); }
   std::size_t add_output_schedule(double every) override {
@@ -320,10 +319,11 @@ class CfdDemEngine final : public run::Engine {
   }
 
   void print_header(const io::RunOutput& output, double start_time) const override {
+    const run::BedReading bed = bed_state(coupled_->dem().particles(), scene_);
     std::cout << "  CFD-DEM, " << scene_.mesh.cell_count() << " fluid cells (" << scene_.mesh.axes[0].cells() << " x "
               << scene_.mesh.axes[1].cells() << " x " << scene_.mesh.axes[2].cells() << "), " << packing_.particles.size() << " spheres, bed "
-              << formatted("%.4g", bed_state(coupled_->dem().particles(), scene_).height) << " m at porosity "
-              << formatted("%.3f", bed_state(coupled_->dem().particles(), scene_).porosity) << "\n  t = " << start_time << " -> " << time_.end
+              << formatted("%.4g", bed.height) << " m at porosity " << formatted("%.3f", bed.porosity) << "\n  t = " << start_time
+              << " -> " << time_.end
               << " s, fluid dt = " << time_.dt << " s, " << substeps_ << " DEM steps of " << formatted("%.3g", settings_.time_step)
               << " s each (stable " << formatted("%.3g", stable_) << " s), " << settings_.threads << " thread"
               << (settings_.threads == 1 ? "" : "s") << "\n  output: " << scene_.output.directory.string() << ", fields every "

@@ -106,7 +106,7 @@ RunSummary summarise(const numerics::TimeStepController& clock, const StaggeredG
 }
 
 void print_run_header(const scene::Scene& scene, const scene::TimeControl& time, const io::RunOutput& output, int ranks,
-                  double initial_mass_change, double start_time) {
+                      double initial_mass_change, double start_time) {
   std::string mesh;
   for (int a = 0; a < scene.domain.dimension; ++a) mesh += (a ? " x " : "") + std::to_string(scene.mesh.axes[a].cells());
   std::cout << "quicksand run: " << (scene.title.empty() ? scene.file.string() : scene.title) << "\n"
@@ -149,7 +149,6 @@ class TwoFluidEngine final : public run::Engine {
   }
 
   io::FlowFields& fields() override { return fields_; }
-  MPI_Comm comm() const override { return model_.grid().comm(); }
   double time() const override { return clock_.time(); }
   bool finished() const override { return clock_.finished(); }
   std::size_t add_output_schedule(double every) override { return clock_.add_output_schedule(every); }

@@ -19,14 +19,19 @@ CFD-DEM with Ergun's drag and the smooth void fraction. The two-fluid model runs
 its bed at the CFD-DEM bed's porosity balanced against its buoyant weight.
 
 Checks (verdicts.py):
-  * each run, both engines, at its last field output: on each face between two cell layers
-    inside the bed, the flux relative to the spheres eps_f (u_f - u_s) against Ergun's for the
-    face's gradient and porosity (the two cells' excess pressures and mean porosity),
+  * each run, both engines, in the mean of its field outputs after 0.08 s: on each face between
+    two cell layers inside the bed, the flux relative to the spheres eps_f (u_f - u_s) against
+    Ergun's for the face's gradient and porosity (the two cells' excess pressures and mean
+    porosity),
         i = 150 mu (1-n)^2 / (rho g d^2 n^3) v + 1.75 (1-n) / (g d n^3) v^2
-    (Ergun 1952; physics.md section 3): the largest difference at most 3% for CFD-DEM (its
-    layers' porosities differ by up to 0.009, and Ergun's viscous term moves by about 5.5% per
-    0.01 at n = 0.36: interpolating between the centres errs by that much) and 0.5% for the
-    two-fluid model (a nearly uniform bed: the solver's tolerance);
+    (Ergun 1952; physics.md section 3): the largest difference at most 3% for CFD-DEM and 0.5%
+    for the two-fluid model (a nearly uniform bed: the solver's tolerance). CFD-DEM's 3% is an
+    estimate of its coupling's own error, not of the face's interpolation (the mean porosity of
+    two layers 0.009 apart errs by 0.15% in Ergun's viscous term, whose second derivative over
+    itself is 150 at n = 0.36): each sphere's drag is taken at the fluid fraction of its own
+    cells, and the third of a layer's spheres that straddle a face of 3 d cells feel up to half
+    of the 10% by which the viscous term differs between the two layers, about 1.7% on the
+    layer, the rest left to the cells' variation across the column;
   * the seed's claims, from the CFD-DEM runs, with K = v / i, v the screen's discharge less the
     bed's creep (a loose packing's spheres settle at up to some 1e-5 m/s, which is the whole
     seepage at i = 0.01), i over the bed's own height (twice its spheres' centroid), and Darcy's K from a least-squares fit of 1/K = a + b v over the
@@ -182,7 +187,7 @@ def discharge(directory, area):
     return sum(r["fluid_volume_flow"] for r in rows) / len(rows) / area
 
 
-def last_fields(directory):
+def averaged_fields(directory):
     """The field outputs after AVERAGE_AFTER, averaged: z nodes, and per cell (z, y, x) eps_f and
     p_excess, per z-face (z, y, x) u_f and u_s. A snapshot alone carries the pressure's answer to
     the spheres' last moves, as large as a whole layer's seepage drop at i = 0.01 in 2 mm spheres."""
@@ -205,13 +210,13 @@ BED_LAYERS = BED // 3  # the cell layers of the bed region; the last holds the b
 INTERIOR_FACES = range(2, BED_LAYERS - 1)  # z-faces between two layers inside the bed, off the screen's and the top's layers
 
 
-def local_ergun_departure(directory, d):
-    """At the last field output, on each interior z-face of each column of cells: the relative
+def local_ergun_departure(fields, d):
+    """In the averaged fields, on each interior z-face of each column of cells: the relative
     flux eps_f (u_f - u_s) against Ergun's velocity for the face's gradient (the two cells'
     excess pressures over their centres' distance) and porosity (the two cells' mean). The drag
     law relates the pressure gradient to the slip, so the bed's slow creep (a loose bed's spheres
     settle at some 1e-5 m/s) is no error here. The largest relative difference."""
-    z_nodes, eps_f, p, u_f, u_s = last_fields(directory)
+    z_nodes, eps_f, p, u_f, u_s = fields
     centres = [(z_nodes[k] + z_nodes[k + 1]) / 2 for k in range(len(z_nodes) - 1)]
     worst = 0.0
     for face in INTERIOR_FACES:
@@ -229,20 +234,20 @@ def local_ergun_departure(directory, d):
 AT_REST = 0.01  # a bed whose spheres move by more than this fraction of the flux is not a fixed bed
 
 
-def bed_motion(directory):
+def bed_motion(fields):
     """The fastest solids velocity on the bed's interior z-faces over the slowest flux relative
-    to them, at the last field output: how far the bed is from the fixed bed Ergun describes."""
-    _, eps_f, _, u_f, u_s = last_fields(directory)
+    to them, in the averaged fields: how far the bed is from the fixed bed Ergun describes."""
+    _, eps_f, _, u_f, u_s = fields
     fastest = max(abs(float(u_s[face].max())) for face in INTERIOR_FACES)
     fastest = max(fastest, max(abs(float(u_s[face].min())) for face in INTERIOR_FACES))
     slowest = min(float(abs(0.5 * (eps_f[face - 1] + eps_f[face]) * (u_f[face] - u_s[face])).min()) for face in INTERIOR_FACES)
     return fastest / slowest
 
 
-def ergun_check(name, directory, d, tolerance):
+def ergun_check(name, fields, d, tolerance):
     """The local Ergun check of a run (local_ergun_departure), or, where its bed was not at rest,
     the same figure reported with the bed's motion."""
-    departure, motion = local_ergun_departure(directory, d), bed_motion(directory)
+    departure, motion = local_ergun_departure(fields, d), bed_motion(fields)
     source = "Ergun 1952 in head-loss form (physics.md section 3), at each interior face's gradient and porosity"
     if motion > AT_REST:
         return Check(name, departure, float("nan"),
@@ -251,9 +256,9 @@ def ergun_check(name, directory, d, tolerance):
     return Check(name, departure, tolerance, source + f"; the bed's motion {100 * motion:.2g}% of the flux", "at most")
 
 
-def creep(directory):
-    """The mean solids velocity on the bed's interior z-faces at the last field output [m/s]."""
-    _, _, _, _, u_s = last_fields(directory)
+def creep(fields):
+    """The mean solids velocity on the bed's interior z-faces in the averaged fields [m/s]."""
+    _, _, _, _, u_s = fields
     faces = [u_s[face].mean() for face in INTERIOR_FACES]
     return sum(faces) / len(faces)
 
@@ -290,27 +295,30 @@ def main():
                     run(name, scene(d, packing, gradient, directory, "cfd-dem"), "cfd-dem")
                 bed = read_csv(os.path.join(directory, "dem.csv"))[-1]
                 height, porosity = bed["bed_height"], bed["porosity"]
+                fields = averaged_fields(directory)
                 # The flux through the bed relative to its spheres: the screen's discharge (the spheres
                 # rest on it) less the bed's creep (eps_f u_f + eps_s u_s is the same on every face).
-                v = discharge(directory, area) - creep(directory)
+                bed_creep = creep(fields)
+                v = discharge(directory, area) - bed_creep
                 i = gradient * BED * d / height  # the excess pressure at the screen over the bed's own height
                 points.append((i, v, v / i))
                 table.append([d, packing, "cfd-dem", gradient, i, porosity, v, v / i, RHO_F * d * v / MU_F, bed["kinetic_energy_translational"],
-                              creep(directory)])
-                checks.append(ergun_check(f"cfd-dem {label}, i = {gradient:g}: flux against Ergun's in the bed's cells", directory, d, 0.03))
+                              bed_creep])
+                checks.append(ergun_check(f"cfd-dem {label}, i = {gradient:g}: flux against Ergun's in the bed's cells", fields, d, 0.03))
                 # The two-fluid model: the same column, its bed at the CFD-DEM bed's porosity on the
                 # bed region's whole cells, balanced against its buoyant weight.
                 name = f"tfm-{d * 1e3:g}mm-{packing}-i{gradient:g}"
                 directory = os.path.join(OUT, name)
                 if not args.no_run:
                     run(name, scene(d, packing, gradient, directory, "tfm", tfm_porosity=round(porosity, 4)), "tfm")
+                fields = averaged_fields(directory)
                 v_tfm = discharge(directory, area)
                 table.append([d, packing, "tfm", gradient, gradient, round(porosity, 4), v_tfm, v_tfm / gradient, RHO_F * d * v_tfm / MU_F,
-                              float("nan"), creep(directory)])
-                checks.append(ergun_check(f"tfm {label}, i = {gradient:g}: flux against Ergun's in the bed's cells", directory, d, 0.005))
+                              float("nan"), creep(fields)])
+                checks.append(ergun_check(f"tfm {label}, i = {gradient:g}: flux against Ergun's in the bed's cells", fields, d, 0.005))
             a, b, worst = forchheimer_fit(points)
             k_darcy = 1.0 / a
-            curves[label] = (points, k_darcy)
+            curves[label] = (d, points, k_darcy)
             checks.append(Check(f"cfd-dem {label}: Forchheimer fit 1/K = a + b v, largest residual", worst, float("nan"),
                                 "least squares over the five gradients", "reported"))
             ratio = points[-1][2] / k_darcy
@@ -338,9 +346,8 @@ def main():
     pyplot = plotting()
     if pyplot is not None:
         fig, ax = pyplot.subplots(figsize=(6, 4.5))
-        for label, (points, k_darcy) in curves.items():
-            ax.plot([RHO_F * float(label.split()[0]) * 1e-3 * v / MU_F for _, v, _ in points], [k / k_darcy for _, _, k in points],
-                    "o-", label=label)
+        for label, (d, points, k_darcy) in curves.items():
+            ax.plot([RHO_F * d * v / MU_F for _, v, _ in points], [k / k_darcy for _, _, k in points], "o-", label=label)
         ax.axhline(1 - DEPARTURE, color="k", ls=":", lw=0.8, label=f"{100 * DEPARTURE:g}% below Darcy")
         ax.axvspan(1, 4, color="0.9", label="seed 000: departure at R_p 1-4")
         ax.set_xscale("log")

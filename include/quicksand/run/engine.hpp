@@ -44,7 +44,6 @@ class Engine {
 
   // The fields the outputs read.
   virtual io::FlowFields& fields() = 0;
-  virtual MPI_Comm comm() const = 0;
 
   // The clock: the time of the last accepted step [s], and whether it reached the end.
   virtual double time() const = 0;
