@@ -48,9 +48,13 @@ catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, segregat
 # And with the coupled iteration (every equation of a sweep solved as one system).
 catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled: " EXTRA_ARGS -- -test_coupling coupled
                      PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
-# And the coupled iteration's system on GMRES with ILU(1) (numerics.coupled_preconditioner = "ilu").
-catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled-ilu: " EXTRA_ARGS -- -test_coupling coupled-ilu
-                     PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+# And the coupled iteration's system on GMRES with ILU(2) and on algebraic multigrid
+# (numerics.coupled_preconditioner = "ilu" and "multigrid").
+foreach(preconditioner ilu multigrid)
+  catch_discover_tests(test_solver TEST_SPEC "[tfm]" TEST_PREFIX "solver, coupled-${preconditioner}: "
+                       EXTRA_ARGS -- -test_coupling coupled-${preconditioner}
+                       PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+endforeach()
 
 # The solver on two MPI ranks, against itself on one (the [mpi] cases compare the two).
 add_test(NAME "solver: two MPI ranks match the serial run"
@@ -59,8 +63,11 @@ add_test(NAME "solver, segregated: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling segregated)
 add_test(NAME "solver, coupled: two MPI ranks match the serial run"
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling coupled)
-add_test(NAME "solver, coupled-ilu: two MPI ranks match the serial run"
-         COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]" -- -test_coupling coupled-ilu)
+foreach(preconditioner ilu multigrid)
+  add_test(NAME "solver, coupled-${preconditioner}: two MPI ranks match the serial run"
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_solver> "[mpi]"
+                   -- -test_coupling coupled-${preconditioner})
+endforeach()
 
 # A mesh that cannot be split over the ranks is refused on every rank alike (before, the ranks
 # with too few points failed in DMSetUp while the others waited for them for ever).

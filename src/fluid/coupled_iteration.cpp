@@ -25,6 +25,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quicksand/fluid/cell_face_tvd.hpp"
@@ -84,22 +85,64 @@ void FlowSolver::create_coupled_system() {
   // time, and ILU(2) in RCM order 59, the LU's time; on the coarse pipe 283 and 139. ILU(0) loses
   // the pressure rows' zero diagonal to the shift and diverges (the coarse leaking pipe's first
   // step); ILU(1) in RCM order clipped fractions there, ILU(3) took a retried step.
-  // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type, and
-  // -coupled_sub_pc_factor_levels for the blocks of "ilu").
-  const bool ilu = settings_.coupled_preconditioner == scene::CoupledPreconditioner::ilu;
+  //
+  // With "multigrid", flexible GMRES on PETSc's algebraic multigrid (GAMG) of the whole system,
+  // kept across iterations as the LU is. Its aggregates are the grid points (the matrix's blocks
+  // hold a point's velocities, pressure and fractions together, so a coarse unknown stays one
+  // kind of unknown); plain aggregation, as smoothing the prolongator assumes a definite operator,
+  // and this one is a saddle point. Each level is smoothed by 3 GMRES iterations on ILU(1) of
+  // each rank's rows (ILU(0) loses the pressure rows as above; GMRES because the smoother must
+  // take the indefinite rows too, which makes the preconditioner change from one application to
+  // the next, hence the flexible outer GMRES). On PSD1 a solve takes 2 iterations and the run
+  // half the LU's time, on the coarse pipe and the jet 0.6 to 0.9 of it; on the paper's mesh,
+  // whose 0.155 mm columns beside 5 mm rows the ILU smoother does not reach across, 1.5 times it.
+  //
+  // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type,
+  // -coupled_sub_pc_factor_levels for the blocks of "ilu", -coupled_mg_levels_* for "multigrid").
+  const auto preconditioner = settings_.coupled_preconditioner;
   QS_CHECK(KSPCreate(grid_.comm(), coupled_ksp_.out()));
   QS_CHECK(KSPSetOptionsPrefix(coupled_ksp_, "coupled_"));
-  QS_CHECK(KSPSetType(coupled_ksp_, KSPGMRES));
-  QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT,
-                            ilu ? incomplete_factorisation_iterations : stale_factorisation_iterations));
+  // The DM only tells the preconditioners the grid's layout; the operator is the matrix assembled here.
+  QS_CHECK(KSPSetDM(coupled_ksp_, coupled_dm_));
+  QS_CHECK(KSPSetDMActive(coupled_ksp_, PETSC_FALSE));
   PC pc = nullptr;
   QS_CHECK(KSPGetPC(coupled_ksp_, &pc));
-  if (ilu) {
-    QS_CHECK(KSPGMRESSetRestart(coupled_ksp_, incomplete_factorisation_restart));
-    QS_CHECK(PCSetType(pc, PCBJACOBI));
-  } else {
-    QS_CHECK(PCSetType(pc, PCLU));
-    QS_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  switch (preconditioner) {
+    case scene::CoupledPreconditioner::lu:
+      QS_CHECK(KSPSetType(coupled_ksp_, KSPGMRES));
+      QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, stale_factorisation_iterations));
+      QS_CHECK(PCSetType(pc, PCLU));
+      QS_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+      break;
+    case scene::CoupledPreconditioner::ilu:
+      QS_CHECK(KSPSetType(coupled_ksp_, KSPGMRES));
+      QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, incomplete_factorisation_iterations));
+      QS_CHECK(KSPGMRESSetRestart(coupled_ksp_, incomplete_factorisation_restart));
+      QS_CHECK(PCSetType(pc, PCBJACOBI));
+      break;
+    case scene::CoupledPreconditioner::multigrid: {
+      QS_CHECK(KSPSetType(coupled_ksp_, KSPFGMRES));
+      QS_CHECK(KSPSetTolerances(coupled_ksp_, settings_.linear_tolerance, 1e-30, PETSC_DEFAULT, multigrid_iterations));
+      QS_CHECK(PCSetType(pc, PCGAMG));
+      QS_CHECK(PCGAMGSetNSmooths(pc, 0));
+      // Couplings below a tenth of a row's largest are left out of the aggregation graph, which
+      // keeps the aggregates along the strong (thin-cell, drag) directions: PSD1's first ms took
+      // 10.2 linear iterations a step at 0.01, 5.2 at 0.1 and 0.2, 16.6 at 0.3 and 36 at 0.5.
+      PetscReal threshold = 0.1;
+      QS_CHECK(PCGAMGSetThreshold(pc, &threshold, 1));
+      // The levels' smoothers are made by GAMG at its set-up, from the options: these are the
+      // defaults, a user's own -coupled_mg_levels_* options taking precedence.
+      const std::pair<const char*, const char*> smoother[] = {
+          {"-coupled_mg_levels_ksp_type", "gmres"},       {"-coupled_mg_levels_ksp_max_it", "3"},
+          {"-coupled_mg_levels_pc_type", "bjacobi"},      {"-coupled_mg_levels_sub_pc_type", "ilu"},
+          {"-coupled_mg_levels_sub_pc_factor_levels", "1"}, {"-coupled_mg_levels_sub_pc_factor_shift_type", "nonzero"}};
+      for (const auto& [name, value] : smoother) {
+        PetscBool given = PETSC_FALSE;
+        QS_CHECK(PetscOptionsHasName(nullptr, nullptr, name, &given));
+        if (!given) QS_CHECK(PetscOptionsSetValue(nullptr, name, value));
+      }
+      break;
+    }
   }
   QS_CHECK(KSPSetFromOptions(coupled_ksp_));
 }
@@ -266,9 +309,9 @@ OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowSta
   const bool ilu = settings_.coupled_preconditioner == scene::CoupledPreconditioner::ilu;
   if (ilu && !coupled_factorised_) configure_coupled_blocks();
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
-  // On the LU factorisation of an earlier iteration while it serves; on a new one when it did
-  // not, or when the last solve needed many iterations on it. An incomplete factorisation is
-  // made new each time.
+  // On the LU factorisation (or the multigrid hierarchy) of an earlier iteration while it serves;
+  // on a new one when it did not, or when the last solve needed many iterations on it. An
+  // incomplete factorisation is made new each time.
   for (bool reusing : {!ilu && coupled_factorised_ && !refactorise_coupled_, false}) {
     QS_CHECK(KSPSetReusePreconditioner(coupled_ksp_, reusing ? PETSC_TRUE : PETSC_FALSE));
     QS_CHECK(VecSet(coupled_correction_, 0.0));

@@ -563,8 +563,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     nu.fail("anderson_depth", std::to_string(scene.numerics.anderson_depth),
             "a setting of the anderson coupling, and this scene's coupling is \"" + coupling + "\"",
             "no anderson_depth with coupling = \"" + coupling + "\", or coupling = \"anderson\"");
-  const std::string preconditioner = nu.choice_or("coupled_preconditioner", "lu", {"lu", "ilu"});
-  scene.numerics.coupled_preconditioner = preconditioner == "ilu" ? CoupledPreconditioner::ilu : CoupledPreconditioner::lu;
+  const std::string preconditioner = nu.choice_or("coupled_preconditioner", "lu", {"lu", "ilu", "multigrid"});
+  scene.numerics.coupled_preconditioner = preconditioner == "ilu"         ? CoupledPreconditioner::ilu
+                                          : preconditioner == "multigrid" ? CoupledPreconditioner::multigrid
+                                                                          : CoupledPreconditioner::lu;
   if (scene.numerics.coupling != OuterCoupling::coupled && nu.has("coupled_preconditioner"))
     nu.fail("coupled_preconditioner", "\"" + preconditioner + "\"",
             "a setting of the coupled coupling's linear solve, and this scene's coupling is \"" + coupling + "\"",

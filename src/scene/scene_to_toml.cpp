@@ -116,7 +116,14 @@ std::string_view to_string(PatchType v) {
   return "";
 }
 std::string_view to_string(PressureReference v) { return v == PressureReference::excess ? "excess" : "gauge"; }
-std::string_view to_string(CoupledPreconditioner v) { return v == CoupledPreconditioner::lu ? "lu" : "ilu"; }
+std::string_view to_string(CoupledPreconditioner v) {
+  switch (v) {
+    case CoupledPreconditioner::lu: return "lu";
+    case CoupledPreconditioner::ilu: return "ilu";
+    case CoupledPreconditioner::multigrid: return "multigrid";
+  }
+  return "?";
+}
 
 std::string_view to_string(OuterCoupling v) {
   switch (v) {

@@ -242,14 +242,16 @@ TEST_CASE("a coupled scene's printed resolved scene reads back, without the fact
   scene::Scene coupled = first;
   coupled.numerics.coupling = scene::OuterCoupling::coupled;
   coupled.numerics.under_relaxation.frictional_viscosity = 0.25;
-  coupled.numerics.coupled_preconditioner = scene::CoupledPreconditioner::ilu;
-  const std::string printed = scene::to_toml(coupled);
-  CHECK_THAT(printed, Contains("coupling = \"coupled\""));
-  CHECK_THAT(printed, Contains("coupled_preconditioner = \"ilu\""));
-  CHECK_THAT(printed, !Contains("momentum = "));
-  const scene::Scene second = scene::parse_scene(printed, "resolved.toml");
-  CHECK(second.numerics.coupling == scene::OuterCoupling::coupled);
-  CHECK(second.numerics.under_relaxation.frictional_viscosity == 0.25);
-  CHECK(second.numerics.coupled_preconditioner == scene::CoupledPreconditioner::ilu);
-  CHECK(scene::to_toml(second) == printed);
+  for (const auto preconditioner : {scene::CoupledPreconditioner::ilu, scene::CoupledPreconditioner::multigrid}) {
+    coupled.numerics.coupled_preconditioner = preconditioner;
+    const std::string printed = scene::to_toml(coupled);
+    CHECK_THAT(printed, Contains("coupling = \"coupled\""));
+    CHECK_THAT(printed, Contains("coupled_preconditioner = \"" + std::string(scene::to_string(preconditioner)) + "\""));
+    CHECK_THAT(printed, !Contains("momentum = "));
+    const scene::Scene second = scene::parse_scene(printed, "resolved.toml");
+    CHECK(second.numerics.coupling == scene::OuterCoupling::coupled);
+    CHECK(second.numerics.under_relaxation.frictional_viscosity == 0.25);
+    CHECK(second.numerics.coupled_preconditioner == preconditioner);
+    CHECK(scene::to_toml(second) == printed);
+  }
 }

@@ -1,7 +1,8 @@
 #pragma once
 // The solver tests run once with each scene's own outer coupling, and once more with the PETSc
-// options `-test_coupling segregated`, `-test_coupling coupled` and `-test_coupling coupled-ilu` (the coupled
-// iteration with coupled_preconditioner = "ilu"; or anderson) after `--`, which overrides it in every scene
+// options `-test_coupling segregated`, `-test_coupling coupled` and `-test_coupling coupled-ilu` and
+// `-test_coupling coupled-multigrid` (the coupled iteration with coupled_preconditioner = "ilu" or
+// "multigrid"; or anderson) after `--`, which overrides it in every scene
 // they parse: each verification holds for every coupling (tests/CMakeLists.txt registers the runs).
 #include <petscsys.h>
 
@@ -23,12 +24,13 @@ inline scene::Scene with_test_coupling(scene::Scene s) {
       s.numerics.coupling = scene::OuterCoupling::segregated;
     else if (coupling == "anderson")
       s.numerics.coupling = scene::OuterCoupling::anderson;
-    else if (coupling == "coupled" || coupling == "coupled-ilu")
+    else if (coupling == "coupled" || coupling == "coupled-ilu" || coupling == "coupled-multigrid")
       s.numerics.coupling = scene::OuterCoupling::coupled;
     else
-      throw std::invalid_argument("-test_coupling " + coupling + ": segregated, anderson, coupled or coupled-ilu");
-    s.numerics.coupled_preconditioner =
-        coupling == "coupled-ilu" ? scene::CoupledPreconditioner::ilu : scene::CoupledPreconditioner::lu;
+      throw std::invalid_argument("-test_coupling " + coupling + ": segregated, anderson, coupled, coupled-ilu or coupled-multigrid");
+    s.numerics.coupled_preconditioner = coupling == "coupled-ilu"         ? scene::CoupledPreconditioner::ilu
+                                        : coupling == "coupled-multigrid" ? scene::CoupledPreconditioner::multigrid
+                                                                          : scene::CoupledPreconditioner::lu;
   }
   return s;
 }

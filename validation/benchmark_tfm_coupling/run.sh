@@ -3,7 +3,8 @@
 # iteration is the cost: the coarse leaking pipe (packed, frictional) at 10 and 27 kPa,
 # polydispersity PSD1 (four solid phases), and the jet benchmark as it is and at MFiX's settings.
 # Each scene runs with numerics.coupling = "segregated", "anderson" and "coupled", and "coupled"
-# with coupled_preconditioner = "ilu" (named coupled-ilu; or the couplings in $COUPLINGS), one
+# with coupled_preconditioner = "ilu" and "multigrid" (named coupled-ilu and coupled-multigrid;
+# or the couplings in $COUPLINGS), one
 # rank, and the script prints one line per run: steps (retried),
 # outer and linear iterations per step,
 # mean dt, microseconds per cell per step and wall seconds per simulated second.
@@ -23,13 +24,13 @@ trap 'rm -rf "$out"' EXIT
 # scene name, end time, pressure (or "" to keep the scene's)
 run_scene() {
   local scene=$1 name=$2 end=$3 pressure=${4:-}
-  for variant in ${COUPLINGS:-segregated anderson coupled coupled-ilu}; do
-    local coupling=${variant%-ilu}
+  for variant in ${COUPLINGS:-segregated anderson coupled coupled-ilu coupled-multigrid}; do
+    local coupling=${variant%%-*}
     local file="$out/$name-$variant.toml"
     sed -e "s|^directory = .*|directory = \"$out/$name-$variant\"|" \
         -e "s|^\[numerics\]|[numerics]\ncoupling = \"$coupling\"|" "$scene" > "$file"
     if [ "$coupling" = coupled ]; then sed -i '/^under_relaxation = /d' "$file"; fi
-    if [ "$variant" = coupled-ilu ]; then sed -i 's|^coupling = "coupled"|&\ncoupled_preconditioner = "ilu"|' "$file"; fi
+    if [ "$variant" != "$coupling" ]; then sed -i "s|^coupling = \"coupled\"|&\ncoupled_preconditioner = \"${variant#coupled-}\"|" "$file"; fi
     if [ -n "$pressure" ]; then
       sed -i "s|^pressure = 27.0e3 |pressure = $pressure |" "$file"
       grep -q "^pressure = $pressure " "$file" || { echo "$scene: no 27 kPa slot pressure to change" >&2; exit 2; }

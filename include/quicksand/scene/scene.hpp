@@ -179,7 +179,7 @@ struct UnderRelaxation {
 
 enum class OuterCoupling { segregated, anderson, coupled };
 // What GMRES on the coupled iteration's system is preconditioned with.
-enum class CoupledPreconditioner { lu, ilu };
+enum class CoupledPreconditioner { lu, ilu, multigrid };
 
 struct Numerics {
   Convection convection;           // momentum
@@ -205,7 +205,9 @@ struct Numerics {
   // The coupled coupling's linear solve: `lu`, GMRES on a sparse LU factorisation (MUMPS) kept
   // while it serves; `ilu`, GMRES on a fresh incomplete factorisation ILU(2) in reverse
   // Cuthill-McKee order each iteration (per rank: block Jacobi across ranks), cheaper per
-  // iteration for more iterations (numbers in validation/benchmark_tfm_coupling/README.md).
+  // iteration for more iterations; `multigrid`, flexible GMRES on algebraic multigrid (PETSc's
+  // GAMG) of the whole system, kept while it serves as the LU is (numbers in
+  // validation/benchmark_tfm_coupling/README.md).
   CoupledPreconditioner coupled_preconditioner = CoupledPreconditioner::lu;
 };
 
