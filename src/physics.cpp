@@ -45,7 +45,9 @@ std::vector<std::string> Physics::describe() const {
   if (model == scene::Model::tfm) {
     lines.push_back("solid-solid drag: " + on_off(solids_drag));
     lines.push_back("granular temperature: " + std::string(scene::to_string(granular_temperature)) +
-                    (granular_temperature == scene::GranularTemperature::algebraic ? " (local equilibrium)" : " (no kinetic-theory stress)"));
+                    (granular_temperature == scene::GranularTemperature::algebraic ? " (local equilibrium)"
+                     : granular_temperature == scene::GranularTemperature::pde     ? " (transport equation)"
+                                                                                   : " (no kinetic-theory stress)"));
     lines.push_back("radial distribution: " + radial_distribution);
     lines.push_back("frictional stress (Schaeffer, below eps_star): " + on_off(friction));
   } else {

@@ -25,6 +25,7 @@
 // Elastic grains (e = 1: G = 0) dissipate nothing; they balance only where the pressure work takes
 // energy out (b > 0, expansion), at x = c/b. Otherwise production wins and there is no finite Theta:
 // std::domain_error (with no strain at all, Theta = 0).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,21 @@ double local_equilibrium_temperature(double P, double M, double L, double G, dou
   }
   // Theta = x^2
   return x * x;
+}
+
+// The transport form (seed 001 eq. 13) with the same terms, x = sqrt(Theta):
+//   production = x (2 M D:D + L tr(D)^2) - P tr(D) Theta,  dissipation = G x Theta + 3 beta Theta.
+// The viscous production and a compression's pressure work (tr(D) < 0) are sources; an expansion's
+// pressure work, the collisional dissipation (its x lagged at the iterate) and the drag's are
+// rates times Theta.
+GranularEnergySource granular_energy_source(const KineticTheoryCoefficients& unit, double theta, double tr_D, double D_D, double beta) {
+  const double x = std::sqrt(std::max(theta, 0.0));
+  const double viscous = std::max(2.0 * unit.mu_s * D_D + unit.lambda_s * tr_D * tr_D, 0.0);
+  const double pressure_work = -unit.p_s * tr_D;  // per unit Theta
+  GranularEnergySource s{x * viscous, unit.gamma * x + 3.0 * beta};
+  if (pressure_work > 0.0) s.explicit_source += pressure_work * std::max(theta, 0.0);
+  else s.implicit_rate -= pressure_work;
+  return s;
 }
 
 double fluid_solid_granular_exchange(double beta, double theta) {

@@ -199,6 +199,12 @@ InitialState initial_state(const scene::Scene& scene) {
             break;
           }
       }
+  // The transported granular temperature's start, where a region gives one.
+  state.theta.assign(scene.solids.size(), std::vector<double>(cells, 0.0));
+  for (std::size_t c = 0; c < cells; ++c)
+    if (region_of[c] >= 0)
+      if (const auto& theta = scene.initial.regions[static_cast<std::size_t>(region_of[c])].theta; !theta.empty())
+        for (std::size_t m = 0; m < theta.size(); ++m) state.theta[m][c] = theta[m];
   // Total solids fraction per cell; the phases follow it in their region's shares.
   std::vector<double> solids(cells, 0.0);
   for (std::size_t c = 0; c < cells; ++c)

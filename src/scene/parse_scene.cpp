@@ -421,11 +421,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   k.kinetic_theory = read_closure(c, "kinetic_theory", Family::kinetic_theory, "syamlal-1993", false);
   // The granular energy transport equation is not solved: a scene that asks for it is refused,
   // not run with the algebraic form in its place.
-  if (const toml::node* theta_node = c.node("granular_temperature"); theta_node && theta_node->value<std::string>() == "pde")
-    c.fail("granular_temperature", "\"pde\"", "the granular energy transport equation is not implemented",
-           "one of \"none\", \"algebraic\" (local equilibrium)");
-  const std::string theta = c.choice_or("granular_temperature", "algebraic", {"none", "algebraic"});
-  k.granular_temperature = theta == "none" ? GranularTemperature::none : GranularTemperature::algebraic;
+  const std::string theta = c.choice_or("granular_temperature", "algebraic", {"none", "algebraic", "pde"});
+  k.granular_temperature = theta == "none"        ? GranularTemperature::none
+                           : theta == "algebraic" ? GranularTemperature::algebraic
+                                                  : GranularTemperature::pde;
   k.friction = read_closure(c, "friction", Family::friction, "schaeffer", true);
   // The packing: a constant eps_star, or a model of the size distribution.
   {
@@ -461,6 +460,11 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
           region.fail("max", "", std::string("the box is empty along ") + axis_names[a], "max > min on every axis");
       if (d.dimension == 2) { r.box.min[2] = 0; r.box.max[2] = 1; }
       r.eps_s = read_fractions(region, "eps_s", phases, true);
+      if (region.has("theta") && k.granular_temperature != GranularTemperature::pde)
+        region.fail("theta", "", "a start for the transported granular temperature, and this scene's is \"" +
+                                     std::string(to_string(k.granular_temperature)) + "\"",
+                    "no theta, or closures.granular_temperature = \"pde\"");
+      if (auto theta_start = region.numbers_if("theta", phases, Range{0.0, 1e4, false, false, "m2/s2"})) r.theta = *theta_start;
       r.fluid_velocity = read_point(region, "fluid_velocity", Domain{d.dimension, {-1e300, -1e300, -1e300}, {2e300, 2e300, 2e300}, {}, {}}, false);
       // A bed filled denser than its packing limit starts, as filled, with the Schaeffer pressure
       // of that excess, A (eps_s - eps_s*)^n (an equilibrium bed is compressed or relaxed to its

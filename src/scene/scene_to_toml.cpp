@@ -102,7 +102,7 @@ std::string walls(const Walls& w) {
 
 std::string_view to_string(Model v) { return v == Model::tfm ? "tfm" : "cfd-dem"; }
 std::string_view to_string(GranularTemperature v) {
-  return v == GranularTemperature::none ? "none" : "algebraic";
+  return v == GranularTemperature::none ? "none" : v == GranularTemperature::algebraic ? "algebraic" : "pde";
 }
 std::string_view to_string(BedState v) { return v == BedState::equilibrium ? "equilibrium" : "as-filled"; }
 std::string_view to_string(Slip v) { return v == Slip::no_slip ? "no-slip" : "free-slip"; }
@@ -231,6 +231,7 @@ std::string to_toml(const Scene& s) {
     w.key("min", numbers(r.box.min.data(), n));
     w.key("max", numbers(r.box.max.data(), n));
     w.key("eps_s", numbers(r.eps_s));
+    if (!r.theta.empty()) w.key("theta", numbers(r.theta));
     w.key("fluid_velocity", numbers(r.fluid_velocity.data(), n));
   }
 

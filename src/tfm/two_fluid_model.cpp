@@ -61,6 +61,12 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), frictional_viscosity_.out()));
   for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecDuplicate(state_.velocity[a], previous_velocity_[a].out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), granular_temperature_.out()));
+  transported_theta_ = physics_.kinetic_theory && physics_.granular_temperature == scene::GranularTemperature::pde;
+  if (transported_theta_) {
+    for (OwnedVec* v : {&old_granular_temperature_, &energy_source_, &energy_rate_, &conductivity_})
+      QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), v->out()));
+    for (OwnedVec* v : {&local_theta_, &local_old_theta_, &local_conductivity_}) QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), v->out()));
+  }
   for (OwnedVec* v : {&local_stiffness_, &local_fractions_, &local_old_fractions_})
     QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), v->out()));
   for (int a = 0; a < 3; ++a) {
@@ -100,6 +106,20 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
       for (std::size_t m = 0; m < scene.solids.size(); ++m) eps(g, static_cast<PetscInt>(m + 1)) = start.eps_s[m][c];
       p(g) = start.pressure[c];
       hydrostatic(g) = start.hydrostatic_pressure[c];
+    });
+  }
+  if (transported_theta_) {
+    FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
+    for_each_owned(grid_, [&](const GridIndex& g) {
+      for (std::size_t m = 0; m < scene.solids.size(); ++m) {
+        double start_theta = granular_temperature_floor;
+        if (grid_.is_cell(g)) {
+          const std::size_t c = start.index(static_cast<int>(g.i() - grid_.first_cell(0)), static_cast<int>(g.j() - grid_.first_cell(1)),
+                                            static_cast<int>(g.k() - grid_.first_cell(2)));
+          start_theta = std::max(start.theta[m][c], granular_temperature_floor);
+        }
+        theta(g, static_cast<PetscInt>(m + 1)) = start_theta;
+      }
     });
   }
   flow_.apply_boundary_values(state_);
@@ -265,6 +285,12 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
   FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
   FieldView frictional_viscosity(grid_.phase_dm(), frictional_viscosity_, false, true);
+  std::optional<FieldView> energy_source, energy_rate, conductivity;
+  if (transported_theta_) {
+    energy_source.emplace(grid_.phase_dm(), energy_source_, false, true);
+    energy_rate.emplace(grid_.phase_dm(), energy_rate_, false, true);
+    conductivity.emplace(grid_.phase_dm(), conductivity_, false, true);
+  }
   // The value at the previous iterate moved the fraction w toward the closures' value.
   auto relaxed = [](double previous, double closure_value, double w) { return w < 1.0 ? previous + w * (closure_value - previous) : closure_value; };
   const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, bed_eps_star = scene.closures.eps_star;
@@ -392,6 +418,35 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
                                                 0.5 * (solid.restitution + other.restitution), std::sqrt(slip_ml)});
         }
         (*solids_drag[FlowCoefficients::pair_index(m, l, phases)])(g) = coupling;
+      }
+      if (transported_theta_) {
+        // The transported Theta's kinetic stress, and the terms of its equation at this iterate.
+        FieldView& source = *energy_source, &rate = *energy_rate, &kappa = *conductivity;
+        source(g, m) = rate(g, m) = kappa(g, m) = 0.0;
+        if (eps_m > dilute_fraction && eps_s_total < 1.0) {
+          double tr_D = 0, D_D = 0;
+          if (strain_interior) {
+            const Eigen::Matrix3d D = m == 1 ? first_solid_strain : strain_rate(g, P, m);
+            tr_D = D.trace();
+            D_D = D.squaredNorm();
+          }
+          const double g0 = std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
+                                                              static_cast<std::size_t>(m - 1)),
+                                     1e6);
+          // The coefficients at Theta = 1 are P, M, L, G and kappa / sqrt(Theta) (both theories scale so).
+          const closures::KineticTheoryCoefficients unit =
+              kinetic_theory_->coefficients({eps_m, 1.0, solid.diameter, solid.density, solid.restitution, g0});
+          const double transported = std::max(theta(g, m), granular_temperature_floor), root = std::sqrt(transported);
+          p_s(g, m) += unit.p_s * transported;
+          viscosity(g, m) += unit.mu_s * root;
+          second_viscosity(g, m) = unit.lambda_s * root;
+          stiffness(g, m) += 2.0 * unit.p_s * transported / eps_m;  // d(K1 eps^2 Theta)/d eps at fixed Theta and g0
+          const closures::GranularEnergySource terms = closures::granular_energy_source(unit, transported, tr_D, D_D, beta(g, m));
+          source(g, m) = terms.explicit_source;
+          rate(g, m) = terms.implicit_rate;
+          kappa(g, m) = unit.kappa * root;
+        }
+        continue;
       }
       // The algebraic granular temperature's kinetic stress; at rest (no strain) it vanishes.
       const double previous_theta = theta(g, m);
@@ -595,6 +650,130 @@ bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
   return false;
 }
 
+// The granular energy equation of each solid m (seed 001 eq. 13; MFiX's form), per interior cell
+// c, implicit in Theta over the step, upwind:
+//   3/2 rho (eps Theta - eps^n Theta^n) V/dt + 3/2 sum_f F_f Theta_upwind
+//     - sum_f kappa_f A_f (Theta_nb - Theta_c) / h_f = (S - R Theta) V,
+// F_f the phase's outward mass flux rho eps_upwind u A (the continuity equations' own), kappa_f the
+// harmonic mean of the cells' conductivities (none where a side holds no grains), h_f the distance
+// between the centres, S and R from closures::granular_energy_source. Through the box's sides no
+// conduction (adiabatic walls and patches); a flux in brings grains at the floor's Theta. Every
+// off-diagonal entry is an inflow or a conduction, negative, and the diagonal holds the outflows,
+// the conduction, R V and the accumulation: the matrix is an M-matrix and Theta stays positive.
+// A cell without the phase (eps below dilute_fraction) holds the floor.
+TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation) {
+  const int dim = grid_.dimension(), phases = grid_.phases();
+  DM pdm = grid_.phase_dm(), cdm = grid_.cell_dm();
+  QS_CHECK(DMGlobalToLocal(pdm, state_.fractions, INSERT_VALUES, local_fractions_));
+  QS_CHECK(DMGlobalToLocal(pdm, old_fractions, INSERT_VALUES, local_old_fractions_));
+  QS_CHECK(DMGlobalToLocal(pdm, old_theta, INSERT_VALUES, local_old_theta_));
+  QS_CHECK(DMGlobalToLocal(pdm, conductivity_, INSERT_VALUES, local_conductivity_));
+  for (int a = 0; a < dim; ++a) QS_CHECK(DMGlobalToLocal(pdm, state_.velocity[a], INSERT_VALUES, local_velocity_[a]));
+  constexpr double floor = granular_temperature_floor;
+  GranularEnergySolve result;
+  double budget[4] = {0, 0, 0, 0};  // accumulation, sources, sinks, outflow (this rank)
+  double change[2] = {0, 0};        // largest |change| and largest Theta, of the phase being solved
+  double largest_relative = 0;
+  for (int m = 1; m < phases; ++m) {
+    const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
+    auto holds_phase = [](double eps_m) { return eps_m > dilute_fraction; };
+    {
+      FieldView eps(pdm, local_fractions_, true), eps_old(pdm, local_old_fractions_, true), theta_old(pdm, local_old_theta_, true);
+      FieldView kappa(pdm, local_conductivity_, true), source(pdm, energy_source_, false), rate(pdm, energy_rate_, false);
+      std::array<std::optional<FieldView>, 3> u;
+      for (int a = 0; a < dim; ++a) u[a].emplace(pdm, local_velocity_[a], true);
+      FieldView rhs(cdm, solids_rhs_, false, true);
+      StencilMatrix::Assembly matrix(*solids_entries_);
+      for_each_owned(grid_, [&](const GridIndex& c) {
+        const PetscInt P = eps.position(c);
+        if (!grid_.is_cell(c) || !holds_phase(eps.at(P, m))) {
+          matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
+          rhs(c) = floor;
+          return;
+        }
+        const double volume = grid_.volume(c);
+        double diagonal = 1.5 * rho * eps.at(P, m) * volume / dt + rate(c, m) * volume;
+        double right = 1.5 * rho * eps_old.at(P, m) * theta_old.at(P, m) * volume / dt + source(c, m) * volume;
+        for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
+          const FaceMassFlux flux = face_mass_flux(grid_, scene::Convection::upwind, eps, *u[f.axis], c, P, f, m, rho);
+          const double outward = 1.5 * f.side * flux.upwind;
+          if (outward > 0.0) diagonal += outward;
+          else if (f.beyond) right -= outward * floor;
+          else matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) += outward;
+          if (f.beyond) return;
+          const double k_c = kappa.at(P, m), k_nb = kappa.at(flux.across, m);
+          if (k_c <= 0.0 || k_nb <= 0.0) return;
+          const double distance = 0.5 * (grid_.width(f.axis, c[f.axis]) + grid_.width(f.axis, f.neighbour[f.axis]));
+          const double conductance = 2.0 * k_c * k_nb / (k_c + k_nb) * f.area / distance;
+          diagonal += conductance;
+          matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) -= conductance;
+        });
+        matrix.at(c, StencilMatrix::diagonal_slot) += diagonal;
+        rhs(c) = right;
+      });
+      matrix.finish();
+    }
+    QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
+    QS_CHECK(VecSet(solids_correction_, 0.0));
+    QS_CHECK(KSPSolve(solids_ksp_, solids_rhs_, solids_correction_));
+    KSPConvergedReason reason;
+    QS_CHECK(KSPGetConvergedReason(solids_ksp_, &reason));
+    if (reason < 0) throw NumericalFailure("the granular energy equation's solve diverged");
+    change[0] = change[1] = 0;
+    {
+      FieldView solved(cdm, solids_correction_, false);
+      FieldView theta(pdm, granular_temperature_, false, true);
+      FieldView eps(pdm, state_.fractions, false), eps_old(pdm, old_fractions, false), theta_old(pdm, old_theta, false);
+      FieldView source(pdm, energy_source_, false), rate(pdm, energy_rate_, false);
+      for_each_owned(grid_, [&](const GridIndex& c) {
+        const double current = theta(c, m);
+        const double next = std::max(current + relaxation * (solved(c) - current), floor);
+        theta(c, m) = next;
+        change[0] = std::max(change[0], std::abs(next - current));
+        change[1] = std::max(change[1], next);
+        if (!grid_.is_cell(c) || !holds_phase(eps(c, m))) return;
+        const double volume = grid_.volume(c);
+        budget[0] += 1.5 * rho * (eps(c, m) * next - eps_old(c, m) * theta_old(c, m)) * volume / dt;
+        budget[1] += source(c, m) * volume;
+        budget[2] += rate(c, m) * next * volume;
+      });
+    }
+    double global[2];
+    QS_CHECK(MPI_Allreduce(change, global, 2, MPI_DOUBLE, MPI_MAX, grid_.comm()));
+    if (global[1] > 0) largest_relative = std::max(largest_relative, global[0] / global[1]);
+    // The energy carried out of the cells holding the phase, at the new Theta: through the box's
+    // sides, and into cells without it (whose rows hold the floor instead of a balance).
+    QS_CHECK(DMGlobalToLocal(pdm, granular_temperature_, INSERT_VALUES, local_theta_));
+    {
+      FieldView eps(pdm, local_fractions_, true), theta(pdm, local_theta_, true);
+      std::array<std::optional<FieldView>, 3> u;
+      for (int a = 0; a < dim; ++a) u[a].emplace(pdm, local_velocity_[a], true);
+      for_each_owned(grid_, [&](const GridIndex& c) {
+        const PetscInt P = eps.position(c);
+        if (!grid_.is_cell(c) || !holds_phase(eps.at(P, m))) return;
+        for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
+          const PetscInt across = P + f.side * eps.step(f.axis);
+          if (!f.beyond && holds_phase(eps.at(across, m))) return;
+          const FaceMassFlux flux = face_mass_flux(grid_, scene::Convection::upwind, eps, *u[f.axis], c, P, f, m, rho);
+          const double outward = 1.5 * f.side * flux.upwind;
+          budget[3] += outward * (outward > 0.0 ? theta.at(P, m) : f.beyond ? floor : theta.at(across, m));
+        });
+      });
+    }
+  }
+  double global[4];
+  QS_CHECK(MPI_Allreduce(budget, global, 4, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+  result.budget = {global[0], global[1], global[2], global[3]};
+  result.largest_change = largest_relative;
+  return result;
+}
+
+TwoFluidModel::GranularEnergyBudget TwoFluidModel::step_granular_energy(double dt) {
+  if (!transported_theta_) throw std::logic_error("TwoFluidModel::step_granular_energy: the scene's granular temperature is not transported");
+  QS_CHECK(VecCopy(granular_temperature_, old_granular_temperature_));
+  return solve_granular_energy(dt, state_.fractions, old_granular_temperature_, 1.0).budget;
+}
+
 std::vector<io::CheckpointVector> TwoFluidModel::checkpoint_vectors() {
   static constexpr std::array<const char*, 3> axis{"x", "y", "z"};
   std::vector<io::CheckpointVector> vectors{{"pressure", state_.pressure}, {"fractions", state_.fractions}};
@@ -602,6 +781,7 @@ std::vector<io::CheckpointVector> TwoFluidModel::checkpoint_vectors() {
     vectors.push_back({std::string("velocity_") + axis[static_cast<std::size_t>(a)], state_.velocity[a]});
     vectors.push_back({std::string("previous_velocity_") + axis[static_cast<std::size_t>(a)], previous_velocity_[a]});
   }
+  if (transported_theta_) vectors.push_back({"granular_temperature", granular_temperature_});
   return vectors;
 }
 
@@ -617,6 +797,7 @@ void TwoFluidModel::restore(const io::CheckpointRecord& record) {
 StepReport TwoFluidModel::advance(double dt) {
   StepReport report;
   old_.copy_from(state_);
+  if (transported_theta_) QS_CHECK(VecCopy(granular_temperature_, old_granular_temperature_));
   if (scene_.numerics.extrapolate_first_iterate && previous_dt_ > 0) {
     // u = u^n + (dt / dt_prev) (u^n - u^(n-1)): a step whose flow changes smoothly starts closer
     // to its answer (the jet benchmark: 9.8 instead of 10.6 outer iterations a step). The ratio
@@ -673,13 +854,22 @@ StepReport TwoFluidModel::advance(double dt) {
         report.failure_kind = numerics::StepFailure::fraction_out_of_bounds;
         break;
       }
+      // The transported Theta at the new iterate, relaxed as the algebraic one is from the second
+      // iteration on; the step waits for its change too (relative to its largest value).
+      double theta_change = 0;
+      if (transported_theta_) {
+        theta_change = solve_granular_energy(dt, old_.fractions, old_granular_temperature_, outer == 1 ? 1.0 : factors.granular_temperature)
+                           .largest_change;
+        if (monitor_) QS_CHECK(PetscPrintf(grid_.comm(), "    granular temperature: largest change %.3e of its largest value\n", theta_change));
+      }
       // The coupled iteration's residuals fall fast where the sweeps' crawl, and its last
       // corrections can still move a fraction by 1e-3 when they pass (the coarse leaking pipe at
       // dt = 1e-3 s): step after step that moved its loose pocket's edge, 0.34 in porosity at 0.1 s
       // against a run at tolerance 1e-6. Its step also waits for the correction's largest
       // fraction change to fall below 10 x tolerance: 0.012 then (anderson's 0.015), for 10.6
       // outer iterations a step instead of 8.5 over the first 45 ms (with 1 x tolerance: 16.1).
-      const bool settled = !coupled || flow.largest_fraction_change < coupled_fraction_change_factor * tolerance;
+      const bool settled = (!coupled || flow.largest_fraction_change < coupled_fraction_change_factor * tolerance) &&
+                           theta_change < coupled_fraction_change_factor * tolerance;
       const numerics::OuterIteration::Verdict verdict =
           outer_iteration.judge(outer, {report.momentum_residual, report.continuity_residual, report.solids_residual}, settled);
       if (verdict == numerics::OuterIteration::Verdict::converged) {
@@ -716,6 +906,7 @@ StepReport TwoFluidModel::advance(double dt) {
     report.failure_kind = numerics::StepFailure::residual_grew;  // a linear solve that diverged
   }
   state_.copy_from(old_);
+  if (transported_theta_) QS_CHECK(VecCopy(old_granular_temperature_, granular_temperature_));
   return report;
 }
 

@@ -198,6 +198,28 @@ TEST_CASE("algebraic temperature refuses states with no finite balance", "[kinet
   CHECK_THROWS_AS(lun_1984_coefficients(bad), std::domain_error);
 }
 
+TEST_CASE("the granular energy equation's sources vanish at the algebraic balance, and keep their signs", "[kinetic-theory]") {
+  // At the local-equilibrium Theta (no drag), explicit_source - implicit_rate Theta is the
+  // production minus the dissipation: zero. Compression and expansion move the pressure work
+  // between the two parts; both stay non-negative.
+  const KineticTheoryState at_unit{0.45, 1.0, 0.5e-3, 2650.0, 0.9, 3.2};
+  const KineticTheoryCoefficients unit = syamlal_1993_coefficients(at_unit);
+  for (const double tr_D : {-4.0, 0.0, 3.0}) {
+    const double D_D = 50.0 + tr_D * tr_D;  // a shear of 10 / s plus the dilatation
+    const double theta = syamlal_1993_algebraic_temperature(at_unit, tr_D, D_D);
+    const GranularEnergySource s = granular_energy_source(unit, theta, tr_D, D_D, 0.0);
+    CAPTURE(tr_D, theta, s.explicit_source, s.implicit_rate);
+    CHECK(s.explicit_source >= 0.0);
+    CHECK(s.implicit_rate >= 0.0);
+    CHECK(s.explicit_source - s.implicit_rate * theta == Approx(0.0).margin(1e-12 * s.explicit_source));
+  }
+  // The drag's 3 beta Theta is a rate.
+  const GranularEnergySource without = granular_energy_source(unit, 1e-3, 0.0, 50.0, 0.0),
+                             with = granular_energy_source(unit, 1e-3, 0.0, 50.0, 200.0);
+  CHECK(with.implicit_rate - without.implicit_rate == Approx(600.0));
+  CHECK(with.explicit_source == without.explicit_source);
+}
+
 TEST_CASE("fluid-solid exchange of granular energy is -3 beta Theta", "[kinetic-theory]") {
   CHECK(fluid_solid_granular_exchange(2.0e5, 1e-3) == Approx(-600.0).epsilon(1e-15));
   CHECK(fluid_solid_granular_exchange(2.0e5, 0.0) == 0.0);

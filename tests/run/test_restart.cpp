@@ -31,9 +31,13 @@ namespace {
 
 // Water forced in through the left half of the bottom of a packed sand bed: the bed loosens over
 // the inlet, so the fields change from step to step and along both axes. Steps of 5 ms grow and
-// land on the 10 ms outputs and checkpoints.
-std::string seepage_scene(const fs::path& output, const std::string& coupling, int nx = 4, int ny = 8, double end = 0.04,
+// land on the 10 ms outputs and checkpoints. A coupling named "<coupling>, pde" takes the
+// transported granular temperature (part of the checkpoint then) with that coupling.
+std::string seepage_scene(const fs::path& output, std::string coupling, int nx = 4, int ny = 8, double end = 0.04,
                           double checkpoint_every = 0.01) {
+  const std::string pde_suffix = ", pde";
+  const bool pde = coupling.size() > pde_suffix.size() && coupling.ends_with(pde_suffix);
+  if (pde) coupling.resize(coupling.size() - pde_suffix.size());
   return R"(title = "seepage into a packed bed"
 [domain]
 dimension = 2
@@ -52,6 +56,7 @@ friction_angle = 30.0
 [closures]
 drag = "syamlal-obrien"
 eps_star = 0.36
+granular_temperature = ")" + std::string(pde ? "pde" : "algebraic") + R"("
 [initial]
 bed_state = "equilibrium"
 [[initial.regions]]
@@ -181,7 +186,7 @@ bool run_had_finished(const testing::ProgramResult& restart) {
 }  // namespace
 
 TEST_CASE("a two-fluid run continued from its checkpoint repeats the uninterrupted run bit for bit", "[run][restart]") {
-  const std::string coupling = GENERATE(as<std::string>{}, "segregated", "anderson", "coupled");
+  const std::string coupling = GENERATE(as<std::string>{}, "segregated", "anderson", "coupled", "anderson, pde");
   INFO("coupling = " << coupling);
   testing::TemporaryDirectory work("quicksand_restart");
   const fs::path whole = work.path() / "whole", pieces = work.path() / "pieces";

@@ -62,9 +62,9 @@ const BrokenScene broken_scenes[] = {
     {"bad_protocol_patch.toml",
      "bad_protocol_patch.toml:55:9 [protocol.patch] \"top\": the protocol's gradient is the excess pressure across the bed, and this patch's "
      "pressure is a gauge pressure. Allowed: a patch with pressure_reference = \"excess\"."},
-    {"bad_granular_temperature_pde.toml",
-     "bad_granular_temperature_pde.toml:23:24 [closures.granular_temperature] \"pde\": the granular energy transport equation is not "
-     "implemented. Allowed: one of \"none\", \"algebraic\" (local equilibrium)."},
+    {"bad_initial_theta_without_pde.toml",
+     "bad_initial_theta_without_pde.toml:30:9 [initial.regions[0].theta]: a start for the transported granular temperature, and this "
+     "scene's is \"algebraic\". Allowed: no theta, or closures.granular_temperature = \"pde\"."},
     {"bad_anderson_depth.toml",
      "bad_anderson_depth.toml:47:18 [numerics.anderson_depth] 8: a setting of the anderson coupling, and this scene's coupling is "
      "\"segregated\". Allowed: no anderson_depth with coupling = \"segregated\", or coupling = \"anderson\"."},

@@ -47,6 +47,19 @@ double lun_1984_algebraic_temperature(const KineticTheoryState& state, double tr
 // (not a strain rate).
 double local_equilibrium_temperature(double P, double M, double L, double G, double tr_D, double D_D);
 
+// The granular energy equation's sources per unit volume at Theta [W/m3], split for an implicit
+// solve: net = explicit_source - implicit_rate Theta, the production (-p_s I + tau_s):grad v_s and
+// the pressure work of a compression in explicit_source, the pressure work of an expansion, the
+// collisional dissipation gamma and the fluid's 3 beta Theta in implicit_rate (so that both stay
+// non-negative and the implicit equation keeps a positive diagonal: Patankar's rule). `unit` holds
+// the coefficients at Theta = 1 (P, M, L, G as for local_equilibrium_temperature); beta the
+// fluid-solid drag coefficient [kg/(m3 s)].
+struct GranularEnergySource {
+  double explicit_source;  // [W/m3]
+  double implicit_rate;    // [W/m3 per m2/s2] = [kg/(m3 s)]
+};
+GranularEnergySource granular_energy_source(const KineticTheoryCoefficients& unit, double theta, double tr_D, double D_D, double beta);
+
 // Fluid-solid exchange of granular energy, phi_f = -3 beta Theta [W/m3] (seed 001 eq. 13, the
 // MFiX form without the fluctuating-fluid correlation).
 double fluid_solid_granular_exchange(double beta, double theta);

@@ -69,6 +69,7 @@ struct InitialState {
   std::vector<double> pressure;               // fluid pressure p [Pa]
   std::vector<double> p_s;                    // solids (frictional) pressure [Pa]
   std::vector<double> hydrostatic_pressure;   // the rest profile p_excess is measured against [Pa]
+  std::vector<std::vector<double>> theta;     // the regions' granular temperatures, [phase][cell] [m2/s2] (0: none given)
   double mass_change = 0;                     // (solids mass - mass as filled) / mass as filled [-]; 0 without solids
 
   std::size_t cell_count() const { return eps_f.size(); }

@@ -18,7 +18,10 @@ namespace quicksand::scene {
 using Vector = std::array<double, 3>;  // x, y, z; z unused in 2D
 
 enum class Model { tfm, cfd_dem };
-enum class GranularTemperature { none, algebraic };
+// How the two-fluid model finds each solid's granular temperature: not at all (no kinetic-theory
+// stress), from the local balance of production and collisional dissipation, or by its transport
+// equation (convection, conduction, production, dissipation; seed 001 eq. 13).
+enum class GranularTemperature { none, algebraic, pde };
 enum class BedState { equilibrium, as_filled };
 enum class Slip { no_slip, free_slip };
 enum class PatchType { wall, pressure_inflow, velocity_inflow, pressure_outflow };
@@ -129,6 +132,9 @@ struct InitialRegion {
   Box box;
   std::vector<double> eps_s;  // per solid phase [-]
   Vector fluid_velocity;      // [m/s]
+  // Per solid phase [m2/s2], the transported granular temperature's start (granular_temperature
+  // = "pde" only; empty otherwise, and then the floor).
+  std::vector<double> theta;
 };
 
 struct Initial {

@@ -51,9 +51,28 @@ class TwoFluidModel {
   FlowState& state() { return state_; }
   Vec hydrostatic_pressure() const { return hydrostatic_; }
   const FlowCoefficients& coefficients() const { return coefficients_; }
-  // The granular temperature of each solid phase at the coefficients' iterate [m2/s2]: the
-  // algebraic (local-equilibrium) Theta, zero where the phase is absent or at rest.
+  // The granular temperature of each solid phase [m2/s2]: the algebraic (local-equilibrium) Theta
+  // at the coefficients' iterate, zero where the phase is absent or at rest; or, with
+  // granular_temperature = "pde", the transported one, never below granular_temperature_floor.
   Vec granular_temperature() const { return granular_temperature_; }
+  // The transported Theta's floor [m2/s2]: a fluctuation of 1 um/s. Kinetic theory's production
+  // grows as sqrt(Theta) (mu_s ~ sqrt(Theta)), so Theta = 0 would be a state no shear could leave;
+  // at the floor the kinetic stresses are negligible (p_s = P Theta: 1e-9 Pa in a sand bed).
+  static constexpr double granular_temperature_floor = 1e-12;
+  // The granular energy equation's terms over one of its solves, summed over the interior cells
+  // and the solid phases [W, or W/m in 2D]: the accumulation 3/2 d(eps rho Theta)/dt, the
+  // sources (production and a compression's pressure work), the sinks (collisional and drag
+  // dissipation, an expansion's pressure work), and the net convection out of the cells holding
+  // the phase (through the box's sides, and into cells without grains, which hold the floor);
+  // no conduction leaves them (adiabatic walls and patches). The solve conserves energy:
+  // accumulation = sources - sinks - outflow, to the linear solver's tolerance.
+  struct GranularEnergyBudget {
+    double accumulation = 0, sources = 0, sinks = 0, outflow = 0;
+  };
+  // One implicit step dt of the granular energy equation alone, at the current velocities and
+  // fractions (the fractions taken as unchanged over it) and the coefficients' last update, from
+  // the current Theta (for tests of the equation: steady states, cooling, bookkeeping).
+  GranularEnergyBudget step_granular_energy(double dt);
   const Physics& physics() const { return physics_; }
   double mass(int phase) const;
   // (solids mass at the start - the regions' mass as filled) / the latter: what an equilibrium
@@ -95,6 +114,15 @@ class TwoFluidModel {
     long clipped_fractions;  // fractions set to zero from below (all ranks)
   };
   SolidsCorrection correct_solids_fractions(double dt);
+  struct GranularEnergySolve {
+    double largest_change = 0;  // max |Theta change| / max Theta over the phases (all ranks)
+    GranularEnergyBudget budget;
+  };
+  // The transported Theta at the current iterate: the granular energy equation of every solid
+  // phase, implicit, from (old_fractions, old_theta) at t_n over dt, with the sources and the
+  // conductivity of the coefficients' last update; the new Theta moved the fraction `relaxation`
+  // of the way from the current one.
+  GranularEnergySolve solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation);
   // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector.
   void pack(const FlowState& state, Vec packed) const;
   void unpack(Vec packed, FlowState& state) const;
@@ -119,7 +147,13 @@ class TwoFluidModel {
   double previous_dt_ = 0;  // 0 until a step has been accepted
   FlowCoefficients coefficients_;
   OwnedVec hydrostatic_;
-  OwnedVec granular_temperature_;  // phase_dm: the algebraic Theta of each solid [m2/s2] (0 for the fluid dof)
+  OwnedVec granular_temperature_;  // phase_dm: the algebraic or transported Theta of each solid [m2/s2] (0 for the fluid dof)
+  // With the transported Theta: its value at t_n, and per solid the granular energy equation's
+  // explicit source [W/m3], implicit rate [kg/(m3 s)] and conductivity kappa [kg/(m s)] from the
+  // coefficients' last update (phase_dm; the fluid dof unused).
+  bool transported_theta_ = false;
+  OwnedVec old_granular_temperature_, energy_source_, energy_rate_, conductivity_;
+  OwnedVec local_theta_, local_old_theta_, local_conductivity_;
   OwnedVec solids_stiffness_;  // phase_dm: d p_s / d eps_s of each solid [Pa]
   OwnedVec frictional_viscosity_;  // phase_dm: each solid's share of the frictional viscosity at the last update [Pa s]
   OwnedVec local_stiffness_, local_fractions_, local_old_fractions_;
