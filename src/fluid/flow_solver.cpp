@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "quicksand/fluid/field_view.hpp"
+#include "quicksand/fluid/cell_equation.hpp"
 #include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/numerics/limiters.hpp"
 #include "quicksand/fluid/initial_state.hpp"
@@ -688,39 +689,30 @@ void FlowSolver::assemble_pressure_correction(double dt) {
     d[a].emplace(dm, local_d_[a], true);
   }
   FieldView rhs(grid_.cell_dm(), pressure_rhs_, false, true);
-  StencilMatrix::Assembly matrix(*pressure_entries_);
   double reference = 0;
-  for_each_owned(grid_, [&](const GridIndex& c) {
-    if (!grid_.is_cell(c)) {
-      // Boundary cells: p' = 0 (a pressure patch holds its pressure; elsewhere nothing couples).
-      matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
-      rhs(c) = 0.0;
-      return;
-    }
+  // Boundary cells: p' = 0 (a pressure patch holds its pressure; elsewhere nothing couples), so a
+  // face on the box's side drops its column and the matrix stays symmetric.
+  assemble_cell_equation(grid_, *pressure_entries_, rhs, 0.0, [&](const GridIndex& c, CellEquationRow& row) {
     // (eps_f - eps_f^n) rho_f V/dt + sum over faces of the outflowing rho_f eps_f,upwind u_f A = 0,
     // with u_f = u_f* + d_f (p'_c - p'_nb) on each face.
     const PetscInt P = eps.position(c);  // in the phase DM's local vectors (one layout)
     double imbalance = rho_f * (eps.at(P) - eps_old.at(P)) * grid_.volume(c) / dt;
     double throughput = 0;
-    double diagonal_value = 0;
     for_each_face_of_cell(grid_, c, [&](const CellFace& f) {
       const FaceMassFlux flux = face_mass_flux(grid_, settings_.fraction_convection, eps, *u[f.axis], c, P, f, 0, rho_f);
       imbalance += f.side * (flux.upwind + flux.correction);
       throughput += std::abs(flux.upwind);
       const double coefficient = rho_f * flux.eps_upwind * d[f.axis]->at(flux.face) * f.area;
-      if (coefficient == 0.0) return;
-      diagonal_value += coefficient;
-      // A boundary cell's p' is zero: its column drops out and the matrix stays symmetric.
-      if (f.beyond) return;
-      matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) -= coefficient;
+      row.add_diagonal(coefficient);
+      row.add_neighbour(f, -coefficient);
     });
-    matrix.at(c, StencilMatrix::diagonal_slot) += diagonal_value > 0 ? diagonal_value : 1.0;
-    rhs(c) = -imbalance;
+    if (row.diagonal() == 0.0) row.add_diagonal(1.0);  // a cell no face's velocity answers: p' = 0
+    row.add_rhs(-imbalance);
     // The scale of the imbalance: the mass flowing through the cell, plus a thousandth of the
     // cell's mass per step, so that a fluid at rest (no throughput) converges on round-off too.
     reference += throughput + 1e-3 * rho_f * eps.at(P) * grid_.volume(c) / dt;
+    return true;
   });
-  matrix.finish();
   QS_CHECK(MPI_Allreduce(&reference, &continuity_reference_, 1, MPI_DOUBLE, MPI_SUM, grid_.comm()));
 }
 

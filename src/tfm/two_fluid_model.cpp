@@ -9,6 +9,7 @@
 
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/format.hpp"
+#include "quicksand/fluid/cell_equation.hpp"
 #include "quicksand/fluid/cell_face_tvd.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/numerics/outer_convergence.hpp"
@@ -504,13 +505,7 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
         e[a].emplace(pdm, local_response_[a], true);
       }
       FieldView rhs(cdm, solids_rhs_, false, true);
-      StencilMatrix::Assembly matrix(*solids_entries_);
-      for_each_owned(grid_, [&](const GridIndex& c) {
-        if (!grid_.is_cell(c)) {
-          matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
-          rhs(c) = 0.0;
-          return;
-        }
+      assemble_cell_equation(grid_, *solids_entries_, rhs, 0.0, [&](const GridIndex& c, CellEquationRow& row) {
         // rho_s (eps_s - eps_s^n) V/dt + sum of the outflowing rho_s eps_s,upwind u_s A = 0, with
         // eps_s = eps_s* + eps' and u_s = u_s* + e K (eps'_c - eps'_nb): a convection-diffusion
         // equation for eps' whose diffusion rho_s eps_s e K A is large where the bed is packed.
@@ -527,16 +522,14 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
           const double packing = rho * flux.eps_upwind * e[f.axis]->at(flux.face, m) * stiffness_face * f.area;
           const double outflowing = rho * std::abs(flux.velocity) * f.area;
           diagonal += packing + (flux.outflow ? outflowing : 0.0);
-          const double off = -packing - (flux.outflow ? 0.0 : outflowing);
-          if (f.beyond || off == 0.0) return;
-          matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) += off;
+          row.add_neighbour(f, -packing - (flux.outflow ? 0.0 : outflowing));
         });
-        matrix.at(c, StencilMatrix::diagonal_slot) += diagonal;
-        rhs(c) = -imbalance;
+        row.add_diagonal(diagonal);
+        row.add_rhs(-imbalance);
         residual += std::abs(imbalance);  // this rank's cells; summed over the ranks below
         throughput += 1e-3 * rho * eps.at(P, m) * volume / dt;  // as the fluid's continuity scale
+        return true;
       });
-      matrix.finish();
     }
     QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
     QS_CHECK(VecSet(solids_correction_, 0.0));
@@ -683,14 +676,9 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
       std::array<std::optional<FieldView>, 3> u;
       for (int a = 0; a < dim; ++a) u[a].emplace(pdm, local_velocity_[a], true);
       FieldView rhs(cdm, solids_rhs_, false, true);
-      StencilMatrix::Assembly matrix(*solids_entries_);
-      for_each_owned(grid_, [&](const GridIndex& c) {
+      assemble_cell_equation(grid_, *solids_entries_, rhs, floor, [&](const GridIndex& c, CellEquationRow& row) {
         const PetscInt P = eps.position(c);
-        if (!grid_.is_cell(c) || !holds_phase(eps.at(P, m))) {
-          matrix.at(c, StencilMatrix::diagonal_slot) += 1.0;
-          rhs(c) = floor;
-          return;
-        }
+        if (!holds_phase(eps.at(P, m))) return false;
         const double volume = grid_.volume(c);
         double diagonal = 1.5 * rho * eps.at(P, m) * volume / dt + rate(c, m) * volume;
         double right = 1.5 * rho * eps_old.at(P, m) * theta_old.at(P, m) * volume / dt + source(c, m) * volume;
@@ -699,19 +687,19 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
           const double outward = 1.5 * f.side * flux.upwind;
           if (outward > 0.0) diagonal += outward;
           else if (f.beyond) right -= outward * floor;
-          else matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) += outward;
+          else row.add_neighbour(f, outward);
           if (f.beyond) return;
           const double k_c = kappa.at(P, m), k_nb = kappa.at(flux.across, m);
           if (k_c <= 0.0 || k_nb <= 0.0) return;
           const double distance = 0.5 * (grid_.width(f.axis, c[f.axis]) + grid_.width(f.axis, f.neighbour[f.axis]));
           const double conductance = 2.0 * k_c * k_nb / (k_c + k_nb) * f.area / distance;
           diagonal += conductance;
-          matrix.at(c, StencilMatrix::neighbour_slot(f.axis, f.side)) -= conductance;
+          row.add_neighbour(f, -conductance);
         });
-        matrix.at(c, StencilMatrix::diagonal_slot) += diagonal;
-        rhs(c) = right;
+        row.add_diagonal(diagonal);
+        row.add_rhs(right);
+        return true;
       });
-      matrix.finish();
     }
     QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
     QS_CHECK(VecSet(solids_correction_, 0.0));
