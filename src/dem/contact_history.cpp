@@ -49,6 +49,8 @@ void DemEngine::restore_contact_history(const ContactHistory& history) {
   set_springs(history);
   measure_next_ = true;  // the forces with the springs restored, measured as at construction
   compute_forces(0.0);
+  // The springs' stored energy is the run's from here: its budget begins again.
+  if (settings_.energy_budget) begin_budget();
 }
 
 }  // namespace quicksand::dem

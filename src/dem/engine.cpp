@@ -22,6 +22,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace quicksand::dem {
 namespace {
@@ -88,14 +89,24 @@ using closures::Vec3;
 // in local vectors and put together at the return (GCC kept the members of a response being
 // filled in on the stack, and the lanes' evaluation ran 10% slower).
 template <class Real>
-struct ContactResponse {
+struct ContactForces {
   Vec3<Real> force;     // on i [N]; j receives -force
   Vec3<Real> torque_i;  // [N m]
   Vec3<Real> torque_j;
   Vec3<Real> spring;    // xi [m]
 };
-template <class Law, class Real, class Spring>
-QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<Law>& pair, Vec3<Real> normal, Real delta,
+// With the energy budget, the parts of the force and the torques it tells apart; without, the
+// response is no larger than the forces (a larger one, its parts unused, slows the lanes' loop).
+template <class Real, bool Budget>
+struct ContactResponse : ContactForces<Real> {};
+template <class Real>
+struct ContactResponse<Real, true> : ContactForces<Real> {
+  Vec3<Real> damping_force;     // the normal force less its spring's part, -(F_n - F_elastic) n on i [N]
+  Vec3<Real> tangential_force;  // on i [N] (its torques are the torques' part without rolling_torque)
+  Vec3<Real> rolling_torque;    // on i [N m]; j receives -rolling_torque
+};
+template <bool Budget, class Law, class Real, class Spring>
+QUICKSAND_CONTACT_KERNEL ContactResponse<Real, Budget> contact_response(const PairLaw<Law>& pair, Vec3<Real> normal, Real delta,
                                                                 Vec3<Real> v_c, Real lever_i, Real lever_j,
                                                                 Vec3<Real> w_i, Vec3<Real> w_j, Real r_eff, Real m_eff,
                                                                 const Spring& spring, double spring_dt, bool rolling,
@@ -105,11 +116,14 @@ QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<La
   const closures::ContactCoefficientsOf<Real> c = pair.law(delta, v_n, r_eff, m_eff);
   // The normal force pushes i back along -n.
   Vec3<Real> force = -c.normal_force * normal, torque_i{}, torque_j{}, new_spring;
+  [[maybe_unused]] Vec3<Real> damping_force{}, tangential_force{}, rolling_torque{};
+  if constexpr (Budget) damping_force = (c.elastic_force - c.normal_force) * normal;
   if (pair.friction > 0.0) {
     const closures::TangentialContactOf<Real> t =
         closures::coulomb_tangential_lanes(spring(), normal, v_c, c.k_t, c.c_t, pair.friction, c.normal_force, spring_dt);
     new_spring = t.spring;
     force = force + t.force;
+    if constexpr (Budget) tangential_force = t.force;
     // The tangential force acts at the contact point: l_i n from i, -l_j n from j (where -F_t acts).
     const Vec3<Real> arm_torque = cross(normal, t.force);
     torque_i = lever_i * arm_torque;
@@ -121,8 +135,12 @@ QUICKSAND_CONTACT_KERNEL ContactResponse<Real> contact_response(const PairLaw<La
     const Vec3<Real> m_r = closures::rolling_resistance_torque_lanes(w_i - w_j, pair.rolling_friction, r_eff, c.normal_force, w_min);
     torque_i = torque_i + m_r;
     torque_j = torque_j - m_r;
+    if constexpr (Budget) rolling_torque = m_r;
   }
-  return {force, torque_i, torque_j, new_spring};
+  if constexpr (Budget)
+    return {{force, torque_i, torque_j, new_spring}, damping_force, tangential_force, rolling_torque};
+  else
+    return {{force, torque_i, torque_j, new_spring}};
 }
 using closures::eigen;
 using closures::vec3;
@@ -141,7 +159,7 @@ inline Vector3 lane(const Vec3Pair& v, int l) { return {v.x[l], v.y[l], v.z[l]};
 // a time in the lanes of DoublePairs. The contacts are collected as the rows find them and
 // evaluated in batches; their forces are added in the row-by-row loop's order (each contact's
 // reaction on j at once, sphere i's own sum over its row when the row is done).
-template <class Law>
+template <class Law, bool Budget>
 class ContactPairs {
  public:
   struct Arrays {
@@ -150,6 +168,7 @@ class ContactPairs {
     const std::array<double, 2>* radius_mass;  // R*, m* of each pair
     Vector3* springs;
     Vector3 *force, *torque;  // this thread's sums
+    Vector3 *damping, *tangential, *rolling;  // this thread's sums of the budget's parts (Budget only)
   };
   ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
       : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
@@ -205,11 +224,15 @@ class ContactPairs {
     const DoublePair r_eff{a.radius_mass[p.k][0], a.radius_mass[q.k][0]};
     const DoublePair m_eff{a.radius_mass[p.k][1], a.radius_mass[q.k][1]};
 
-    const ContactResponse<DoublePair> c = contact_response(law_, normal, delta, v_c, lever_i, lever_j, w_i, w_j, r_eff, m_eff,
-                                                           [&] { return lanes(a.springs[p.k], a.springs[q.k]); }, spring_dt_,
-                                                           rolling_, w_min_);
+    const ContactResponse<DoublePair, Budget> c =
+        contact_response<Budget>(law_, normal, delta, v_c, lever_i, lever_j, w_i, w_j, r_eff, m_eff,
+                                 [&] { return lanes(a.springs[p.k], a.springs[q.k]); }, spring_dt_, rolling_, w_min_);
     add(p, lane(c.force, 0), lane(c.torque_i, 0), lane(c.torque_j, 0), lane(c.spring, 0));
-    if (used == 2) add(q, lane(c.force, 1), lane(c.torque_i, 1), lane(c.torque_j, 1), lane(c.spring, 1));
+    if constexpr (Budget) add_budget(p, lane(c.damping_force, 0), lane(c.tangential_force, 0), lane(c.rolling_torque, 0));
+    if (used == 2) {
+      add(q, lane(c.force, 1), lane(c.torque_i, 1), lane(c.torque_j, 1), lane(c.spring, 1));
+      if constexpr (Budget) add_budget(q, lane(c.damping_force, 1), lane(c.tangential_force, 1), lane(c.rolling_torque, 1));
+    }
   }
 
   void add(const Contact& contact, const Vector3& force, const Vector3& torque_i, const Vector3& torque_j,
@@ -224,12 +247,33 @@ class ContactPairs {
     a_.force[contact.j] -= force;
     a_.torque[contact.j] += torque_j;
   }
+  // After add(), which has made the contact's row the current one.
+  void add_budget(const Contact& contact, const Vector3& damping, const Vector3& tangential, const Vector3& rolling) {
+    row_parts_.damping += damping;
+    row_parts_.tangential += tangential;
+    a_.damping[contact.j] -= damping;
+    a_.tangential[contact.j] -= tangential;
+    if (rolling_) {
+      row_parts_.rolling += rolling;
+      a_.rolling[contact.j] -= rolling;
+    }
+  }
   void add_row_sums() {
     if (row_ == none) return;
     a_.force[row_] += row_force_;
     a_.torque[row_] += row_torque_;
     row_force_.setZero();
     row_torque_.setZero();
+    if constexpr (Budget) {
+      a_.damping[row_] += row_parts_.damping;
+      a_.tangential[row_] += row_parts_.tangential;
+      row_parts_.damping.setZero();
+      row_parts_.tangential.setZero();
+      if (rolling_) {
+        a_.rolling[row_] += row_parts_.rolling;
+        row_parts_.rolling.setZero();
+      }
+    }
   }
 
   Arrays a_;
@@ -242,6 +286,13 @@ class ContactPairs {
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   std::uint32_t row_ = none;  // the row whose sums these are
   Vector3 row_force_ = Vector3::Zero(), row_torque_ = Vector3::Zero();
+  // The row's sums of the budget's parts; nothing without the budget (the object, on the stack,
+  // is then what it was before the budget).
+  struct RowParts {
+    Vector3 damping = Vector3::Zero(), tangential = Vector3::Zero(), rolling = Vector3::Zero();
+  };
+  struct NoParts {};
+  [[no_unique_address]] std::conditional_t<Budget, RowParts, NoParts> row_parts_;
 };
 
 }  // namespace
@@ -343,6 +394,7 @@ DemEngine::DemEngine(DemSettings settings, Particles particles)
   measure_next_ = true;
   compute_forces(0.0);
   statistics_.contact_seconds += seconds_since(start);
+  if (settings_.energy_budget) begin_budget();
 }
 
 void DemEngine::resume(const Resume& saved) {
@@ -357,6 +409,10 @@ void DemEngine::resume(const Resume& saved) {
   particles_.force = saved.force;
   particles_.torque = saved.torque;
   set_springs(saved.springs);
+  if (settings_.energy_budget) {
+    if (!saved.budget) throw std::invalid_argument("DEM: a checkpoint without the energy budget, for an engine that keeps one");
+    budget_ = *saved.budget;
+  }
 }
 
 bool DemEngine::sort_due() const {
@@ -370,6 +426,13 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
   if (sort && particles_.size() > 0) {
     const std::vector<std::size_t> order = list_.cell_order(particles_.position, particles_.radius);
     particles_.permute(order);
+    // The last forces' parts follow their spheres: a removal before the next step reads them.
+    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_, &external_force_sum_})
+      if (part->size() == order.size()) {
+        std::vector<Vector3> sorted(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = (*part)[order[k]];
+        part->swap(sorted);
+      }
     new_index_of_old.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) new_index_of_old[order[k]] = k;
     if (!walls_.empty()) {
@@ -397,6 +460,27 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
   if (kept == n) return 0;
   for (std::size_t i = 0; i < n; ++i)
     if (remove[i]) order.push_back(i);
+  // The budget: what the spheres taken out hold goes with them, and the next step's opening half
+  // kick, already counted in budget_.pending, will not move them. (Their part of the walls' power
+  // stays in it: a sphere is taken out beyond an opening, where no wall touches it.)
+  double energy_before = 0.0, tangential_before = 0.0;
+  if (settings_.energy_budget) {
+    tangential_before = tangential_elastic_energy();
+    energy_before = translational_kinetic_energy() + rotational_kinetic_energy() + normal_elastic_energy() + tangential_before;
+    const BudgetState::Works leaving = half_kick_works(0.5 * time_step_, &remove);
+    BudgetState::Works& pending = budget_.pending;
+    pending.gravity -= leaving.gravity;
+    pending.external -= leaving.external;
+    pending.normal_damping -= leaving.normal_damping;
+    pending.tangential -= leaving.tangential;
+    pending.rolling -= leaving.rolling;
+    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_, &external_force_sum_})
+      if (part->size() == n) {
+        std::vector<Vector3> kept_part(kept);
+        for (std::size_t k = 0; k < kept; ++k) kept_part[k] = (*part)[order[k]];
+        part->swap(kept_part);
+      }
+  }
   particles_.permute(order);
   particles_.truncate(kept);
   if (stress_moments_.size() == n) {  // a measurement's moments follow their spheres
@@ -415,6 +499,12 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
   build_list(new_index_of_old);
   ++statistics_.sorts;  // the spheres' indices changed, as a sort changes them
   statistics_.neighbour_seconds += seconds_since(start);
+  if (settings_.energy_budget) {
+    const double tangential_after = tangential_elastic_energy();
+    budget_.removed += energy_before - mechanical_energy();
+    // The springs that went with the spheres are not the contacts' dissipation.
+    budget_.tangential_reference -= tangential_before - tangential_after;
+  }
   return n - kept;
 }
 
@@ -455,6 +545,18 @@ void DemEngine::step() {
   // v(t + dt/2) = v(t) + F(t) dt/(2m);  x(t + dt) = x(t) + v(t + dt/2) dt, in one pass (a fork
   // and a join of the threads less a step than a kick and then a drift).
   kick(0.5 * dt, dt);
+  if (settings_.energy_budget) {
+    // This half kick's works were counted with the forces, at the last step's closing half kick.
+    BudgetState::Works& done = budget_.done;
+    const BudgetState::Works& pending = budget_.pending;
+    done.gravity += pending.gravity;
+    done.external += pending.external;
+    done.normal_damping += pending.normal_damping;
+    done.tangential += pending.tangential;
+    done.rolling += pending.rolling;
+    done.wall += pending.wall;
+    done.wall_damping += pending.wall_damping;
+  }
   Particles& p = particles_;
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
   statistics_.integration_seconds += seconds_since(start);
@@ -470,7 +572,10 @@ void DemEngine::step() {
 
   start = Clock::now();
   // v(t + dt) = v(t + dt/2) + F(t + dt) dt/(2m)
-  kick(0.5 * dt);
+  if (settings_.energy_budget)
+    kick_with_budget(0.5 * dt);
+  else
+    kick(0.5 * dt);
   time_ += dt;
   ++statistics_.steps;
   statistics_.integration_seconds += seconds_since(start);
@@ -480,35 +585,185 @@ void DemEngine::run(long steps) {
   for (long s = 0; s < steps; ++s) step();
 }
 
+// The energy budget's half kicks. A half kick v -> v' = v + F h/m changes 0.5 m v^2 by
+// 0.5 m (v' - v) . (v' + v) = F . (v + F h/(2m)) h exactly, and that is the sum over the force's
+// parts F_c of F_c . (v + F h/(2m)) h: each part's work. Likewise for the spin, T . (w + T h/(2I)) h.
+// A sphere held from turning (I infinite) keeps its spin, and its torques do no work that
+// rotational_kinetic_energy sees: they are left out, as that leaves it out.
+
+void DemEngine::kick_with_budget(double half_step) {
+  Particles& p = particles_;
+  Vector3* velocity = p.velocity.data();
+  Vector3* angular_velocity = p.angular_velocity.data();
+  const Vector3* force = p.force.data();
+  const Vector3* torque = p.torque.data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
+  const Vector3* damping = damping_force_.data();
+  const Vector3* tangential = tangential_force_.data();
+  const Vector3* rolling = rolling_torque_.data();
+  // The external force's part, where the last evaluation had one (not the first, at construction).
+  const Vector3* external = external_force_sum_.size() == p.size() ? external_force_sum_.data() : nullptr;
+  const Vector3 gravity = settings_.gravity;
+  const std::size_t n = p.size();
+  // This half kick's works (0) and the next one's (1), per part, less the factor h.
+  double gravity0 = 0, external0 = 0, damping0 = 0, tangential0 = 0, rolling0 = 0;
+  double gravity1 = 0, external1 = 0, damping1 = 0, tangential1 = 0, rolling1 = 0;
+  QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static)
+                    reduction(+ : gravity0, external0, damping0, tangential0, rolling0, gravity1, external1, damping1, tangential1, rolling1))
+  for (std::size_t i = 0; i < n; ++i) {
+    // As kick() does it, bit for bit.
+    const Vector3 dv = (half_step / mass[i]) * force[i];
+    const Vector3 dw = (half_step / inertia[i]) * torque[i];
+    // The middles of this half kick and of the next (from the new velocity, with the same force).
+    const Vector3 v_this = velocity[i] + 0.5 * dv;
+    velocity[i] += dv;
+    const Vector3 v_next = velocity[i] + 0.5 * dv;
+    const Vector3 w_this = angular_velocity[i] + 0.5 * dw;
+    angular_velocity[i] += dw;
+    const Vector3 w_next = angular_velocity[i] + 0.5 * dw;
+    const Vector3 weight = mass[i] * gravity;
+    gravity0 += weight.dot(v_this);
+    gravity1 += weight.dot(v_next);
+    if (external) {
+      external0 += external[i].dot(v_this);
+      external1 += external[i].dot(v_next);
+    }
+    damping0 += damping[i].dot(v_this);
+    damping1 += damping[i].dot(v_next);
+    tangential0 += tangential[i].dot(v_this);
+    tangential1 += tangential[i].dot(v_next);
+    if (std::isfinite(inertia[i])) {
+      // The torque is the tangential force's and the rolling resistance's: the external force has none.
+      const Vector3 tangential_torque = torque[i] - rolling[i];
+      tangential0 += tangential_torque.dot(w_this);
+      tangential1 += tangential_torque.dot(w_next);
+      rolling0 += rolling[i].dot(w_this);
+      rolling1 += rolling[i].dot(w_next);
+    }
+  }
+  BudgetState::Works& done = budget_.done;
+  done.gravity += half_step * gravity0;
+  done.external += half_step * external0;
+  done.normal_damping += half_step * damping0;
+  done.tangential += half_step * tangential0;
+  done.rolling += half_step * rolling0;
+  // F . v_wall is the same over both half kicks of one force.
+  done.wall += half_step * wall_power_;
+  done.wall_damping += half_step * wall_damping_power_;
+  budget_.pending = {half_step * gravity1, half_step * external1,   half_step * damping1,          half_step * tangential1,
+                     half_step * rolling1, half_step * wall_power_, half_step * wall_damping_power_};
+}
+
+DemEngine::BudgetState::Works DemEngine::half_kick_works(double half_step, const std::vector<bool>* only) const {
+  const Particles& p = particles_;
+  BudgetState::Works works;
+  const bool external = external_force_sum_.size() == p.size();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (only && !(*only)[i]) continue;
+    const Vector3 v = p.velocity[i] + 0.5 * ((half_step / p.mass[i]) * p.force[i]);
+    works.gravity += (p.mass[i] * settings_.gravity).dot(v);
+    if (external) works.external += external_force_sum_[i].dot(v);
+    works.normal_damping += damping_force_[i].dot(v);
+    works.tangential += tangential_force_[i].dot(v);
+    if (std::isfinite(p.inertia[i])) {
+      const Vector3 w = p.angular_velocity[i] + 0.5 * ((half_step / p.inertia[i]) * p.torque[i]);
+      works.tangential += (p.torque[i] - rolling_torque_[i]).dot(w);
+      works.rolling += rolling_torque_[i].dot(w);
+    }
+  }
+  for (double* work : {&works.gravity, &works.external, &works.normal_damping, &works.tangential, &works.rolling}) *work *= half_step;
+  if (!only) {
+    works.wall = half_step * wall_power_;
+    works.wall_damping = half_step * wall_damping_power_;
+  }
+  return works;
+}
+
+void DemEngine::begin_budget() {
+  budget_ = BudgetState{};
+  budget_.initial = mechanical_energy();
+  budget_.tangential_reference = tangential_elastic_energy();
+  // The forces just evaluated open the first step.
+  budget_.pending = half_kick_works(0.5 * time_step_);
+}
+
+EnergyBudget DemEngine::energy_budget() const {
+  if (!settings_.energy_budget) throw std::logic_error("DEM: the energy budget is off (DemSettings::energy_budget)");
+  const BudgetState::Works& done = budget_.done;
+  EnergyBudget b;
+  b.gravity_work = done.gravity;
+  b.external_work = done.external;
+  b.wall_work = done.wall;
+  // The dashpots' work on the spheres is the dissipation on their relative motion plus, at a
+  // moving wall, F_d . v_wall (the wall's share).
+  b.normal_damping = -(done.normal_damping - done.wall_damping);
+  b.tangential_dissipation = -done.tangential - (tangential_elastic_energy() - budget_.tangential_reference);
+  b.rolling_dissipation = -done.rolling;
+  b.removed = budget_.removed;
+  b.initial = budget_.initial;
+  return b;
+}
+
+std::vector<double> DemEngine::BudgetState::to_values() const {
+  std::vector<double> out;
+  for (const Works* w : {&done, &pending})
+    out.insert(out.end(), {w->gravity, w->external, w->normal_damping, w->tangential, w->rolling, w->wall, w->wall_damping});
+  out.insert(out.end(), {removed, initial, tangential_reference});
+  return out;
+}
+
+DemEngine::BudgetState DemEngine::BudgetState::from_values(const std::vector<double>& v) {
+  if (v.size() != values)
+    throw std::invalid_argument("DEM: an energy budget of " + std::to_string(v.size()) + " values, not " + std::to_string(values));
+  BudgetState s;
+  std::size_t k = 0;
+  for (Works* w : {&s.done, &s.pending})
+    for (double* x : {&w->gravity, &w->external, &w->normal_damping, &w->tangential, &w->rolling, &w->wall, &w->wall_damping}) *x = v[k++];
+  s.removed = v[k++];
+  s.initial = v[k++];
+  s.tangential_reference = v[k++];
+  return s;
+}
+
 void DemEngine::compute_forces(double spring_dt) {
   const bool linear = settings_.contact_law == ContactLaw::linear_spring_dashpot;
+  const bool budget = settings_.energy_budget;
+  if (budget) {
+    const std::size_t n = particles_.size();
+    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_}) part->resize(n);
+  }
   if (measure_next_) {
     // The measuring pass: the same forces, plus the walls' and the stress moments.
     wall_forces_.assign(walls_.size(), Vector3::Zero());
     stress_moments_.assign(particles_.size(), Eigen::Matrix3d::Zero());
     if (linear)
-      compute_forces_for<closures::LinearSpringDashpotKernel, true>(spring_dt);
+      budget ? compute_forces_for<closures::LinearSpringDashpotKernel, true, true>(spring_dt)
+             : compute_forces_for<closures::LinearSpringDashpotKernel, true, false>(spring_dt);
     else
-      compute_forces_for<closures::HertzMindlinKernel, true>(spring_dt);
+      budget ? compute_forces_for<closures::HertzMindlinKernel, true, true>(spring_dt)
+             : compute_forces_for<closures::HertzMindlinKernel, true, false>(spring_dt);
     measure_next_ = false;
     // The forces of the step being taken: at time_ + dt (the step's time is advanced after them).
     measured_time_ = time_ + spring_dt;
   } else if (linear) {
-    compute_forces_for<closures::LinearSpringDashpotKernel, false>(spring_dt);
+    budget ? compute_forces_for<closures::LinearSpringDashpotKernel, false, true>(spring_dt)
+           : compute_forces_for<closures::LinearSpringDashpotKernel, false, false>(spring_dt);
   } else {
-    compute_forces_for<closures::HertzMindlinKernel, false>(spring_dt);
+    budget ? compute_forces_for<closures::HertzMindlinKernel, false, true>(spring_dt)
+           : compute_forces_for<closures::HertzMindlinKernel, false, false>(spring_dt);
   }
 }
 
-template <class Law, bool Measure>
+template <class Law, bool Measure, bool Budget>
 void DemEngine::compute_forces_for(double spring_dt) {
   if (settings_.materials.size() == 1)
-    compute_forces_with<Law, Measure, true>(spring_dt);
+    compute_forces_with<Law, Measure, true, Budget>(spring_dt);
   else
-    compute_forces_with<Law, Measure, false>(spring_dt);
+    compute_forces_with<Law, Measure, false, Budget>(spring_dt);
 }
 
-template <class Law, bool Measure, bool OneMaterial>
+template <class Law, bool Measure, bool OneMaterial, bool Budget>
 void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
@@ -522,6 +777,13 @@ void DemEngine::compute_forces_with(double spring_dt) {
     thread_forces_.assign(threads - 1, std::vector<Vector3>(n));
     thread_torques_.assign(threads - 1, std::vector<Vector3>(n));
   }
+  if (Budget && threads > 1 && (thread_damping_.size() != static_cast<std::size_t>(threads - 1) || thread_damping_.front().size() != n)) {
+    thread_damping_.assign(threads - 1, std::vector<Vector3>(n));
+    thread_tangential_.assign(threads - 1, std::vector<Vector3>(n));
+    thread_rolling_.assign(threads - 1, std::vector<Vector3>(n));
+  }
+  // Each thread's sums of the walls' power F . v_wall and its dashpots' part.
+  if constexpr (Budget) thread_wall_power_.assign(2 * static_cast<std::size_t>(threads), 0.0);
 
   const auto& row_start = list_.row_start();
   const std::uint32_t* second = list_.second().data();
@@ -573,19 +835,34 @@ void DemEngine::compute_forces_with(double spring_dt) {
     // Thread 0 adds into the spheres' own arrays, the others into theirs, summed in below.
     Vector3* force_out = thread == 0 ? force : thread_forces_[thread - 1].data();
     Vector3* torque_out = thread == 0 ? torque : thread_torques_[thread - 1].data();
+    // The budget's parts of the forces, summed as the forces are (nullptr without the budget, and
+    // taken here from the members: the region without the budget then shares what it did before
+    // the budget was written, and the contact loop keeps its registers).
+    Vector3* damping = Budget ? damping_force_.data() : nullptr;
+    Vector3* tangential = Budget ? tangential_force_.data() : nullptr;
+    Vector3* rolling_torque = Budget ? rolling_torque_.data() : nullptr;
+    double* wall_power = Budget ? thread_wall_power_.data() + 2 * thread : nullptr;
+    Vector3* damping_out = !Budget || thread == 0 ? damping : thread_damping_[thread - 1].data();
+    Vector3* tangential_out = !Budget || thread == 0 ? tangential : thread_tangential_[thread - 1].data();
+    Vector3* rolling_out = !Budget || thread == 0 ? rolling_torque : thread_rolling_[thread - 1].data();
     if (thread > 0)
-      for (std::size_t i = first_row[thread]; i < n; ++i) force_out[i].setZero(), torque_out[i].setZero();
+      for (std::size_t i = first_row[thread]; i < n; ++i) {
+        force_out[i].setZero(), torque_out[i].setZero();
+        if constexpr (Budget) damping_out[i].setZero(), tangential_out[i].setZero(), rolling_out[i].setZero();
+      }
     QUICKSAND_OMP(omp for schedule(static))
     for (std::size_t i = 0; i < n; ++i) {
       force[i] = mass[i] * gravity;
       torque[i].setZero();
+      if constexpr (Budget) damping[i].setZero(), tangential[i].setZero(), rolling_torque[i].setZero();
     }
 
     // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
     // touches it.
     if constexpr (OneMaterial && !Measure) {
-      ContactPairs<Law> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out},
-                              one_law, spring_dt, rolling, w_min);
+      ContactPairs<Law, Budget> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out,
+                                       damping_out, tangential_out, rolling_out},
+                                      one_law, spring_dt, rolling, w_min);
       // The thread's rows as one run of pairs: a loop per row would end at a different count each
       // time (a mispredicted branch per row).
 #ifdef _OPENMP
@@ -622,6 +899,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double r_i = radius[i];
         const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
         Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
+        Vector3 damping_i = Vector3::Zero(), tangential_i = Vector3::Zero(), rolling_i = Vector3::Zero();
         for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
           const std::uint32_t j = second[k];
           const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
@@ -643,15 +921,25 @@ void DemEngine::compute_forces_with(double spring_dt) {
           const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
           const auto [r_eff, m_eff] = radius_mass[k];
           const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
-          const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
-                                                             vec3(w_i), vec3(w_j), r_eff, m_eff, [&] { return vec3(springs[k]); }, spring_dt,
-                                                             rolling, w_min);
+          const ContactResponse<double, Budget> c = contact_response<Budget>(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
+                                                                     vec3(w_i), vec3(w_j), r_eff, m_eff, [&] { return vec3(springs[k]); },
+                                                                     spring_dt, rolling, w_min);
           const Vector3 force_c = eigen(c.force);
           springs[k] = eigen(c.spring);
           force_i += force_c;
           torque_i += eigen(c.torque_i);
           force_out[j] -= force_c;
           torque_out[j] += eigen(c.torque_j);
+          if constexpr (Budget) {
+            damping_i += eigen(c.damping_force);
+            tangential_i += eigen(c.tangential_force);
+            damping_out[j] -= eigen(c.damping_force);
+            tangential_out[j] -= eigen(c.tangential_force);
+            if (rolling) {
+              rolling_i += eigen(c.rolling_torque);
+              rolling_out[j] -= eigen(c.rolling_torque);
+            }
+          }
           if constexpr (Measure) {
             // The contact point lies l_i n from i and -l_j n from j, where -force acts.
             const Eigen::Matrix3d moment = normal * force_c.transpose();
@@ -661,6 +949,11 @@ void DemEngine::compute_forces_with(double spring_dt) {
         }
         force_out[i] += force_i;
         torque_out[i] += torque_i;
+        if constexpr (Budget) {
+          damping_out[i] += damping_i;
+          tangential_out[i] += tangential_i;
+          rolling_out[i] += rolling_i;
+        }
       }
     }
 
@@ -671,6 +964,11 @@ void DemEngine::compute_forces_with(double spring_dt) {
           if (i < first_row[t + 1]) continue;  // below the rows of thread t + 1: untouched
           force[i] += thread_forces_[t][i];
           torque[i] += thread_torques_[t][i];
+          if constexpr (Budget) {
+            damping[i] += thread_damping_[t][i];
+            tangential[i] += thread_tangential_[t][i];
+            rolling_torque[i] += thread_rolling_[t][i];
+          }
         }
     }
 
@@ -710,12 +1008,22 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
         const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
         Vector3& spring = wall_springs[i * wall_count + w];
-        const ContactResponse<double> c = contact_response(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i), Vec3<double>{}, r_i,
-                                                           mass[i], [&] { return vec3(spring); }, spring_dt, rolling, w_min);
+        const ContactResponse<double, Budget> c = contact_response<Budget>(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i),
+                                                                   Vec3<double>{}, r_i, mass[i], [&] { return vec3(spring); },
+                                                                   spring_dt, rolling, w_min);
         const Vector3 force_c = eigen(c.force);
         spring = eigen(c.spring);
         force[i] += force_c;
         torque[i] += eigen(c.torque_i);
+        if constexpr (Budget) {
+          const Vector3 damping_c = eigen(c.damping_force);
+          damping[i] += damping_c;
+          tangential[i] += eigen(c.tangential_force);
+          if (rolling) rolling_torque[i] += eigen(c.rolling_torque);
+          // F . v_wall: the wall moves along its normal, which the tangential force has no part of.
+          wall_power[0] += force_c[a] * wall.velocity;
+          wall_power[1] += damping_c[a] * wall.velocity;
+        }
         if constexpr (Measure) {
           wall_forces_[w] -= force_c;
           stress_moments_[i] += lever * normal * force_c.transpose();
@@ -724,7 +1032,23 @@ void DemEngine::compute_forces_with(double spring_dt) {
     }
   }
   contacts_ = contacts;
-  if (external_force_) external_force_(p, p.force);
+  if constexpr (Budget) {
+    wall_power_ = wall_damping_power_ = 0.0;
+    for (int t = 0; t < threads; ++t) {
+      wall_power_ += thread_wall_power_[2 * static_cast<std::size_t>(t)];
+      wall_damping_power_ += thread_wall_power_[2 * static_cast<std::size_t>(t) + 1];
+    }
+    if (external_force_) {
+      // The external force apart, then added as the force would have it added.
+      external_force_sum_.assign(n, Vector3::Zero());
+      external_force_(p, external_force_sum_);
+      for (std::size_t i = 0; i < n; ++i) p.force[i] += external_force_sum_[i];
+    } else {
+      external_force_sum_.clear();
+    }
+  } else if (external_force_) {
+    external_force_(p, p.force);
+  }
 }
 
 double DemEngine::translational_kinetic_energy() const {
@@ -755,9 +1079,48 @@ double DemEngine::normal_elastic_energy() const {
   for (const PlaneWall& wall : walls_)
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double delta = p.radius[i] - (wall.high_side ? -1.0 : 1.0) * (p.position[i][wall.axis] - wall.position);
-      if (delta > 0.0) energy += stored_energy(pair_laws_[p.material[i] * stride + stride - 1], delta, p.radius[i]);
+      // Over an opening the wall pushes nothing, and stores nothing.
+      if (delta > 0.0 && std::none_of(wall.openings.begin(), wall.openings.end(),
+                                      [&](const WallOpening& opening) { return opening.over(p.position[i], wall.axis); }))
+        energy += stored_energy(pair_laws_[p.material[i] * stride + stride - 1], delta, p.radius[i]);
     }
   return energy;
+}
+
+double DemEngine::tangential_elastic_energy() const {
+  const Particles& p = particles_;
+  const std::size_t stride = settings_.materials.size() + 1;
+  const bool linear = settings_.contact_law == ContactLaw::linear_spring_dashpot;
+  // 0.5 k_t |xi|^2, k_t the linear law's, or Hertz-Mindlin's S_t = 8 G* sqrt(R* delta) at the overlap.
+  const auto energy = [&](const PairContactLaw& law, double delta, double r_eff, const Vector3& spring) {
+    if (!(delta > 0.0)) return 0.0;
+    const double k_t = linear ? law.linear->k_t : law.hertz->tangential_stiffness(delta, r_eff);
+    return 0.5 * k_t * spring.squaredNorm();
+  };
+  double total = 0.0;
+  const auto& springs = list_.springs();
+  for (std::size_t k = 0; k < list_.pair_count(); ++k) {
+    if (springs[k].isZero(0.0)) continue;
+    const std::uint32_t i = list_.first()[k], j = list_.second()[k];
+    const double distance = (p.position[j] + list_.image_shift(list_.image()[k]) - p.position[i]).norm();
+    total += energy(pair_laws_[p.material[i] * stride + p.material[j]], p.radius[i] + p.radius[j] - distance,
+                    p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), springs[k]);
+  }
+  const std::size_t wall_count = walls_.size();
+  for (std::size_t w = 0; w < wall_count; ++w) {
+    const PlaneWall& wall = walls_[w];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vector3& spring = wall_springs_[i * wall_count + w];
+      if (spring.isZero(0.0)) continue;
+      const double delta = p.radius[i] - (wall.high_side ? -1.0 : 1.0) * (p.position[i][wall.axis] - wall.position);
+      total += energy(pair_laws_[p.material[i] * stride + stride - 1], delta, p.radius[i], spring);
+    }
+  }
+  return total;
+}
+
+double DemEngine::mechanical_energy() const {
+  return translational_kinetic_energy() + rotational_kinetic_energy() + normal_elastic_energy() + tangential_elastic_energy();
 }
 
 Vector3 DemEngine::linear_momentum() const {

@@ -372,5 +372,18 @@ TEST_CASE("contact kernels: the inner loop's inline forms give what the closures
     CHECK(l.normal_force == Approx(linear.normal(delta, v_n, m).force).epsilon(1e-13).margin(1e-300));
     CHECK(l.k_t == linear.k_t);
     if (delta > 0.0) CHECK(l.c_t == Approx(linear.tangential_damping(m)).epsilon(1e-13));
+    // The elastic part (the energy budget's spring) is the derivative of the stored energy, which
+    // a central difference over 1e-4 of the overlap gives to 1e-8 (its error (h/delta)^2 / 24 for Hertz).
+    if (delta > 1e-7) {
+      const double step = 1e-4 * delta;
+      CHECK(h.elastic_force == Approx((hertz.stored_energy(delta + step, r) - hertz.stored_energy(delta - step, r)) / (2 * step)).epsilon(1e-8));
+      CHECK(l.elastic_force == Approx((linear.stored_energy(delta + step) - linear.stored_energy(delta - step)) / (2 * step)).epsilon(1e-8));
+      // At rest the contact's force is its spring's.
+      CHECK(hertz_kernel(delta, 0.0, r, m).normal_force == h.elastic_force);
+      CHECK(linear_kernel(delta, 0.0, r, m).normal_force == l.elastic_force);
+    } else if (delta <= 0.0) {
+      CHECK(h.elastic_force == 0.0);
+      CHECK(l.elastic_force == 0.0);
+    }
   }
 }

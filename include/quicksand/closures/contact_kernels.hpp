@@ -84,12 +84,15 @@ template <class Mask, class Real> QUICKSAND_CONTACT_KERNEL Vec3<Real> select(Mas
 inline Vec3<double> vec3(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 inline Eigen::Vector3d eigen(const Vec3<double>& v) { return {v.x, v.y, v.z}; }
 
-// What a contact's normal law gives the tangential spring.
+// What a contact's normal law gives the tangential spring, and the energy budget.
 template <class Real>
 struct ContactCoefficientsOf {
-  Real normal_force;  // F_n [N], >= 0
-  Real k_t;           // tangential stiffness [N/m]
-  Real c_t;           // tangential damping [kg/s]
+  Real normal_force;   // F_n [N], >= 0
+  Real k_t;            // tangential stiffness [N/m]
+  Real c_t;            // tangential damping [kg/s]
+  // The spring's part of F_n before the clamp: k_n delta, or Hertz's (4/3) E* sqrt(R*) delta^(3/2)
+  // [N]; the derivative of the law's stored_energy. F_n less it is the dashpot's (with the clamp's) part.
+  Real elastic_force;
 };
 using ContactCoefficients = ContactCoefficientsOf<double>;
 
@@ -105,13 +108,14 @@ struct LinearSpringDashpotKernel {
   template <class Real>
   QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real, Real m_eff) const {
     const auto touching = delta > 0.0;
-    if (!any(touching)) return {Real{}, splat<Real>(k_t), Real{}};
+    if (!any(touching)) return {Real{}, splat<Real>(k_t), Real{}, Real{}};
     const Real root_mass = square_root(m_eff);
     const Real c_n = normal_damping_factor * root_mass;
+    const Real elastic = k_n * delta;
     // F_n = k_n delta + c_n d(delta)/dt, clamped at zero
-    const Real force = k_n * delta + c_n * v_n;
+    const Real force = elastic + c_n * v_n;
     return {select(touching & (force > 0.0), force, Real{}), splat<Real>(k_t),
-            select(touching, tangential_damping_factor * root_mass, Real{})};
+            select(touching, tangential_damping_factor * root_mass, Real{}), select(touching, elastic, Real{})};
   }
 };
 
@@ -128,15 +132,16 @@ struct HertzMindlinKernel {
   template <class Real>
   QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real r_eff, Real m_eff) const {
     const auto touching = delta > 0.0;
-    if (!any(touching)) return {Real{}, Real{}, Real{}};
+    if (!any(touching)) return {Real{}, Real{}, Real{}, Real{}};
     const Real contact_radius = square_root(r_eff * delta);  // sqrt(R* delta)
     const Real root_mass_stiffness = square_root(m_eff * contact_radius);
     const Real c_n = normal_damping_factor * root_mass_stiffness;
+    const Real elastic = 4.0 / 3.0 * E_eff * contact_radius * delta;
     // F_n = (4/3) E* sqrt(R*) delta^(3/2) + c_n d(delta)/dt = (4/3) E* sqrt(R* delta) delta + ..., clamped at zero
-    const Real force = 4.0 / 3.0 * E_eff * contact_radius * delta + c_n * v_n;
+    const Real force = elastic + c_n * v_n;
     // S_t = 8 G* sqrt(R* delta)
     return {select(touching & (force > 0.0), force, Real{}), select(touching, 8.0 * G_eff * contact_radius, Real{}),
-            select(touching, tangential_damping_factor * root_mass_stiffness, Real{})};
+            select(touching, tangential_damping_factor * root_mass_stiffness, Real{}), select(touching, elastic, Real{})};
   }
 };
 

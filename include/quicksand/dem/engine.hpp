@@ -84,6 +84,46 @@ struct DemSettings {
   // Threads for the contact loop and the integration (OpenMP; 1: serial). Two threads sum a
   // sphere's contact forces in another order than one: the motion agrees to round-off.
   int threads = 1;
+  // Keep the energy budget (DemEngine::energy_budget): the work of gravity, of the external force
+  // and of the walls, and the contacts' dissipation, summed over the steps. It costs the contact
+  // loop three more per-sphere sums (see validation/benchmark_dem/README.md); off, nothing of it
+  // is computed or allocated. The motion is the same bit for bit either way.
+  bool energy_budget = false;
+};
+
+// The energy of a run since its budget began [J], from DemEngine::energy_budget().
+//
+// Each work is its own sum over the half kicks of velocity Verlet: a half kick v -> v' = v + F h/m
+// changes 0.5 m v^2 by exactly F . (v + v')/2 h, so the work of a part F_c of the force over it is
+// F_c . (v + v')/2 h (and T_c . (w + w')/2 h for a torque). The parts' works then add up to the
+// change of kinetic energy to round-off, and what the balance
+//   work() = (mechanical energy now - initial) + dissipated() + removed
+// misses is the integrator's error in the springs alone: their force's work against the change of
+// their stored energy, second order in dt and bounded (it does not drift; for a linear spring
+// along a fixed normal only F_s . a dt^2/8 of the end states is left, nothing for spheres at
+// rest). A contact's dissipation is the work of its dissipative part on the relative motion: the
+// walls' share of a contact's work (F . v_wall, a wall moving along its normal) is the walls'
+// work, not dissipation.
+struct EnergyBudget {
+  double gravity_work = 0;            // sum m g . v over the half kicks [J]
+  double external_work = 0;           // the external force's (the fluid's, in CFD-DEM) [J]
+  double wall_work = 0;               // the moving walls' on the spheres; zero for walls at rest [J]
+  // The normal dashpots: the work against the normal force less its spring's part (the clamp that
+  // keeps F_n >= 0 included), on the relative motion [J].
+  double normal_damping = 0;
+  // The tangential contacts: minus the tangential force's work, less the change of the tangential
+  // springs' stored energy 0.5 k_t |xi|^2 (tangential_elastic_energy): the dashpot, Coulomb sliding
+  // (which cuts the spring back), the springs of contacts that end or whose spring is dropped; and
+  // with Hertz-Mindlin, whose k_t = 8 G* sqrt(R* delta) changes with the overlap at a fixed xi, the
+  // energy that change makes or takes (the incrementally elastic Mindlin spring is no potential).
+  double tangential_dissipation = 0;
+  double rolling_dissipation = 0;     // minus the rolling torques' work on the relative spin [J]
+  double removed = 0;                 // kinetic and stored energy of the spheres taken out [J]
+  double initial = 0;                 // mechanical energy when the budget began [J]
+  double work() const { return gravity_work + external_work + wall_work; }
+  double dissipated() const { return normal_damping + tangential_dissipation + rolling_dissipation; }
+  // work() - (mechanical - initial) - dissipated() - removed, `mechanical` the engine's now [J].
+  double residual(double mechanical) const { return work() - (mechanical - initial) - dissipated() - removed; }
 };
 
 // The law of one pair of materials (a sphere's and another's, or a wall's), set up once.
@@ -176,6 +216,21 @@ class DemEngine {
   // them by round-off), and the saved last forces and torques, which its own evaluation at
   // construction made without the external force.
   void prepare_checkpoint() { rebuild_neighbour_list(settings_.sort_every > 0); }
+  // The energy budget's running sums as a checkpoint keeps them: the works of the force's parts in
+  // the spheres' frame up to now (done) and those of the first half kick of the next step (pending,
+  // from the last forces, which are not kept in this form), and the budget's references [J].
+  struct BudgetState {
+    struct Works {
+      double gravity = 0, external = 0, normal_damping = 0, tangential = 0, rolling = 0;
+      double wall = 0, wall_damping = 0;  // sum F . v_wall over the wall contacts: all of F, its dashpot's part
+    };
+    Works done, pending;
+    double removed = 0, initial = 0;
+    double tangential_reference = 0;  // the tangential springs' energy the dissipation is counted from
+    static constexpr std::size_t values = 17;
+    std::vector<double> to_values() const;
+    static BudgetState from_values(const std::vector<double>& values);  // std::invalid_argument on a wrong count
+  };
   struct Resume {
     double time = 0;
     ContactHistory springs;
@@ -183,8 +238,10 @@ class DemEngine {
     DemStatistics statistics;
     long list_builds = 0;                // the neighbour list's own count
     std::vector<Vector3> force, torque;  // per sphere, in the saved order
+    std::optional<BudgetState> budget;   // with the energy budget on (required then)
   };
   void resume(const Resume& saved);
+  const BudgetState& budget_state() const { return budget_; }
 
   // Rebuild the neighbour list now (a test's handle on the history's carry-over).
   void rebuild_neighbour_list(bool sort);
@@ -195,6 +252,14 @@ class DemEngine {
   // The normal springs' stored energy [J]: 0.5 k_n delta^2 (linear) or (8/15) E* sqrt(R*) delta^(5/2)
   // (Hertz), over sphere and wall contacts.
   double normal_elastic_energy() const;
+  // The tangential springs' stored energy 0.5 k_t |xi|^2 [J], over sphere and wall contacts, k_t at
+  // the contact's overlap (Hertz-Mindlin) or the law's (linear).
+  double tangential_elastic_energy() const;
+  // Kinetic (translational, rotational) and stored (normal, tangential) energy [J].
+  double mechanical_energy() const;
+  // The budget since the engine was made (or its contact history restored, or as resumed); with
+  // DemSettings::energy_budget only (std::logic_error otherwise).
+  EnergyBudget energy_budget() const;
   Vector3 linear_momentum() const;   // sum m v
   Vector3 angular_momentum() const;  // sum x x m v + I w, about the origin (open boxes only)
   // Contacts per sphere: 2 x (sphere-sphere contacts) / N, at the last force evaluation.
@@ -219,9 +284,10 @@ class DemEngine {
   const std::vector<Eigen::Matrix3d>& stress_moments() const { return stress_moments_; }
 
  private:
-  // The force evaluation for one contact law; OneMaterial: every sphere is of materials[0].
-  template <class Law, bool Measure> void compute_forces_for(double spring_dt);
-  template <class Law, bool Measure, bool OneMaterial> void compute_forces_with(double spring_dt);
+  // The force evaluation for one contact law; OneMaterial: every sphere is of materials[0];
+  // Budget: the energy budget's parts of the forces summed too.
+  template <class Law, bool Measure, bool Budget> void compute_forces_for(double spring_dt);
+  template <class Law, bool Measure, bool OneMaterial, bool Budget> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
   // The springs of `history` given to the listed pairs and wall contacts they name, as saved
   // (a force evaluation turns them into the tangent plane, which a spring at rest is already in).
@@ -230,6 +296,15 @@ class DemEngine {
   void build_list(const std::vector<std::size_t>& new_index_of_old);
   // v += F half_step / m and w += T half_step / I; then, unless drift_step is 0, x += v drift_step.
   void kick(double half_step, double drift_step = 0.0);
+  // The closing half kick with the budget: kick(half_step), the works of the force's parts over it
+  // added to budget_.done, and theirs over the next step's opening half kick (the same forces, from
+  // the new velocities) kept in budget_.pending.
+  void kick_with_budget(double half_step);
+  // The works of the last forces' parts over a half kick from the velocities now (translation and
+  // rotation together), of every sphere or of those `only` flags.
+  BudgetState::Works half_kick_works(double half_step, const std::vector<bool>* only = nullptr) const;
+  // The budget begins now: nothing done, the mechanical energy now its reference.
+  void begin_budget();
   bool sort_due() const;
 
   DemSettings settings_;
@@ -253,6 +328,14 @@ class DemEngine {
   double measured_time_ = -1.0;
   std::vector<Vector3> wall_forces_;
   std::vector<Eigen::Matrix3d> stress_moments_;  // by sphere index at the measurement
+  // The energy budget: the parts of the last forces it tells apart, per sphere (the normal
+  // dashpots' force, the tangential force, the rolling torque, the external force), the threads'
+  // own sums of the first three, the walls' power sum F . v_wall and its dashpots' part.
+  std::vector<Vector3> damping_force_, tangential_force_, rolling_torque_, external_force_sum_;
+  std::vector<std::vector<Vector3>> thread_damping_, thread_tangential_, thread_rolling_;
+  std::vector<double> thread_wall_power_;  // per thread: sum F . v_wall, and its dashpots' part
+  double wall_power_ = 0, wall_damping_power_ = 0;
+  BudgetState budget_;
 };
 
 }  // namespace quicksand::dem
