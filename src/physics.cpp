@@ -26,6 +26,7 @@ Physics resolve_physics(const scene::Scene& scene) {
   p.contact = tfm ? "none" : k.contact.model;
   p.rolling_resistance = !tfm && k.rolling_resistance.model != "none";
   p.void_fraction = scene.dem.void_fraction;
+  p.energy_budget = !tfm && scene.dem.energy_budget;
   auto any = [&](scene::PatchType type) {
     return std::any_of(scene.patches.begin(), scene.patches.end(), [&](const scene::Patch& patch) { return patch.type == type; });
   };
@@ -52,6 +53,7 @@ std::vector<std::string> Physics::describe() const {
     lines.push_back("contact law: " + contact);
     lines.push_back("rolling resistance: " + on_off(rolling_resistance));
     lines.push_back("void fraction: " + std::string(scene::to_string(void_fraction)));
+    lines.push_back("energy budget (work and dissipation in dem.csv): " + on_off(energy_budget));
   }
   std::ostringstream eps;
   eps << eps_star;

@@ -25,6 +25,7 @@ struct Physics {
   std::string contact;               // DEM only
   bool rolling_resistance;           // DEM only
   scene::VoidFraction void_fraction; // DEM only
+  bool energy_budget;                // DEM only: the work and dissipation sums
   bool pressure_inflow, velocity_inflow, pressure_outflow;
 
   // One line per physics item, for `quicksand check`.

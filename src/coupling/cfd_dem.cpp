@@ -94,6 +94,9 @@ void CfdDem::save(io::CheckpointRecord& record) {
                                                    st.integration_seconds});
   record.set("dem.list_builds", static_cast<double>(dem_.neighbour_list().builds()));
   record.set("dem.removed", static_cast<double>(removed_));
+  // The energy budget's sums go on from where they stood (the scene's energy_budget is part of
+  // the scene a restart must match, so a checkpoint has them where the run needs them).
+  if (dem_.settings().energy_budget) record.set("dem.energy_budget", dem_.budget_state().to_values());
 }
 
 dem::Particles CfdDem::saved_particles(const io::CheckpointRecord& record) {
@@ -137,6 +140,13 @@ void CfdDem::resume(const io::CheckpointRecord& record) {
   saved.force = vectors_of(record, "dem.force", n);
   saved.torque = vectors_of(record, "dem.torque", n);
   saved.springs = saved_contacts(record);
+  if (dem_.settings().energy_budget) {
+    try {
+      saved.budget = dem::DemEngine::BudgetState::from_values(record.numbers("dem.energy_budget"));
+    } catch (const std::invalid_argument& error) {
+      throw std::runtime_error(record.file.string() + ": the checkpoint's DEM energy budget is not this version's (" + error.what() + ")");
+    }
+  }
   dem_.resume(saved);
   removed_ = static_cast<long>(record.number("dem.removed"));
   fluid_.restore();

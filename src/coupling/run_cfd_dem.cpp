@@ -73,6 +73,25 @@ run::BedReading bed_state(const dem::Particles& p, const scene::Scene& scene) {
   return bed;
 }
 
+// The energy budget's columns of dem.csv and protocol.csv (with [dem] energy_budget), and their
+// values now: the springs' stored energies, then the sums since the run began (DemEngine's
+// EnergyBudget): the work done on the particles, the contacts' dissipation, what the particles
+// taken out carried away, and the balance's residual, work - (change of kinetic and stored
+// energy) - dissipation - taken out, the integrator's error.
+std::vector<io::CsvColumn> energy_columns() {
+  return {{"elastic_energy_normal", "J"},         {"elastic_energy_tangential", "J"}, {"work_gravity", "J"},
+          {"work_fluid", "J"},                    {"work_walls", "J"},                {"dissipation_normal_damping", "J"},
+          {"dissipation_tangential", "J"},        {"dissipation_rolling", "J"},       {"energy_taken_out", "J"},
+          {"energy_balance_residual", "J"}};
+}
+std::vector<double> energy_values(const dem::DemEngine& engine) {
+  const dem::EnergyBudget b = engine.energy_budget();
+  const double normal = engine.normal_elastic_energy(), tangential = engine.tangential_elastic_energy();
+  const double mechanical = engine.translational_kinetic_energy() + engine.rotational_kinetic_energy() + normal + tangential;
+  return {normal, tangential, b.gravity_work, b.external_work, b.wall_work, b.normal_damping, b.tangential_dissipation,
+          b.rolling_dissipation, b.removed, b.residual(mechanical)};
+}
+
 // dem.csv and the measurement regions' files.
 class DemMonitors {
  public:
@@ -84,6 +103,8 @@ class DemMonitors {
                                        {"bed_height", "m"}, {"heave", "1"}, {"porosity", "1"}, {"capped_cells", "1"}};
     for (const dem::PlaneWall& wall : engine.walls())
       columns.push_back({std::string("wall_") + "xyz"[wall.axis] + (wall.high_side ? "+" : "-") + "_force", "N"});
+    if (engine.settings().energy_budget)
+      for (const io::CsvColumn& column : energy_columns()) columns.push_back(column);
     dem_.emplace(directory / "dem.csv", columns, restart);
     for (const scene::MeasurementRegion& region : scene.dem.measurement_regions)
       regions_.emplace_back(directory / ("region_" + io::file_name_safe(region.name) + ".csv"),
@@ -103,6 +124,8 @@ class DemMonitors {
     const bool measured = engine.measured() && engine.measured_time() == engine.time();
     for (std::size_t w = 0; w < engine.walls().size(); ++w)
       row_.push_back(measured ? engine.wall_forces()[w][engine.walls()[w].axis] : std::numeric_limits<double>::quiet_NaN());
+    if (engine.settings().energy_budget)
+      for (double value : energy_values(engine)) row_.push_back(value);
     dem_->write(engine.time(), row_);
     if (!measured) return;
     if (regions_.empty()) return;
@@ -304,11 +327,17 @@ class CfdDemEngine final : public run::Engine {
   }
   void set_patch_pressure(int patch, double pressure) override { coupled_->fluid().set_patch_pressure(patch, pressure); }
   std::vector<io::CsvColumn> protocol_columns() const override {
-    return {{"coordination_number", "1"}, {"kinetic_energy_translational", "J"}, {"kinetic_energy_rotational", "J"}};
+    std::vector<io::CsvColumn> columns{{"coordination_number", "1"}, {"kinetic_energy_translational", "J"}, {"kinetic_energy_rotational", "J"}};
+    if (settings_.energy_budget)
+      for (const io::CsvColumn& column : energy_columns()) columns.push_back(column);
+    return columns;
   }
   std::vector<double> protocol_values() const override {
     const dem::DemEngine& engine = coupled_->dem();
-    return {engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()};
+    std::vector<double> values{engine.coordination_number(), engine.translational_kinetic_energy(), engine.rotational_kinetic_energy()};
+    if (settings_.energy_budget)
+      for (double value : energy_values(engine)) values.push_back(value);
+    return values;
   }
 
   void write_state(double time, long step) override {

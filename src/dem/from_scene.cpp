@@ -87,6 +87,7 @@ DemSettings dem_settings(const scene::Scene& scene) {
   s.time_step = scene.dem.time_step;
   s.time_step_safety = scene.dem.time_step_safety;
   s.skin = scene.dem.skin * largest_diameter;
+  s.energy_budget = scene.dem.energy_budget;
   return s;
 }
 
@@ -153,9 +154,11 @@ ScenePacking make_packing(const scene::Scene& scene) {
       particles.add_sphere(inserted.position[i], inserted.radius[i], phase.density, 0);
   }
 
-  // Settling in still water: buoyant gravity, the packing friction.
+  // Settling in still water: buoyant gravity, the packing friction; the run's energy budget
+  // begins with the run.
   const double buoyancy = 1.0 - scene.fluid.density / phase.density;
   settings.gravity *= buoyancy;
+  settings.energy_budget = false;
   settings.domain = box;
   if (scene.dem.packing.friction >= 0.0) {
     for (Material& m : settings.materials) m.friction = scene.dem.packing.friction;

@@ -707,6 +707,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     scene.dem.measurement_regions.push_back(r);
   }
   scene.dem.monitor_every = de.number_or("monitor_every", 1e-3, positive("s"));
+  scene.dem.energy_budget = de.boolean_or("energy_budget", false);
   de.finish();
 
   // The stepped-pressure protocol.

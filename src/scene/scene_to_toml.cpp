@@ -318,6 +318,7 @@ std::string to_toml(const Scene& s) {
     w.text("void_fraction", to_string(s.dem.void_fraction));
     w.key("substeps", s.dem.substeps);
     w.key("monitor_every", s.dem.monitor_every);
+    w.key("energy_budget", s.dem.energy_budget);
     w.section("dem.wall");
     material(w, s.dem.wall);
     w.section("dem.packing");

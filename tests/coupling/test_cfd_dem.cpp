@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <numbers>
+#include <optional>
 
 #include "quicksand/closures/registry.hpp"
 #include "quicksand/coupling/cfd_dem.hpp"
@@ -34,17 +35,33 @@ TEST_CASE("one sphere settling in still fluid reaches its drag law's terminal ve
     box.void_fraction = "centroid";
     box.tolerance = 1e-8;
     const scene::Scene s = scene::parse_scene(coupling_test::column_scene(box), "settling.toml");
-    const dem::DemSettings settings = dem::dem_settings(s);  // walls top and bottom, periodic across, gravity
+    dem::DemSettings settings = dem::dem_settings(s);  // walls top and bottom, periodic across, gravity
+    settings.energy_budget = true;
     dem::Particles particles;
     // In the middle of cell (0, 0, 2), well clear of its faces as it falls 1.4 mm.
     particles.add_sphere(dem::Vector3(0.002, 0.002, 0.0115), 0.5 * d, rho_s, 0);
     coupling::CfdDem run(PETSC_COMM_WORLD, s, settings, particles);
     const long dem_steps = std::lround(5e-4 / run.dem().time_step());  // fluid steps of about 0.5 ms
+    std::optional<dem::EnergyBudget> at_terminal;
+    double kinetic_at_terminal = 0.0;
     for (int step = 0; step < 60; ++step) {
       const coupling::FluidStepReport r = run.advance(dem_steps);
       INFO("step " << step << ": " << r.failure << ", momentum " << r.momentum_residual << ", continuity " << r.continuity_residual);
       REQUIRE(r.converged);
+      if (step == 39) {
+        at_terminal = run.dem().energy_budget();
+        kinetic_at_terminal = run.dem().translational_kinetic_energy();
+      }
     }
+    // Near its terminal velocity the fluid's force carries the sphere's weight: over the last 10 ms
+    // its work is minus gravity's, within the 1% the speed still gains (the 2% of the slip below).
+    // Without contacts the two works are all there is to the kinetic energy's change, which the
+    // budget's half-kick sums give to round-off (of the works, 300 times the change).
+    const dem::EnergyBudget end = run.dem().energy_budget();
+    const double fluid = end.external_work - at_terminal->external_work, gravity = end.gravity_work - at_terminal->gravity_work;
+    CHECK(fluid / gravity == Approx(-1.0).epsilon(0.01));
+    CHECK((fluid + gravity) / (run.dem().translational_kinetic_energy() - kinetic_at_terminal) == Approx(1.0).epsilon(1e-9));
+    CHECK(std::abs(end.residual(run.dem().mechanical_energy())) / end.gravity_work < 1e-12);
 
     const dem::Particles& p = run.dem().particles();
     const double eps_f = 1.0 - std::numbers::pi / 6.0 * d * d * d / (4e-3 * 4e-3 * 4e-3);

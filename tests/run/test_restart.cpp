@@ -329,7 +329,8 @@ namespace {
 
 // A 4 x 4 mm periodic column of 1 mm spheres on a screen under water at rest, water forced up
 // through it at 0.5 times its weight: the spheres move a little, the fluid and their contacts
-// change step by step.
+// change step by step. With the DEM's energy budget, whose sums dem.csv writes and the
+// checkpoint carries.
 std::string column_scene(const fs::path& output, double end) {
   return R"(title = "small CFD-DEM column"
 model = "cfd-dem"
@@ -393,6 +394,7 @@ name = "discharge"
 patch = "outlet"
 [dem]
 monitor_every = 0.005
+energy_budget = true
 [dem.packing]
 rest_energy = 1.0e-6
 [[dem.measurement_regions]]

@@ -107,6 +107,7 @@ const BrokenScene broken_scenes[] = {
      "bad_periodic_equilibrium.toml:22:13 [initial.bed_state] \"equilibrium\": gravity acts along the periodic axis y, so a bed has no top to load it from. Allowed: bed_state = \"as-filled\", or a domain that is not periodic along gravity."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
+    {"bad_energy_budget.toml", "bad_energy_budget.toml:59:17 [dem.energy_budget] 'yes': not a boolean. Allowed: true or false."},
     {"bad_periodic_patch.toml",
      "bad_periodic_patch.toml:17:8 [boundaries[0].side] \"x-\": every side of this domain is periodic, and a patch needs a side of the box. Allowed: no [[boundaries]] in a domain periodic along every axis, or an axis that is not periodic."},
     {"bad_eight_solids.toml",

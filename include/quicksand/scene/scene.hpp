@@ -275,6 +275,9 @@ struct Dem {
   DemPacking packing;
   std::vector<MeasurementRegion> measurement_regions;
   double monitor_every;     // [s] between lines of dem.csv (and of the regions' files)
+  // The DEM's energy budget (dem::DemSettings::energy_budget): the work and dissipation columns
+  // of dem.csv and protocol.csv.
+  bool energy_budget = false;
 };
 
 // The stepped-pressure protocol (seed 003): a pressure patch's pressure raised step by step, each
