@@ -81,6 +81,16 @@ template <class Law> PairLaw<Law> pair_law(const PairContactLaw& pair) {
 
 using closures::Vec3;
 
+// A budget array's entries put in the spheres' new order (the sphere at order[k] to k), the first
+// `count` only (all by default); an array of another length is left (it is not filled yet).
+template <class T>
+void reorder_parts(std::vector<T>& values, const std::vector<std::size_t>& order, std::size_t count = std::numeric_limits<std::size_t>::max()) {
+  if (values.size() != order.size()) return;
+  std::vector<T> sorted(std::min(count, order.size()));
+  for (std::size_t k = 0; k < sorted.size(); ++k) sorted[k] = values[order[k]];
+  values.swap(sorted);
+}
+
 // One contact's force on sphere i and the torques on i and j (j may be a wall), from the
 // closures' kernels, and its tangential spring updated; for one contact (Real = double) or two
 // in lanes (Real = DoublePair). w_i, w_j are the angular velocities (a wall's is zero).
@@ -168,7 +178,7 @@ class ContactPairs {
     const std::array<double, 2>* radius_mass;  // R*, m* of each pair
     Vector3* springs;
     Vector3 *force, *torque;  // this thread's sums
-    Vector3 *damping, *tangential, *rolling;  // this thread's sums of the budget's parts (Budget only)
+    ForceParts* parts;  // this thread's sums of the budget's parts (Budget only)
   };
   ContactPairs(const Arrays& arrays, const PairLaw<Law>& law, double spring_dt, bool rolling, double w_min)
       : a_(arrays), law_(law), spring_dt_(spring_dt), rolling_(rolling), w_min_(w_min) {}
@@ -249,13 +259,14 @@ class ContactPairs {
   }
   // After add(), which has made the contact's row the current one.
   void add_budget(const Contact& contact, const Vector3& damping, const Vector3& tangential, const Vector3& rolling) {
+    ForceParts& j = a_.parts[contact.j];
     row_parts_.damping += damping;
     row_parts_.tangential += tangential;
-    a_.damping[contact.j] -= damping;
-    a_.tangential[contact.j] -= tangential;
+    j.damping -= damping;
+    j.tangential -= tangential;
     if (rolling_) {
       row_parts_.rolling += rolling;
-      a_.rolling[contact.j] -= rolling;
+      j.rolling -= rolling;
     }
   }
   void add_row_sums() {
@@ -265,12 +276,13 @@ class ContactPairs {
     row_force_.setZero();
     row_torque_.setZero();
     if constexpr (Budget) {
-      a_.damping[row_] += row_parts_.damping;
-      a_.tangential[row_] += row_parts_.tangential;
+      ForceParts& i = a_.parts[row_];
+      i.damping += row_parts_.damping;
+      i.tangential += row_parts_.tangential;
       row_parts_.damping.setZero();
       row_parts_.tangential.setZero();
       if (rolling_) {
-        a_.rolling[row_] += row_parts_.rolling;
+        i.rolling += row_parts_.rolling;
         row_parts_.rolling.setZero();
       }
     }
@@ -288,11 +300,8 @@ class ContactPairs {
   Vector3 row_force_ = Vector3::Zero(), row_torque_ = Vector3::Zero();
   // The row's sums of the budget's parts; nothing without the budget (the object, on the stack,
   // is then what it was before the budget).
-  struct RowParts {
-    Vector3 damping = Vector3::Zero(), tangential = Vector3::Zero(), rolling = Vector3::Zero();
-  };
   struct NoParts {};
-  [[no_unique_address]] std::conditional_t<Budget, RowParts, NoParts> row_parts_;
+  [[no_unique_address]] std::conditional_t<Budget, ForceParts, NoParts> row_parts_;
 };
 
 }  // namespace
@@ -427,12 +436,8 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
     const std::vector<std::size_t> order = list_.cell_order(particles_.position, particles_.radius);
     particles_.permute(order);
     // The last forces' parts follow their spheres: a removal before the next step reads them.
-    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_, &external_force_sum_})
-      if (part->size() == order.size()) {
-        std::vector<Vector3> sorted(order.size());
-        for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = (*part)[order[k]];
-        part->swap(sorted);
-      }
+    reorder_parts(force_parts_, order);
+    reorder_parts(external_force_sum_, order);
     new_index_of_old.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) new_index_of_old[order[k]] = k;
     if (!walls_.empty()) {
@@ -474,12 +479,8 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
     pending.normal_damping -= leaving.normal_damping;
     pending.tangential -= leaving.tangential;
     pending.rolling -= leaving.rolling;
-    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_, &external_force_sum_})
-      if (part->size() == n) {
-        std::vector<Vector3> kept_part(kept);
-        for (std::size_t k = 0; k < kept; ++k) kept_part[k] = (*part)[order[k]];
-        part->swap(kept_part);
-      }
+    reorder_parts(force_parts_, order, kept);
+    reorder_parts(external_force_sum_, order, kept);
   }
   particles_.permute(order);
   particles_.truncate(kept);
@@ -599,9 +600,7 @@ void DemEngine::kick_with_budget(double half_step) {
   const Vector3* torque = p.torque.data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
-  const Vector3* damping = damping_force_.data();
-  const Vector3* tangential = tangential_force_.data();
-  const Vector3* rolling = rolling_torque_.data();
+  const ForceParts* parts = force_parts_.data();
   // The external force's part, where the last evaluation had one (not the first, at construction).
   const Vector3* external = external_force_sum_.size() == p.size() ? external_force_sum_.data() : nullptr;
   const Vector3 gravity = settings_.gravity;
@@ -629,17 +628,18 @@ void DemEngine::kick_with_budget(double half_step) {
       external0 += external[i].dot(v_this);
       external1 += external[i].dot(v_next);
     }
-    damping0 += damping[i].dot(v_this);
-    damping1 += damping[i].dot(v_next);
-    tangential0 += tangential[i].dot(v_this);
-    tangential1 += tangential[i].dot(v_next);
+    const ForceParts& part = parts[i];
+    damping0 += part.damping.dot(v_this);
+    damping1 += part.damping.dot(v_next);
+    tangential0 += part.tangential.dot(v_this);
+    tangential1 += part.tangential.dot(v_next);
     if (std::isfinite(inertia[i])) {
       // The torque is the tangential force's and the rolling resistance's: the external force has none.
-      const Vector3 tangential_torque = torque[i] - rolling[i];
+      const Vector3 tangential_torque = torque[i] - part.rolling;
       tangential0 += tangential_torque.dot(w_this);
       tangential1 += tangential_torque.dot(w_next);
-      rolling0 += rolling[i].dot(w_this);
-      rolling1 += rolling[i].dot(w_next);
+      rolling0 += part.rolling.dot(w_this);
+      rolling1 += part.rolling.dot(w_next);
     }
   }
   BudgetState::Works& done = budget_.done;
@@ -664,12 +664,13 @@ DemEngine::BudgetState::Works DemEngine::half_kick_works(double half_step, const
     const Vector3 v = p.velocity[i] + 0.5 * ((half_step / p.mass[i]) * p.force[i]);
     works.gravity += (p.mass[i] * settings_.gravity).dot(v);
     if (external) works.external += external_force_sum_[i].dot(v);
-    works.normal_damping += damping_force_[i].dot(v);
-    works.tangential += tangential_force_[i].dot(v);
+    const ForceParts& part = force_parts_[i];
+    works.normal_damping += part.damping.dot(v);
+    works.tangential += part.tangential.dot(v);
     if (std::isfinite(p.inertia[i])) {
       const Vector3 w = p.angular_velocity[i] + 0.5 * ((half_step / p.inertia[i]) * p.torque[i]);
-      works.tangential += (p.torque[i] - rolling_torque_[i]).dot(w);
-      works.rolling += rolling_torque_[i].dot(w);
+      works.tangential += (p.torque[i] - part.rolling).dot(w);
+      works.rolling += part.rolling.dot(w);
     }
   }
   for (double* work : {&works.gravity, &works.external, &works.normal_damping, &works.tangential, &works.rolling}) *work *= half_step;
@@ -729,10 +730,7 @@ DemEngine::BudgetState DemEngine::BudgetState::from_values(const std::vector<dou
 void DemEngine::compute_forces(double spring_dt) {
   const bool linear = settings_.contact_law == ContactLaw::linear_spring_dashpot;
   const bool budget = settings_.energy_budget;
-  if (budget) {
-    const std::size_t n = particles_.size();
-    for (std::vector<Vector3>* part : {&damping_force_, &tangential_force_, &rolling_torque_}) part->resize(n);
-  }
+  if (budget) force_parts_.resize(particles_.size());
   if (measure_next_) {
     // The measuring pass: the same forces, plus the walls' and the stress moments.
     wall_forces_.assign(walls_.size(), Vector3::Zero());
@@ -777,11 +775,9 @@ void DemEngine::compute_forces_with(double spring_dt) {
     thread_forces_.assign(threads - 1, std::vector<Vector3>(n));
     thread_torques_.assign(threads - 1, std::vector<Vector3>(n));
   }
-  if (Budget && threads > 1 && (thread_damping_.size() != static_cast<std::size_t>(threads - 1) || thread_damping_.front().size() != n)) {
-    thread_damping_.assign(threads - 1, std::vector<Vector3>(n));
-    thread_tangential_.assign(threads - 1, std::vector<Vector3>(n));
-    thread_rolling_.assign(threads - 1, std::vector<Vector3>(n));
-  }
+  if (Budget && threads > 1 &&
+      (thread_force_parts_.size() != static_cast<std::size_t>(threads - 1) || thread_force_parts_.front().size() != n))
+    thread_force_parts_.assign(threads - 1, std::vector<ForceParts>(n));
   // Each thread's sums of the walls' power F . v_wall and its dashpots' part.
   if constexpr (Budget) thread_wall_power_.assign(2 * static_cast<std::size_t>(threads), 0.0);
 
@@ -838,30 +834,25 @@ void DemEngine::compute_forces_with(double spring_dt) {
     // The budget's parts of the forces, summed as the forces are (nullptr without the budget, and
     // taken here from the members: the region without the budget then shares what it did before
     // the budget was written, and the contact loop keeps its registers).
-    Vector3* damping = Budget ? damping_force_.data() : nullptr;
-    Vector3* tangential = Budget ? tangential_force_.data() : nullptr;
-    Vector3* rolling_torque = Budget ? rolling_torque_.data() : nullptr;
+    ForceParts* parts = Budget ? force_parts_.data() : nullptr;
     double* wall_power = Budget ? thread_wall_power_.data() + 2 * thread : nullptr;
-    Vector3* damping_out = !Budget || thread == 0 ? damping : thread_damping_[thread - 1].data();
-    Vector3* tangential_out = !Budget || thread == 0 ? tangential : thread_tangential_[thread - 1].data();
-    Vector3* rolling_out = !Budget || thread == 0 ? rolling_torque : thread_rolling_[thread - 1].data();
+    ForceParts* parts_out = !Budget || thread == 0 ? parts : thread_force_parts_[thread - 1].data();
     if (thread > 0)
       for (std::size_t i = first_row[thread]; i < n; ++i) {
         force_out[i].setZero(), torque_out[i].setZero();
-        if constexpr (Budget) damping_out[i].setZero(), tangential_out[i].setZero(), rolling_out[i].setZero();
+        if constexpr (Budget) parts_out[i] = ForceParts{};
       }
     QUICKSAND_OMP(omp for schedule(static))
     for (std::size_t i = 0; i < n; ++i) {
       force[i] = mass[i] * gravity;
       torque[i].setZero();
-      if constexpr (Budget) damping[i].setZero(), tangential[i].setZero(), rolling_torque[i].setZero();
+      if constexpr (Budget) parts[i] = ForceParts{};
     }
 
     // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
     // touches it.
     if constexpr (OneMaterial && !Measure) {
-      ContactPairs<Law, Budget> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out,
-                                       damping_out, tangential_out, rolling_out},
+      ContactPairs<Law, Budget> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out, parts_out},
                                       one_law, spring_dt, rolling, w_min);
       // The thread's rows as one run of pairs: a loop per row would end at a different count each
       // time (a mispredicted branch per row).
@@ -899,7 +890,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double r_i = radius[i];
         const PairContactLaw* laws_i = &pair_laws_[material[i] * stride];
         Vector3 force_i = Vector3::Zero(), torque_i = Vector3::Zero();
-        Vector3 damping_i = Vector3::Zero(), tangential_i = Vector3::Zero(), rolling_i = Vector3::Zero();
+        ForceParts parts_i;
         for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
           const std::uint32_t j = second[k];
           const Vector3 d = position[j] + list_.image_shift(image[k]) - x_i;
@@ -931,13 +922,13 @@ void DemEngine::compute_forces_with(double spring_dt) {
           force_out[j] -= force_c;
           torque_out[j] += eigen(c.torque_j);
           if constexpr (Budget) {
-            damping_i += eigen(c.damping_force);
-            tangential_i += eigen(c.tangential_force);
-            damping_out[j] -= eigen(c.damping_force);
-            tangential_out[j] -= eigen(c.tangential_force);
+            parts_i.damping += eigen(c.damping_force);
+            parts_i.tangential += eigen(c.tangential_force);
+            parts_out[j].damping -= eigen(c.damping_force);
+            parts_out[j].tangential -= eigen(c.tangential_force);
             if (rolling) {
-              rolling_i += eigen(c.rolling_torque);
-              rolling_out[j] -= eigen(c.rolling_torque);
+              parts_i.rolling += eigen(c.rolling_torque);
+              parts_out[j].rolling -= eigen(c.rolling_torque);
             }
           }
           if constexpr (Measure) {
@@ -950,9 +941,9 @@ void DemEngine::compute_forces_with(double spring_dt) {
         force_out[i] += force_i;
         torque_out[i] += torque_i;
         if constexpr (Budget) {
-          damping_out[i] += damping_i;
-          tangential_out[i] += tangential_i;
-          rolling_out[i] += rolling_i;
+          parts_out[i].damping += parts_i.damping;
+          parts_out[i].tangential += parts_i.tangential;
+          parts_out[i].rolling += parts_i.rolling;
         }
       }
     }
@@ -965,9 +956,10 @@ void DemEngine::compute_forces_with(double spring_dt) {
           force[i] += thread_forces_[t][i];
           torque[i] += thread_torques_[t][i];
           if constexpr (Budget) {
-            damping[i] += thread_damping_[t][i];
-            tangential[i] += thread_tangential_[t][i];
-            rolling_torque[i] += thread_rolling_[t][i];
+            const ForceParts& sum = thread_force_parts_[t][i];
+            parts[i].damping += sum.damping;
+            parts[i].tangential += sum.tangential;
+            parts[i].rolling += sum.rolling;
           }
         }
     }
@@ -1017,9 +1009,9 @@ void DemEngine::compute_forces_with(double spring_dt) {
         torque[i] += eigen(c.torque_i);
         if constexpr (Budget) {
           const Vector3 damping_c = eigen(c.damping_force);
-          damping[i] += damping_c;
-          tangential[i] += eigen(c.tangential_force);
-          if (rolling) rolling_torque[i] += eigen(c.rolling_torque);
+          parts[i].damping += damping_c;
+          parts[i].tangential += eigen(c.tangential_force);
+          if (rolling) parts[i].rolling += eigen(c.rolling_torque);
           // F . v_wall: the wall moves along its normal, which the tangential force has no part of.
           wall_power[0] += force_c[a] * wall.velocity;
           wall_power[1] += damping_c[a] * wall.velocity;

@@ -7,7 +7,8 @@
 // The settled beds are made here (insertion and settling, not timed) and kept in the cache folder.
 //
 //   quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N]
-//                           [--threads 1,2] [--skin FRACTION_OF_THE_LARGEST_DIAMETER]
+//                           [--threads 1,2] [--skin FRACTION_OF_THE_LARGEST_DIAMETER] [--energy-budget]
+// --energy-budget times the steps with DemSettings::energy_budget on (the beds are made without).
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -33,6 +34,8 @@ constexpr double gravity = 9.81;
 constexpr double density = 2650.0;
 // Neighbour-list skin as a fraction of the largest diameter (1.4 mm); 0.3 is the scene default.
 double skin_fraction = 0.3;
+// The timed steps keep the energy budget.
+bool energy_budget = false;
 
 Material benchmark_sand(ContactLaw law, double linear_stiffness = 1e5) {
   Material m;
@@ -139,6 +142,7 @@ double cpu_seconds() {
 void measure(const std::string& name, DemSettings settings, const Particles& bed, long steps, int repeats, double liggghts,
              int threads) {
   settings.threads = threads;
+  settings.energy_budget = energy_budget;
   double best_wall = 1e300;
   std::string report;
   const auto print = [&report](const char* format, auto... values) {
@@ -171,8 +175,8 @@ void measure(const std::string& name, DemSettings settings, const Particles& bed
     const double contacts = after.contact_seconds - before.contact_seconds;
     const double integration = after.integration_seconds - before.integration_seconds;
     const double accounted = neighbour + contacts + integration;
-    print("\n== %s, dt %.1e s, %ld steps, %d thread%s (fastest of %d)\n", name.c_str(), engine.time_step(),
-                after.steps - before.steps, threads, threads > 1 ? "s" : "", repeats);
+    print("\n== %s, dt %.1e s, %ld steps, %d thread%s%s (fastest of %d)\n", name.c_str(), engine.time_step(),
+                after.steps - before.steps, threads, threads > 1 ? "s" : "", energy_budget ? ", energy budget on" : "", repeats);
     print("particle-steps/s      %.3e wall, %.3e per CPU second   (LIGGGHTS 3.8, one core: %.1e; ratio %.2f)\n",
           particle_steps / wall, particle_steps / cpu, liggghts, particle_steps / wall / liggghts);
     print("time split            neighbour search %.1f%%, contacts %.1f%%, integration %.1f%%, other %.1f%%\n",
@@ -206,13 +210,14 @@ int main(int argc, char** argv) {
     else if (arg == "--spheres") spheres = std::stoul(value());
     else if (arg == "--repeats") repeats = std::stoi(value());
     else if (arg == "--skin") skin_fraction = std::stod(value());
+    else if (arg == "--energy-budget") energy_budget = true;
     else if (arg == "--threads") {
       thread_counts.clear();
       std::stringstream list(value());
       for (std::string item; std::getline(list, item, ',');) thread_counts.push_back(std::stoi(item));
     }
     else {
-      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N] [--threads 1,2] [--skin 0.3]\n";
+      std::cerr << "usage: quicksand_dem_benchmark [--cache DIR] [--steps-hertz N] [--steps-linear N] [--spheres N] [--repeats N] [--threads 1,2] [--skin 0.3] [--energy-budget]\n";
       return 2;
     }
   }

@@ -86,8 +86,9 @@ struct DemSettings {
   int threads = 1;
   // Keep the energy budget (DemEngine::energy_budget): the work of gravity, of the external force
   // and of the walls, and the contacts' dissipation, summed over the steps. It costs the contact
-  // loop three more per-sphere sums (see validation/benchmark_dem/README.md); off, nothing of it
-  // is computed or allocated. The motion is the same bit for bit either way.
+  // loop three more per-sphere sums and the closing half kick the works, about a quarter more
+  // time (validation/benchmark_dem/README.md); off, nothing of it is computed or allocated. The
+  // motion is the same bit for bit either way.
   bool energy_budget = false;
 };
 
@@ -124,6 +125,16 @@ struct EnergyBudget {
   double dissipated() const { return normal_damping + tangential_dissipation + rolling_dissipation; }
   // work() - (mechanical - initial) - dissipated() - removed, `mechanical` the engine's now [J].
   double residual(double mechanical) const { return work() - (mechanical - initial) - dissipated() - removed; }
+};
+
+// One sphere's parts of its last force that the energy budget tells apart: the normal dashpots'
+// force, the tangential force, the rolling torque (the rest is gravity, the external force and the
+// normal springs; the torque less `rolling` is the tangential force's). Kept together, since the
+// contact loop adds to all three of each sphere it touches.
+struct ForceParts {
+  Vector3 damping = Vector3::Zero();     // [N]
+  Vector3 tangential = Vector3::Zero();  // [N]
+  Vector3 rolling = Vector3::Zero();     // [N m]
 };
 
 // The law of one pair of materials (a sphere's and another's, or a wall's), set up once.
@@ -328,11 +339,12 @@ class DemEngine {
   double measured_time_ = -1.0;
   std::vector<Vector3> wall_forces_;
   std::vector<Eigen::Matrix3d> stress_moments_;  // by sphere index at the measurement
-  // The energy budget: the parts of the last forces it tells apart, per sphere (the normal
-  // dashpots' force, the tangential force, the rolling torque, the external force), the threads'
-  // own sums of the first three, the walls' power sum F . v_wall and its dashpots' part.
-  std::vector<Vector3> damping_force_, tangential_force_, rolling_torque_, external_force_sum_;
-  std::vector<std::vector<Vector3>> thread_damping_, thread_tangential_, thread_rolling_;
+  // The energy budget: the parts of the last forces it tells apart, per sphere, and the threads'
+  // own sums of them; the external force per sphere; the walls' power sum F . v_wall and its
+  // dashpots' part.
+  std::vector<ForceParts> force_parts_;
+  std::vector<std::vector<ForceParts>> thread_force_parts_;
+  std::vector<Vector3> external_force_sum_;
   std::vector<double> thread_wall_power_;  // per thread: sum F . v_wall, and its dashpots' part
   double wall_power_ = 0, wall_damping_power_ = 0;
   BudgetState budget_;
