@@ -17,8 +17,15 @@ CFD-DEM and as the two-fluid model (--model tfm), from the same file, and writes
                                   step; the paper's figures beside ours, reported (its column is
                                   another), with the side-by-side table and the run times
   out/seepage.png                 discharge and heave against the gradient, both engines
+  out/energy_budget.csv           CFD-DEM's energy budget per pressure step (energy_budget() below)
+  out/energy.png                  that budget against the gradient, and the particles' kinetic
+                                  energies through the run (the paper's Figs. 8 and 9)
 and exits 1 when a check fails. Seed 003 reports i_c = 1.47 (its experiment 1.16), heave 5.1% at
-i = 1.26, K about 0.0068 m/s and a coordination number falling from about 9.4 to 4.1 at i_c.
+i = 1.26, K about 0.0068 m/s and a coordination number falling from about 9.4 to 4.1 at i_c; and
+for the energy (its section 5.2): 50-60% of the fluid's input energy lost below i_c, the
+particles' kinetic energy under 1% of the input, rotational kinetic energy dominating before
+fluidization and translational after. The scene must have [dem] energy_budget = true and an
+[[output.monitors]] entry on the inlet patch (the example has both).
 
 Usage:
   python3 validation/upward_seepage/run.py [--scene FILE] [--engines cfd-dem,tfm] [--no-run]
@@ -26,11 +33,13 @@ QUICKSAND=path runs another build; --no-run only summarises the runs already in 
 """
 import argparse
 import csv
+import math
 import os
 import re
 import subprocess
 import sys
 import time
+import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
@@ -72,6 +81,218 @@ def summary_line(engine):
 def seconds(engine):
     path = os.path.join(OUT, f"{engine}.seconds")
     return float(open(path).read()) if os.path.exists(path) else float("nan")
+
+
+def in_step(rows, record):
+    """The rows of a CSV written during a protocol step: time in (time_start, time_end]."""
+    return [r for r in rows if record["time_start"] < r["time"] <= record["time_end"] * (1 + 1e-12)]
+
+
+def energy_budget(directory, scene):
+    """CFD-DEM's energy budget per pressure step, from protocol.csv (the DEM's sums at each step's
+    end), dem.csv (the kinetic energies every dem.monitor_every) and the inlet's monitor.
+
+    input       the fluid's input energy: the hydraulic work of the excess pressure, the inlet's
+                p_k (the outlet's is zero) times the volume that came in during the step, the sum
+                over the fluid steps of p_k Q dt (Q the inlet monitor's fluid_volume_flow at each
+                step's end). Per unit volume this is seed 003's Eq. 17, rho_f g i L, and summed over
+                the steps its Eq. 18 (with the volume of each step made explicit). The hydrostatic
+                part of the pressure lifts the water through the column and is not counted.
+    fluid_work  the DEM's work_fluid: the coupling force (drag and -V grad p) on the particles;
+    buoyancy    its hydrostatic part, -rho_f V g on each particle, whose work is exactly
+                -(rho_f/rho_s) work_gravity for one solid density: paid by the water's weight as
+                the particles rise, not by the input;
+    seepage     fluid_work - buoyancy: the drag's and the excess pressure gradient's work, the part
+                of the input that reaches the particles;
+    dissipated  the contacts' dissipation (normal dashpots, tangential, rolling);
+    loss        (input - seepage - fluid_kinetic_change) / input: what the fluid's input neither
+                passes on to the particles nor keeps as the water's kinetic energy; it is spent
+                in the fluid, by the drag on the flow through the pores. fluid_kinetic_change is
+                an estimate: 0.5 rho_f (v/n)^2 over the bed's pores and 0.5 rho_f v^2 over the
+                water above it, v the discharge velocity at the step's end, n the bed's porosity.
+    """
+    protocol = read_csv(os.path.join(directory, "protocol.csv"))
+    dem = read_csv(os.path.join(directory, "dem.csv"))
+    inflow_files = [f for f in os.listdir(directory) if f.startswith("monitor_") and f.endswith(".csv")]
+    inlet = scene["protocol"]["patch"]
+    monitors = [m["name"] for m in scene["output"].get("monitors", []) if m["patch"] == inlet]
+    if not monitors or f"monitor_{monitors[0]}.csv" not in inflow_files:
+        sys.exit(f"the scene needs an [[output.monitors]] entry on the inlet patch {inlet!r} for the input energy")
+    inflow = read_csv(os.path.join(directory, f"monitor_{monitors[0]}.csv"))
+    if "work_fluid" not in protocol[0]:
+        sys.exit("the scene needs [dem] energy_budget = true for the energy budget")
+    rho_f = scene["fluid"]["density"]
+    rho_s = scene["solids"][0]["density"]
+    gravity = abs(scene["domain"].get("gravity", [0.0, 0.0, -9.81])[-1])  # |g|, as the gradient's definition takes it
+    width, depth, height = scene["domain"]["length"]
+    area = width * depth
+    fluid_kinetic_before = 0.0  # the water at rest at t = 0
+    keys = ["work_gravity", "work_fluid", "dissipation_normal_damping", "dissipation_tangential", "dissipation_rolling",
+            "energy_balance_residual", "elastic_energy_normal", "elastic_energy_tangential"]
+    before = {k: 0.0 for k in keys}
+    # The stored energy at t = 0 is dem.csv's first row; the sums start from zero there.
+    before["elastic_energy_normal"] = dem[0]["elastic_energy_normal"]
+    before["elastic_energy_tangential"] = dem[0]["elastic_energy_tangential"]
+    budget = []
+    last_time = 0.0
+    for record in protocol:
+        volume = 0.0
+        for q in in_step(inflow, record):
+            volume += q["fluid_volume_flow"] * (q["time"] - last_time)
+            last_time = q["time"]
+        change = {k: record[k] - before[k] for k in keys}
+        before = {k: record[k] for k in keys}
+        samples = in_step(dem, record)
+        translational = [r["kinetic_energy_translational"] for r in samples]
+        rotational = [r["kinetic_energy_rotational"] for r in samples]
+        energy_in = record["pressure"] * volume
+        buoyancy = -(rho_f / rho_s) * change["work_gravity"]
+        seepage = change["work_fluid"] - buoyancy
+        dissipated = change["dissipation_normal_damping"] + change["dissipation_tangential"] + change["dissipation_rolling"]
+        # Seed 003's fluid kinetic energy read as its Eq. 21 with the step's discharged volume:
+        # 0.5 rho_f U_f^2 V, U_f = v / n the mean pore velocity at the step's end.
+        pore_velocity = record["discharge_velocity"] / record["porosity"]
+        # The bed's height from the gradient's definition i = p / (rho_f g h0) and the heave.
+        bed = record["pressure"] / (rho_f * gravity * record["gradient"]) * (1 + record["heave"])
+        fluid_kinetic = 0.5 * rho_f * (pore_velocity**2 * record["porosity"] * area * bed +
+                                       record["discharge_velocity"]**2 * area * max(height - bed, 0.0))
+        fluid_kinetic_change = fluid_kinetic - fluid_kinetic_before
+        fluid_kinetic_before = fluid_kinetic
+        budget.append({
+            "step": int(record["step"]), "pressure": record["pressure"], "gradient": record["gradient"],
+            "failed": bool(record["failed"]), "time_end": record["time_end"], "volume_in": volume,
+            "input": energy_in, "fluid_work": change["work_fluid"], "buoyancy": buoyancy, "seepage": seepage,
+            "gravity": change["work_gravity"], "dissipated": dissipated,
+            "stored_change": change["elastic_energy_normal"] + change["elastic_energy_tangential"],
+            "residual": change["energy_balance_residual"],
+            "residual_share": abs(change["energy_balance_residual"]) / (abs(change["work_gravity"]) + abs(change["work_fluid"])),
+            "kinetic_translational_end": record["kinetic_energy_translational"],
+            "kinetic_rotational_end": record["kinetic_energy_rotational"],
+            "kinetic_peak": max(t + r for t, r in zip(translational, rotational)),
+            "rotational_above": sum(r > t for t, r in zip(translational, rotational)) / len(samples),
+            "samples": len(samples),
+            "loss": (energy_in - seepage - fluid_kinetic_change) / energy_in,
+            "fluid_kinetic_change": fluid_kinetic_change,
+            "paper_fluid_kinetic": 0.5 * rho_f * pore_velocity**2 * volume,
+        })
+    return budget, dem
+
+
+def balance_tolerance(scene, dem, log_path):
+    """The DEM balance's tolerance: its residual is the springs' integrator error, of order
+    (pi dt / t_c)^2 / 8 of the energy through them (tests/dem/test_energy_budget.cpp), t_c Hertz's
+    contact time 2.87 (m*^2/(R* E*^2 v))^(1/5) of two of the smallest grains meeting at the
+    fastest speed of the run (the shortest contacts), dt the run's DEM step."""
+    solid = scene["solids"][0]
+    d = solid.get("size_distribution", {}).get("sieve_diameters", [solid["diameter"]])[0]
+    E, nu = solid["dem"]["youngs_modulus"], solid["dem"]["poisson_ratio"]
+    mass = solid["density"] * math.pi / 6 * d**3
+    m_eff, r_eff, e_eff = mass / 2, d / 4, E / (2 * (1 - nu**2))
+    v = max(r["fastest_speed"] for r in dem)
+    contact_time = 2.87 * (m_eff**2 / (r_eff * e_eff**2 * v)) ** 0.2
+    text = open(log_path).read() if os.path.exists(log_path) else ""
+    found = re.findall(r"DEM steps of ([0-9.eE+-]+) s", text)
+    if not found:
+        return float("nan"), float("nan"), contact_time
+    dt = float(found[-1])
+    return (math.pi * dt / contact_time) ** 2 / 8, dt, contact_time
+
+
+def energy_checks(budget, scene, dem):
+    """The energy figures of seed 003 against the CFD-DEM run's budget: checks, and the notes."""
+    checks, notes = [], []
+    held = [b for b in budget if not b["failed"]]
+    failed = [b for b in budget if b["failed"]]
+    tolerance, dt, contact_time = balance_tolerance(scene, dem, os.path.join(OUT, "cfd-dem.log"))
+    source = (f"the DEM balance's integrator error (pi dt/t_c)^2/8, dt = {dt:.3g} s, t_c = {contact_time:.3g} s: Hertz's "
+              "for the smallest grains at the run's fastest speed")
+    worst = max(budget, key=lambda b: b["residual_share"])
+    checks.append(Check("cfd-dem: DEM energy balance, largest |residual| over a step / (|work_gravity| + |work_fluid|)",
+                        worst["residual_share"], tolerance, source, "at most"))
+    if held:
+        share = max(b["kinetic_peak"] / b["input"] for b in held)
+        checks.append(Check("cfd-dem: particle kinetic energy below i_c, largest peak over a held step / the step's input",
+                            share, 0.01, "seed 003 section 5.2.1 and conclusions: under 1% of the input", "at most"))
+        samples = sum(b["samples"] for b in held)
+        above = sum(b["rotational_above"] * b["samples"] for b in held) / samples
+        checks.append(Check("cfd-dem: before fluidization (held steps), share of dem.csv samples with rotational above "
+                            "translational kinetic energy", above, 0.5,
+                            "seed 003 Fig. 9, physics.md S6: rotational dominating before fluidization", "at least"))
+        lost = sum(b["input"] - b["seepage"] - b["fluid_kinetic_change"] for b in held) / sum(b["input"] for b in held)
+        checks.append(Check("cfd-dem: energy lost below i_c, share of the held steps' input neither passed to the particles nor "
+                            "kept as the water's kinetic energy", lost, 0.55,
+                            "seed 003 section 5.2.1: 'about 50 to 60%', its input minus the fluid's and the particles' "
+                            "kinetic energies (its Eqs. 16-22); not the same quantity (see the notes), reported", "reported"))
+    if failed:
+        f = failed[0]
+        checks.append(Check("cfd-dem: fluidizing (the failed step), share of samples with translational above rotational",
+                            1 - f["rotational_above"], 0.5, "seed 003 Fig. 9: translational dominating during fluidization",
+                            "at least"))
+    columns = ["step", "i", "input [J]", "seepage work [J]", "buoyancy work [J]", "gravity work [J]", "contacts dissipated [J]",
+               "stored change [J]", "peak KE / input", "KE trans / rot at end [J]", "rot. above trans.", "fluid KE change / input",
+               "loss", "residual share"]
+    table = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for b in budget:
+        table.append("| " + " | ".join([
+            str(b["step"]) + (" (failed)" if b["failed"] else ""), f"{b['gradient']:.3f}", f"{b['input']:.3g}",
+            f"{b['seepage']:.3g} ({100 * b['seepage'] / b['input']:.2g}%)", f"{b['buoyancy']:.3g}", f"{b['gravity']:.3g}",
+            f"{b['dissipated']:.3g} ({100 * b['dissipated'] / b['input']:.2g}%)", f"{b['stored_change']:.3g}",
+            f"{b['kinetic_peak'] / b['input']:.2g}", f"{b['kinetic_translational_end']:.2g} / {b['kinetic_rotational_end']:.2g}",
+            f"{100 * b['rotational_above']:.0f}%", f"{b['fluid_kinetic_change'] / b['input']:.1e}", f"{100 * b['loss']:.2f}%",
+            f"{b['residual_share']:.1e}"]) + " |")
+    paper = max(b["paper_fluid_kinetic"] / b["input"] for b in held) if held else float("nan")
+    notes += ["## CFD-DEM's energy budget per pressure step", ""] + table + ["",
+              "input: the inlet's excess pressure times the volume that came in during the step (seed 003's Eq. 17-18, "
+              "rho_f g i L per unit volume). seepage work: the fluid's work on the particles less buoyancy's, "
+              "-(rho_f/rho_s) times gravity's (the buoyancy is paid by the water's weight as the bed rises, not by the "
+              "input). contacts dissipated: normal dashpots, tangential contacts and rolling resistance. stored change: "
+              "the contacts' elastic energy, which the rising bed releases. peak KE: the largest translational plus "
+              "rotational kinetic energy of the dem.csv samples in the step. rot. above trans.: the share of those "
+              "samples in which the rotational kinetic energy is the larger. fluid KE change: the water's kinetic "
+              "energy at the step's end less at its start, estimated from the discharge (energy_budget()). loss: 1 - "
+              "(seepage work + fluid KE change) / input. residual share: the DEM balance's residual over the step against |gravity work| + "
+              "|fluid work|.",
+              "",
+              "**What quicksand's loss is, and the paper's.** quicksand computes the work the fluid does on the particles "
+              "(summed over the DEM's steps) and the hydraulic work done on the fluid; what the fluid neither passes on "
+              "nor keeps as the water's kinetic energy is spent in it by the drag of the flow through the pores, and with "
+              "the bed at rest that is nearly all of it (the particles' energy changes only as far as they move). Seed 003 defines its loss as the input less the "
+              "kinetic energies of the fluid and of the particles (its Eq. 16 with Eqs. 19-22), the fluid's computed "
+              "'with respect to the actual volume of fluid flow' in each step, and reads 50-60% off its Fig. 8. In steady "
+              "seepage the fluid's kinetic energy does not grow, so no budget that closes can put 40-50% of the input "
+              "into it; read as 0.5 rho_f U_f^2 times the step's discharged volume (U_f = v/n), Eq. 21 gives at most "
+              f"{100 * paper:.2g}% of the input here, a loss of {100 * (1 - paper):.2f}% by the paper's own sum. The two "
+              "figures are reported side by side without a verdict.", ""]
+    return checks, notes
+
+
+def plot_energy(pyplot, budget, dem):
+    figure, (left, right) = pyplot.subplots(1, 2, figsize=(11, 4.2))
+    gradient = [b["gradient"] for b in budget]
+    for key, label, style in [("input", "fluid's input (hydraulic work)", "o-"), ("seepage", "seepage work on the particles", "s-"),
+                              ("dissipated", "contacts' dissipation", "^-")]:
+        left.plot(gradient, [b[key] for b in budget], style, label=label)
+    left.plot(gradient, [b["kinetic_peak"] for b in budget], "v-", label="peak particle kinetic energy")
+    left.plot(gradient, [b["kinetic_translational_end"] for b in budget], "x:", label="translational KE at the step's end")
+    left.plot(gradient, [b["kinetic_rotational_end"] for b in budget], "+:", label="rotational KE at the step's end")
+    left.set_yscale("log")
+    left.set_xlabel("hydraulic gradient i")
+    left.set_ylabel("energy per pressure step [J]")
+    left.legend(fontsize=7)
+    left.set_title("CFD-DEM energy budget per step", fontsize=9)
+    time_ = [r["time"] for r in dem]
+    right.plot(time_, [max(r["kinetic_energy_translational"], 1e-30) for r in dem], lw=0.8, label="translational")
+    right.plot(time_, [max(r["kinetic_energy_rotational"], 1e-30) for r in dem], lw=0.8, label="rotational")
+    for b in budget:  # the pressure steps' ends
+        right.axvline(b["time_end"], color="grey", lw=0.5, ls=":")
+    right.set_yscale("log")
+    right.set_ylim(bottom=1e-17)
+    right.set_xlabel("time [s]")
+    right.set_ylabel("particle kinetic energy [J]")
+    right.legend(fontsize=8)
+    right.set_title("the particles' kinetic energy (seed 003 Fig. 9); dotted: the steps' ends", fontsize=9)
+    figure.tight_layout()
+    figure.savefig(os.path.join(OUT, "energy.png"), dpi=120)
 
 
 def main():
@@ -161,7 +382,27 @@ def main():
                             "seed 003's initial coordination number; our settling stops at a looser contact network, reported",
                             "reported"))
 
+    budget, dem_rows = None, None
+    if "cfd-dem" in steps:
+        with open(args.scene, "rb") as f:
+            scene = tomllib.load(f)
+        budget, dem_rows = energy_budget(os.path.join(OUT, "cfd-dem"), scene)
+        energy, energy_notes = energy_checks(budget, scene, dem_rows)
+        checks += energy
+        notes += energy_notes
+        # The columns with their units, as quicksand's own CSVs name them.
+        units = {"pressure": "Pa", "time_end": "s", "volume_in": "m3", "samples": "1", "step": "1", "failed": "1"}
+        joules = {"input", "fluid_work", "buoyancy", "seepage", "gravity", "dissipated", "stored_change", "residual",
+                  "kinetic_translational_end", "kinetic_rotational_end", "kinetic_peak", "fluid_kinetic_change",
+                  "paper_fluid_kinetic"}
+        with open(os.path.join(OUT, "energy_budget.csv"), "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow([f"{k} [{'J' if k in joules else units.get(k, '1')}]" for k in budget[0]])
+            writer.writerows([[int(v) if isinstance(v, bool) else v for v in b.values()] for b in budget])
+
     pyplot = plotting()
+    if pyplot is not None and budget:
+        plot_energy(pyplot, budget, dem_rows)
     if pyplot is not None:
         figure, (left, right) = pyplot.subplots(1, 2, figsize=(10, 4))
         for e, s in steps.items():
