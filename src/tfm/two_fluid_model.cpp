@@ -484,6 +484,15 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   });
 }
 
+void TwoFluidModel::solve_cell_equation(const char* what) {
+  QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
+  QS_CHECK(VecSet(solids_correction_, 0.0));
+  QS_CHECK(KSPSolve(solids_ksp_, solids_rhs_, solids_correction_));
+  KSPConvergedReason reason;
+  QS_CHECK(KSPGetConvergedReason(solids_ksp_, &reason));
+  if (reason < 0) throw NumericalFailure(std::string(what) + " diverged");
+}
+
 TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double dt) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM pdm = grid_.phase_dm(), cdm = grid_.cell_dm();
@@ -531,12 +540,7 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
         return true;
       });
     }
-    QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
-    QS_CHECK(VecSet(solids_correction_, 0.0));
-    QS_CHECK(KSPSolve(solids_ksp_, solids_rhs_, solids_correction_));
-    KSPConvergedReason reason;
-    QS_CHECK(KSPGetConvergedReason(solids_ksp_, &reason));
-    if (reason < 0) throw NumericalFailure("the solids volume-fraction correction diverged");
+    solve_cell_equation("the solids volume-fraction correction");
     // Under-relaxed (the scene's solids_fraction factor): the Schaeffer pressure is so stiff that
     // the full linearised correction overshoots near the packing and the iterates cycle.
     QS_CHECK(VecScale(solids_correction_, scene_.numerics.under_relaxation.solids_fraction));
@@ -701,12 +705,7 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
         return true;
       });
     }
-    QS_CHECK(KSPSetOperators(solids_ksp_, solids_matrix_, solids_matrix_));
-    QS_CHECK(VecSet(solids_correction_, 0.0));
-    QS_CHECK(KSPSolve(solids_ksp_, solids_rhs_, solids_correction_));
-    KSPConvergedReason reason;
-    QS_CHECK(KSPGetConvergedReason(solids_ksp_, &reason));
-    if (reason < 0) throw NumericalFailure("the granular energy equation's solve diverged");
+    solve_cell_equation("the granular energy equation's solve");
     change[0] = change[1] = 0;
     {
       FieldView solved(cdm, solids_correction_, false);

@@ -114,6 +114,9 @@ class TwoFluidModel {
     long clipped_fractions;  // fractions set to zero from below (all ranks)
   };
   SolidsCorrection correct_solids_fractions(double dt);
+  // Solves the cell equation assembled in solids_matrix_ and solids_rhs_ into solids_correction_;
+  // NumericalFailure "<what> diverged" when the KSP does.
+  void solve_cell_equation(const char* what);
   struct GranularEnergySolve {
     double largest_change = 0;  // max |Theta change| / max Theta over the phases (all ranks)
     GranularEnergyBudget budget;
