@@ -27,7 +27,8 @@ run_scene() {
   for variant in ${COUPLINGS:-segregated anderson coupled coupled-ilu coupled-multigrid}; do
     local coupling=${variant%%-*}
     local file="$out/$name-$variant.toml"
-    sed -e "s|^directory = .*|directory = \"$out/$name-$variant\"|" \
+    # The scene's own coupling and preconditioner give way to the variant's.
+    sed -e "s|^directory = .*|directory = \"$out/$name-$variant\"|" -e '/^coupling = /d' -e '/^coupled_preconditioner = /d' \
         -e "s|^\[numerics\]|[numerics]\ncoupling = \"$coupling\"|" "$scene" > "$file"
     if [ "$coupling" = coupled ]; then sed -i '/^under_relaxation = /d' "$file"; fi
     if [ "$variant" != "$coupling" ]; then sed -i "s|^coupling = \"coupled\"|&\ncoupled_preconditioner = \"${variant#coupled-}\"|" "$file"; fi

@@ -28,8 +28,9 @@ Claims are judged only at times within the paper's snapshots (0.5-1.1 s for the 
 jet, Figs. 9-10; 0.3-1.5 s for the pressure, Fig. 11); at other times the same rows are
 "reported", with their values. Exits 1 when a judged claim fails, 2 when a run or an input fails.
 
-Cost: 8,000-20,000 wall seconds per simulated second per scene on one core (0.02 s: 3-4
-minutes each; the paper's 1.1 s: 3-6 hours each, one after the other).
+Cost: about 6,000 wall seconds per simulated second per scene on one core with the scenes'
+coupled iteration on multigrid (8,000-20,000 with anderson; 0.02 s: 2-4 minutes each; the
+paper's 1.1 s: about 2 hours each, one after the other).
 
 Usage:
   python3 validation/polydispersity/run.py [--scenes A.toml,B.toml] [--times 0.5,0.8,1.1]
