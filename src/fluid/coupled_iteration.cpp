@@ -95,7 +95,7 @@ void FlowSolver::create_coupled_system() {
   // take the indefinite rows too, which makes the preconditioner change from one application to
   // the next, hence the flexible outer GMRES). On PSD1 a solve takes 2 iterations and the run
   // half the LU's time, on the coarse pipe and the jet 0.6 to 0.9 of it; on the paper's mesh,
-  // whose 0.155 mm columns beside 5 mm rows the ILU smoother does not reach across, 1.5 times it.
+  // whose 0.155 mm columns beside 5 mm rows the ILU smoother does not reach across, 1.5-1.8 times it.
   //
   // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type,
   // -coupled_sub_pc_factor_levels for the blocks of "ilu", -coupled_mg_levels_* for "multigrid").

@@ -420,38 +420,14 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
         }
         (*solids_drag[FlowCoefficients::pair_index(m, l, phases)])(g) = coupling;
       }
-      if (transported_theta_) {
-        // The transported Theta's kinetic stress, and the terms of its equation at this iterate.
-        FieldView& source = *energy_source, &rate = *energy_rate, &kappa = *conductivity;
-        source(g, m) = rate(g, m) = kappa(g, m) = 0.0;
-        if (eps_m > dilute_fraction && eps_s_total < 1.0) {
-          double tr_D = 0, D_D = 0;
-          if (strain_interior) {
-            const Eigen::Matrix3d D = m == 1 ? first_solid_strain : strain_rate(g, P, m);
-            tr_D = D.trace();
-            D_D = D.squaredNorm();
-          }
-          const double g0 = std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                              static_cast<std::size_t>(m - 1)),
-                                     1e6);
-          // The coefficients at Theta = 1 are P, M, L, G and kappa / sqrt(Theta) (both theories scale so).
-          const closures::KineticTheoryCoefficients unit =
-              kinetic_theory_->coefficients({eps_m, 1.0, solid.diameter, solid.density, solid.restitution, g0});
-          const double transported = std::max(theta(g, m), granular_temperature_floor), root = std::sqrt(transported);
-          p_s(g, m) += unit.p_s * transported;
-          viscosity(g, m) += unit.mu_s * root;
-          second_viscosity(g, m) = unit.lambda_s * root;
-          stiffness(g, m) += 2.0 * unit.p_s * transported / eps_m;  // d(K1 eps^2 Theta)/d eps at fixed Theta and g0
-          const closures::GranularEnergySource terms = closures::granular_energy_source(unit, transported, tr_D, D_D, beta(g, m));
-          source(g, m) = terms.explicit_source;
-          rate(g, m) = terms.implicit_rate;
-          kappa(g, m) = unit.kappa * root;
-        }
-        continue;
-      }
-      // The algebraic granular temperature's kinetic stress; at rest (no strain) it vanishes.
+      // The granular temperature's kinetic stress: the algebraic Theta's (at rest, without strain,
+      // it vanishes), or the transported one's with the terms of its equation at this iterate.
       const double previous_theta = theta(g, m);
-      theta(g, m) = 0.0;
+      if (transported_theta_) {
+        (*energy_source)(g, m) = (*energy_rate)(g, m) = (*conductivity)(g, m) = 0.0;
+      } else {
+        theta(g, m) = 0.0;
+      }
       if (kinetic_theory_ && eps_m > dilute_fraction && eps_s_total < 1.0) {
         // tr(D) and D:D of the solid's own strain rate, shear included: a sheared bed produces
         // granular temperature as much as a compressed one.
@@ -461,12 +437,30 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
           tr_D = D.trace();
           D_D = D.squaredNorm();
         }
+        auto own_g0 = [&] {
+          return std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
+                                                   static_cast<std::size_t>(m - 1)),
+                          1e6);
+        };
+        if (transported_theta_) {
+          // The coefficients at Theta = 1 are P, M, L, G and kappa / sqrt(Theta) (both theories scale so).
+          const closures::KineticTheoryCoefficients unit =
+              kinetic_theory_->coefficients({eps_m, 1.0, solid.diameter, solid.density, solid.restitution, own_g0()});
+          const double transported = std::max(previous_theta, granular_temperature_floor), root = std::sqrt(transported);
+          p_s(g, m) += unit.p_s * transported;
+          viscosity(g, m) += unit.mu_s * root;
+          second_viscosity(g, m) = unit.lambda_s * root;
+          stiffness(g, m) += 2.0 * unit.p_s * transported / eps_m;  // d(K1 eps^2 Theta)/d eps at fixed Theta and g0
+          const closures::GranularEnergySource terms = closures::granular_energy_source(unit, transported, tr_D, D_D, beta(g, m));
+          (*energy_source)(g, m) = terms.explicit_source;
+          (*energy_rate)(g, m) = terms.implicit_rate;
+          (*conductivity)(g, m) = unit.kappa * root;
+          continue;
+        }
         // A cell at rest with no temperature left to relax keeps Theta = 0 (no g0 needed).
         closures::KineticTheoryState kt{eps_m, 0.0, solid.diameter, solid.density, solid.restitution, 0.0};
         if (D_D > 0 || previous_theta > 0) {
-          const double g0 = radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                     static_cast<std::size_t>(m - 1));
-          kt.g0 = std::min(g0, 1e6);
+          kt.g0 = own_g0();
           const double local_equilibrium = D_D > 0 ? kinetic_theory_->algebraic_temperature(kt, tr_D, D_D) : 0.0;
           kt.theta = relaxed(previous_theta, local_equilibrium, relaxation.granular_temperature);
         }
@@ -658,7 +652,8 @@ bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
 // off-diagonal entry is an inflow or a conduction, negative, and the diagonal holds the outflows,
 // the conduction, R V and the accumulation: the matrix is an M-matrix and Theta stays positive.
 // A cell without the phase (eps below dilute_fraction) holds the floor.
-TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation) {
+TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation,
+                                                                        bool with_budget) {
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM pdm = grid_.phase_dm(), cdm = grid_.cell_dm();
   QS_CHECK(DMGlobalToLocal(pdm, state_.fractions, INSERT_VALUES, local_fractions_));
@@ -667,13 +662,12 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
   QS_CHECK(DMGlobalToLocal(pdm, conductivity_, INSERT_VALUES, local_conductivity_));
   for (int a = 0; a < dim; ++a) QS_CHECK(DMGlobalToLocal(pdm, state_.velocity[a], INSERT_VALUES, local_velocity_[a]));
   constexpr double floor = granular_temperature_floor;
-  GranularEnergySolve result;
+  auto holds_phase = [](double eps_m) { return eps_m > dilute_fraction; };
   double budget[4] = {0, 0, 0, 0};  // accumulation, sources, sinks, outflow (this rank)
   double change[2] = {0, 0};        // largest |change| and largest Theta, of the phase being solved
   double largest_relative = 0;
   for (int m = 1; m < phases; ++m) {
     const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
-    auto holds_phase = [](double eps_m) { return eps_m > dilute_fraction; };
     {
       FieldView eps(pdm, local_fractions_, true), eps_old(pdm, local_old_fractions_, true), theta_old(pdm, local_old_theta_, true);
       FieldView kappa(pdm, local_conductivity_, true), source(pdm, energy_source_, false), rate(pdm, energy_rate_, false);
@@ -718,7 +712,7 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
         theta(c, m) = next;
         change[0] = std::max(change[0], std::abs(next - current));
         change[1] = std::max(change[1], next);
-        if (!grid_.is_cell(c) || !holds_phase(eps(c, m))) return;
+        if (!with_budget || !grid_.is_cell(c) || !holds_phase(eps(c, m))) return;
         const double volume = grid_.volume(c);
         budget[0] += 1.5 * rho * (eps(c, m) * next - eps_old(c, m) * theta_old(c, m)) * volume / dt;
         budget[1] += source(c, m) * volume;
@@ -728,6 +722,7 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
     double global[2];
     QS_CHECK(MPI_Allreduce(change, global, 2, MPI_DOUBLE, MPI_MAX, grid_.comm()));
     if (global[1] > 0) largest_relative = std::max(largest_relative, global[0] / global[1]);
+    if (!with_budget) continue;
     // The energy carried out of the cells holding the phase, at the new Theta: through the box's
     // sides, and into cells without it (whose rows hold the floor instead of a balance).
     QS_CHECK(DMGlobalToLocal(pdm, granular_temperature_, INSERT_VALUES, local_theta_));
@@ -748,17 +743,20 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
       });
     }
   }
-  double global[4];
-  QS_CHECK(MPI_Allreduce(budget, global, 4, MPI_DOUBLE, MPI_SUM, grid_.comm()));
-  result.budget = {global[0], global[1], global[2], global[3]};
+  GranularEnergySolve result;
   result.largest_change = largest_relative;
+  if (with_budget) {
+    double global[4];
+    QS_CHECK(MPI_Allreduce(budget, global, 4, MPI_DOUBLE, MPI_SUM, grid_.comm()));
+    result.budget = {global[0], global[1], global[2], global[3]};
+  }
   return result;
 }
 
 TwoFluidModel::GranularEnergyBudget TwoFluidModel::step_granular_energy(double dt) {
   if (!transported_theta_) throw std::logic_error("TwoFluidModel::step_granular_energy: the scene's granular temperature is not transported");
   QS_CHECK(VecCopy(granular_temperature_, old_granular_temperature_));
-  return solve_granular_energy(dt, state_.fractions, old_granular_temperature_, 1.0).budget;
+  return solve_granular_energy(dt, state_.fractions, old_granular_temperature_, 1.0, true).budget;
 }
 
 std::vector<io::CheckpointVector> TwoFluidModel::checkpoint_vectors() {
@@ -845,8 +843,9 @@ StepReport TwoFluidModel::advance(double dt) {
       // iteration on; the step waits for its change too (relative to its largest value).
       double theta_change = 0;
       if (transported_theta_) {
-        theta_change = solve_granular_energy(dt, old_.fractions, old_granular_temperature_, outer == 1 ? 1.0 : factors.granular_temperature)
-                           .largest_change;
+        theta_change =
+            solve_granular_energy(dt, old_.fractions, old_granular_temperature_, outer == 1 ? 1.0 : factors.granular_temperature, false)
+                .largest_change;
         if (monitor_) QS_CHECK(PetscPrintf(grid_.comm(), "    granular temperature: largest change %.3e of its largest value\n", theta_change));
       }
       // The coupled iteration's residuals fall fast where the sweeps' crawl, and its last

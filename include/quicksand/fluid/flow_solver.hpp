@@ -204,7 +204,7 @@ class FlowSolver {
   // need about 15 and 26 a solve), given up after 400.
   static constexpr PetscInt incomplete_factorisation_restart = 60;
   static constexpr PetscInt incomplete_factorisation_iterations = 400;
-  // FGMRES on multigrid: a fresh hierarchy takes 4 to 12 a solve on the benchmark scenes.
+  // FGMRES on multigrid: 2 (PSD1) to 7 (the paper's mesh) a solve on the benchmark scenes.
   static constexpr PetscInt multigrid_iterations = 100;
   void configure_coupled_blocks();
 };

@@ -119,13 +119,13 @@ class TwoFluidModel {
   void solve_cell_equation(const char* what);
   struct GranularEnergySolve {
     double largest_change = 0;  // max |Theta change| / max Theta over the phases (all ranks)
-    GranularEnergyBudget budget;
+    GranularEnergyBudget budget;  // with_budget only (a second pass over the cells and a reduction)
   };
   // The transported Theta at the current iterate: the granular energy equation of every solid
   // phase, implicit, from (old_fractions, old_theta) at t_n over dt, with the sources and the
   // conductivity of the coefficients' last update; the new Theta moved the fraction `relaxation`
-  // of the way from the current one.
-  GranularEnergySolve solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation);
+  // of the way from the current one. with_budget also sums its terms (step_granular_energy).
+  GranularEnergySolve solve_granular_energy(double dt, Vec old_fractions, Vec old_theta, double relaxation, bool with_budget);
   // The Anderson coupling's view of the state: pressure, fractions and velocities in one vector.
   void pack(const FlowState& state, Vec packed) const;
   void unpack(Vec packed, FlowState& state) const;
