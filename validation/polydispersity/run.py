@@ -34,8 +34,9 @@ paper's 1.1 s: about 2 hours each, one after the other).
 
 Usage:
   python3 validation/polydispersity/run.py [--scenes A.toml,B.toml] [--times 0.5,0.8,1.1]
-                                           [--end SECONDS] [--no-run]
---end defaults to the last time; --no-run measures the runs already in out/. QUICKSAND=path
+                                           [--end SECONDS] [--no-run] [--resume]
+--end defaults to the last time; --no-run measures the runs already in out/; --resume continues
+each run from its checkpoint (a killed run of hours loses at most a field interval). QUICKSAND=path
 runs another build.
 """
 import argparse
@@ -127,14 +128,32 @@ def slot_range(scene):
     fail("the scene has no inflow patch with an x_range on y- (the slot)")
 
 
-def run_scene(scene_file, directory, end):
-    """Runs the scene to end; returns its summary line."""
-    command = [QUICKSAND, "run", scene_file, "--end", repr(end), "--overwrite", "--quiet"]
-    print(" ".join(command), flush=True)
+def checkpoint_time(directory):
+    """The time of the run's checkpoint in directory [s], or None where it has none."""
+    path = os.path.join(directory, "checkpoint.h5")
+    if not os.path.exists(path):
+        return None
+    with h5py.File(path, "r") as f:
+        return float(f["run/time"][()])
+
+
+def run_scene(scene_file, directory, end, resume):
+    """Runs the scene to end; returns its summary line. With resume, a run that left a
+    checkpoint goes on from it (a run at its end already is not run again), so that runs of
+    hours survive a kill; its log gets the new part appended."""
+    at = checkpoint_time(directory) if resume else None
+    if at is not None and at >= end * (1 - 1e-9):
+        print(f"{scene_file}: its checkpoint is at {at:g} s, the end; not run again", flush=True)
+        return run_summary(scene_file)
+    if at is not None:
+        command = [QUICKSAND, "run", scene_file, "--restart", "--end", repr(end), "--quiet"]
+    else:
+        command = [QUICKSAND, "run", scene_file, "--end", repr(end), "--overwrite", "--quiet"]
+    print(" ".join(command) + (f"   (from its checkpoint at {at:g} s)" if at is not None else ""), flush=True)
     started = time.time()
     result = subprocess.run(command, capture_output=True, text=True)
     log = result.stdout + result.stderr
-    with open(os.path.splitext(scene_file)[0] + ".log", "w") as f:
+    with open(os.path.splitext(scene_file)[0] + ".log", "a" if at is not None else "w") as f:
         f.write(log)
     if result.returncode != 0:
         print(log, file=sys.stderr)
@@ -469,6 +488,8 @@ def main():
                         help="comma-separated times to measure at [s] (output times of the runs)")
     parser.add_argument("--end", type=float, help="end time of the runs [s] (default: the last time)")
     parser.add_argument("--no-run", action="store_true", help="measure the runs already in out/")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue each run from its checkpoint in out/ where it has one")
     args = parser.parse_args()
     scene_files = [os.path.abspath(s) for s in args.scenes.split(",")] if args.scenes else SCENES
     for s in scene_files:
@@ -506,7 +527,7 @@ def main():
             with open(scenes[name], "w") as f:
                 f.write(scene_text(s, directories[name], every))
     for name in labels:
-        summaries[name] = run_scene(scenes[name], directories[name], end) if not args.no_run else run_summary(scenes[name])
+        summaries[name] = run_scene(scenes[name], directories[name], end, args.resume) if not args.no_run else run_summary(scenes[name])
 
     fields, zones, edges, rows, start_porosity = {}, {}, {}, [], []
     measures = {}  # (label, time) -> measures
