@@ -84,4 +84,13 @@ double fluid_solid_granular_exchange(double beta, double theta) {
   return -3.0 * beta * theta;
 }
 
+double mixture_collisional_dissipation(double own_gamma, double eps_m, double g0_mm, double partners) {
+  const double own = eps_m * g0_mm;
+  if (!(own > 0.0) || !(partners >= own * (1.0 - 1e-12)))
+    throw std::domain_error("mixture collisional dissipation: the partners' sum of eps_l g0_ll (" + std::to_string(partners) +
+                            ") must hold the phase's own eps_m g0_mm (" + std::to_string(own) + " > 0)");
+  // own_gamma is 12 (1 - e^2) rho eps_m^2 g0_mm Theta^1.5 / (d sqrt(pi)) in both theories
+  return own_gamma * partners / own;
+}
+
 }  // namespace quicksand::closures

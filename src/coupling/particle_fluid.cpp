@@ -56,7 +56,7 @@ ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
   QS_CHECK(DMCreateLocalVector(grid_.cell_dm(), local_pressure_.out()));
   for (int a = 0; a < 3; ++a) QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_velocity_[a].out()));
   for (Vec v : {coefficients_.viscosity.get(), coefficients_.second_viscosity.get(), coefficients_.drag.get(),
-                coefficients_.solids_pressure.get()})
+                coefficients_.solids_pressure.get(), coefficients_.frictional_pressure.get()})
     QS_CHECK(VecSet(v, 0.0));
   // The fluid at rest with its hydrostatic pressure, as the two-fluid model starts.
   const InitialState start = initial_state(scene);

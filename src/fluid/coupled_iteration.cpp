@@ -71,6 +71,7 @@ void FlowSolver::create_coupled_system() {
   QS_CHECK(DMCreateGlobalVector(coupled_dm_, coupled_rhs_.out()));
   QS_CHECK(VecDuplicate(coupled_rhs_, coupled_correction_.out()));
   QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_stiffness_.out()));
+  QS_CHECK(DMCreateLocalVector(grid_.cell_dm(), local_frictional_stiffness_.out()));
 
   // GMRES on a sparse LU factorisation (MUMPS, on one rank or several): the rows mix momentum,
   // mass and fraction units and the system is indefinite, which a direct factorisation takes as
@@ -269,12 +270,13 @@ void FlowSolver::assemble_coupled_continuity(double dt, double& continuity_resid
 }
 
 OuterIterationReport FlowSolver::iterate_coupled(FlowState& state, const FlowState& old, const FlowCoefficients& k, Vec solids_stiffness,
-                                                 double dt, double damping) {
+                                                 Vec frictional_stiffness, double dt, double damping) {
   if (!settings_.coupled) throw std::logic_error("FlowSolver::iterate_coupled: the solver was built without the coupled system");
   const int dim = grid_.dimension(), phases = grid_.phases();
   DM dm = grid_.phase_dm();
   scatter_iterate(state, old, k);
   QS_CHECK(DMGlobalToLocal(dm, solids_stiffness, INSERT_VALUES, local_stiffness_));
+  QS_CHECK(DMGlobalToLocal(grid_.cell_dm(), frictional_stiffness, INSERT_VALUES, local_frictional_stiffness_));
 
   OuterIterationReport report;
   QS_CHECK(MatZeroEntries(coupled_matrix_));

@@ -79,6 +79,8 @@ FlowCoefficients::FlowCoefficients(const StaggeredGrid& grid) {
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), second_viscosity.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), drag.out()));
   QS_CHECK(DMCreateGlobalVector(grid.phase_dm(), solids_pressure.out()));
+  QS_CHECK(DMCreateGlobalVector(grid.cell_dm(), frictional_pressure.out()));
+  QS_CHECK(VecSet(frictional_pressure, 0.0));  // a scene without friction never sets it
   const int solids = grid.phases() - 1;
   solids_drag.resize(static_cast<std::size_t>(solids * (solids - 1) / 2));
   for (auto& v : solids_drag) QS_CHECK(DMCreateGlobalVector(grid.cell_dm(), v.out()));
@@ -118,6 +120,7 @@ FlowSolver::FlowSolver(const StaggeredGrid& grid, FlowSettings settings) : grid_
                        &local_solids_pressure_})
     QS_CHECK(DMCreateLocalVector(grid.phase_dm(), v->out()));
   QS_CHECK(DMCreateLocalVector(grid.cell_dm(), local_pressure_.out()));
+  QS_CHECK(DMCreateLocalVector(grid.cell_dm(), local_frictional_pressure_.out()));
   QS_CHECK(DMCreateLocalVector(grid.cell_dm(), local_pressure_correction_.out()));
   const int solids = grid.phases() - 1;
   local_solids_drag_.resize(static_cast<std::size_t>(solids * (solids - 1) / 2));
@@ -255,7 +258,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
   FieldView eps(dm, local_fractions_, true), eps_old(dm, local_old_fractions_, true);
   FieldView mu(dm, local_viscosity_, true), beta(dm, local_drag_, true), p_s(dm, local_solids_pressure_, true);
   FieldView lambda(dm, local_second_viscosity_, true);
-  FieldView p(grid_.cell_dm(), local_pressure_, true);
+  FieldView p(grid_.cell_dm(), local_pressure_, true), frictional_p(grid_.cell_dm(), local_frictional_pressure_, true);
   std::array<std::optional<FieldView>, 3> u;
   for (int b = 0; b < dim; ++b) u[b].emplace(dm, local_velocity_[b], true);
   FieldView u_old(dm, local_old_velocity_[a], true);
@@ -343,8 +346,11 @@ void FlowSolver::assemble_momentum(int a, double dt) {
     return total > least_fraction ? std::max(eps.at(P, m), 0.0) / total : 0.0;
   };
 
-  std::optional<FieldView> coupled_stiffness;
-  if (assembling_coupled_) coupled_stiffness.emplace(dm, local_stiffness_, true);
+  std::optional<FieldView> coupled_stiffness, coupled_frictional_stiffness;
+  if (assembling_coupled_) {
+    coupled_stiffness.emplace(dm, local_stiffness_, true);
+    coupled_frictional_stiffness.emplace(grid_.cell_dm(), local_frictional_stiffness_, true);
+  }
   StencilMatrix::Assembly matrix(*momentum_entries_);
   const double gravity_magnitude = std::sqrt(settings_.gravity[0] * settings_.gravity[0] + settings_.gravity[1] * settings_.gravity[1] +
                                              settings_.gravity[2] * settings_.gravity[2]);
@@ -564,9 +570,9 @@ void FlowSolver::assemble_momentum(int a, double dt) {
         for (int l = 1; l < phases; ++l) solids_face += std::max(to_face(eps.at(P0, l), eps.at(P1, l), w0, w1), 0.0);
         const double share_face = solids_face > least_fraction ? std::max(eps_face, 0.0) / solids_face : 0.0;
         share_faces(m) = share_face;
-        const double kinetic0 = p_s.at(P0, m) - solids_share(P0, m) * p_s.at(P0, 0);
-        const double kinetic1 = p_s.at(P1, m) - solids_share(P1, m) * p_s.at(P1, 0);
-        source -= area * ((kinetic1 - kinetic0) + share_face * (p_s.at(P1, 0) - p_s.at(P0, 0)));
+        const double kinetic0 = p_s.at(P0, m) - solids_share(P0, m) * frictional_p.at(cell0);
+        const double kinetic1 = p_s.at(P1, m) - solids_share(P1, m) * frictional_p.at(cell1);
+        source -= area * ((kinetic1 - kinetic0) + share_face * (frictional_p.at(cell1) - frictional_p.at(cell0)));
       }
       if (m == 0 && settings_.fluid_body_force) {
         std::array<double, 3> x{};
@@ -642,7 +648,7 @@ void FlowSolver::assemble_momentum(int a, double dt) {
       // (p_s,m + K_m eps'_m, K from the closures) as unknowns beside the velocities:
       //   M u' + eps A (p'_1 - p'_0) + A (K_1 eps'_1 - K_0 eps'_0) = -(M u - b).
       const GridIndex above = shifted(g, a, 1);
-      const FieldView& K = *coupled_stiffness;
+      const FieldView &K = *coupled_stiffness, &K_P = *coupled_frictional_stiffness;
       for (int m = 0; m < phases; ++m) {
         coupled_row_begin(g, coupled_velocity(m, a));
         for (int q = 0; q < phases; ++q)
@@ -657,14 +663,14 @@ void FlowSolver::assemble_momentum(int a, double dt) {
           coupled_row_add(g, coupled_pressure(), -d_rhs(m));
           coupled_row_add(above, coupled_pressure(), d_rhs(m));
           // A (p_s,m(1) - p_s,m(0)) with p_s,m = kinetic_m + share P(eps_s): the kinetic part in
-          // the solid's own fraction, the mixture's frictional P in every solid's (K slot 0:
-          // dP/d eps_s; slot m: share dP/d eps_s plus the kinetic dp/d eps_m).
+          // the solid's own fraction, the mixture's frictional P in every solid's (K_P: dP/d eps_s;
+          // K slot m: share dP/d eps_s plus the kinetic dp/d eps_m).
           if (m > 0) {
             for (int l = 1; l < phases; ++l) {
-              double k0 = share_faces(m) * K.at(P0, 0), k1 = share_faces(m) * K.at(P1, 0);
+              double k0 = share_faces(m) * K_P.at(cell0), k1 = share_faces(m) * K_P.at(cell1);
               if (l == m) {
-                k0 += K.at(P0, m) - solids_share(P0, m) * K.at(P0, 0);
-                k1 += K.at(P1, m) - solids_share(P1, m) * K.at(P1, 0);
+                k0 += K.at(P0, m) - solids_share(P0, m) * K_P.at(cell0);
+                k1 += K.at(P1, m) - solids_share(P1, m) * K_P.at(cell1);
               }
               if (k0 != 0.0) coupled_row_add(g, coupled_fraction(l), -area * k0);
               if (k1 != 0.0) coupled_row_add(above, coupled_fraction(l), area * k1);
@@ -751,6 +757,7 @@ void FlowSolver::scatter_iterate(const FlowState& state, const FlowState& old, c
   for (std::size_t pair = 0; pair < local_solids_drag_.size(); ++pair)
     to_local(grid_.cell_dm(), k.solids_drag[pair], local_solids_drag_[pair]);
   to_local(dm, k.solids_pressure, local_solids_pressure_);
+  to_local(grid_.cell_dm(), k.frictional_pressure, local_frictional_pressure_);
   to_local(grid_.cell_dm(), state.pressure, local_pressure_);
   for (int a = 0; a < dim; ++a) {
     to_local(dm, state.velocity[a], local_velocity_[a]);

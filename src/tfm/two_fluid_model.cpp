@@ -18,12 +18,6 @@
 namespace quicksand::tfm {
 namespace {
 
-std::vector<double> phase_densities(const scene::Scene& scene) {
-  std::vector<double> density{scene.fluid.density};
-  for (const auto& solid : scene.solids) density.push_back(solid.density);
-  return density;
-}
-
 // Below this solids fraction a cell holds no solids stress: the kinetic-theory and frictional
 // closures are not evaluated for a phase that is not there.
 constexpr double dilute_fraction = 1e-6;
@@ -37,9 +31,10 @@ constexpr double negative_fraction_clip = 1e-8;
 
 TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     : scene_(scene),
+      phases_(scene),
       physics_(resolve_physics(scene)),
-      grid_(comm, scene, 1 + static_cast<int>(scene.solids.size())),
-      flow_(grid_, flow_settings(scene, phase_densities(scene))),
+      grid_(comm, scene, phases_.count()),
+      flow_(grid_, flow_settings(scene, phases_.densities())),
       state_(grid_),
       old_(grid_),
       coefficients_(grid_) {
@@ -50,15 +45,13 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
     if (physics_.kinetic_theory)
       kinetic_theory_ = closures::make_kinetic_theory(k.kinetic_theory.model, k.kinetic_theory.parameters);
     if (physics_.solids_drag) solids_drag_ = closures::make_solids_drag(k.solids_drag.model, k.solids_drag.parameters);
-    if (physics_.packing_per_cell) {
-      packing_ = closures::make_packing(k.packing.model, k.packing.parameters);
-      for (const auto& solid : scene.solids) mono_packing_.push_back(solid.max_packing);
-    }
+    if (physics_.packing_per_cell) packing_ = closures::make_packing(k.packing.model, k.packing.parameters);
     if (physics_.kinetic_theory || physics_.solids_drag)
       radial_distribution_ = closures::make_radial_distribution(k.radial_distribution.model, k.radial_distribution.parameters);
   }
   QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), hydrostatic_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), solids_stiffness_.out()));
+  QS_CHECK(DMCreateGlobalVector(grid_.cell_dm(), frictional_stiffness_.out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), frictional_viscosity_.out()));
   for (int a = 0; a < grid_.dimension(); ++a) QS_CHECK(VecDuplicate(state_.velocity[a], previous_velocity_[a].out()));
   QS_CHECK(DMCreateGlobalVector(grid_.phase_dm(), granular_temperature_.out()));
@@ -104,7 +97,7 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
                 kk = static_cast<int>(g.k() - grid_.first_cell(2));
       const std::size_t c = start.index(i, j, kk);
       eps(g, 0) = start.eps_f[c];
-      for (std::size_t m = 0; m < scene.solids.size(); ++m) eps(g, static_cast<PetscInt>(m + 1)) = start.eps_s[m][c];
+      for (int m = 1; m < phases_.count(); ++m) eps(g, m) = start.eps_s[PhaseTable::solid_entry(m)][c];
       p(g) = start.pressure[c];
       hydrostatic(g) = start.hydrostatic_pressure[c];
     });
@@ -112,14 +105,14 @@ TwoFluidModel::TwoFluidModel(MPI_Comm comm, const scene::Scene& scene)
   if (transported_theta_) {
     FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
     for_each_owned(grid_, [&](const GridIndex& g) {
-      for (std::size_t m = 0; m < scene.solids.size(); ++m) {
+      for (int m = 1; m < phases_.count(); ++m) {
         double start_theta = granular_temperature_floor;
         if (grid_.is_cell(g)) {
           const std::size_t c = start.index(static_cast<int>(g.i() - grid_.first_cell(0)), static_cast<int>(g.j() - grid_.first_cell(1)),
                                             static_cast<int>(g.k() - grid_.first_cell(2)));
-          start_theta = std::max(start.theta[m][c], granular_temperature_floor);
+          start_theta = std::max(start.theta[PhaseTable::solid_entry(m)][c], granular_temperature_floor);
         }
-        theta(g, static_cast<PetscInt>(m + 1)) = start_theta;
+        theta(g, m) = start_theta;
       }
     });
   }
@@ -284,6 +277,8 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   FieldView beta(grid_.phase_dm(), coefficients_.drag, false, true);
   FieldView p_s(grid_.phase_dm(), coefficients_.solids_pressure, false, true);
   FieldView stiffness(grid_.phase_dm(), solids_stiffness_, false, true);
+  FieldView frictional_pressure(grid_.cell_dm(), coefficients_.frictional_pressure, false, true);
+  FieldView frictional_stiffness(grid_.cell_dm(), frictional_stiffness_, false, true);
   FieldView theta(grid_.phase_dm(), granular_temperature_, false, true);
   FieldView frictional_viscosity(grid_.phase_dm(), frictional_viscosity_, false, true);
   std::optional<FieldView> energy_source, energy_rate, conductivity;
@@ -294,7 +289,7 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   }
   // The value at the previous iterate moved the fraction w toward the closures' value.
   auto relaxed = [](double previous, double closure_value, double w) { return w < 1.0 ? previous + w * (closure_value - previous) : closure_value; };
-  const double rho_f = scene.fluid.density, mu_f = scene.fluid.viscosity, bed_eps_star = scene.closures.eps_star;
+  const double rho_f = phases_.fluid().density, mu_f = phases_.fluid().viscosity, bed_eps_star = scene.closures.eps_star;
 
   // Positions in the phase DM's local vectors, shared by eps and u (one layout): the point's
   // own, and the step to the next point along each axis.
@@ -344,11 +339,10 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
     }
     return D;
   };
-  // Fixed-size scratch (no allocation per iteration), seen through spans of the solids' count.
-  std::array<double, FlowSolver::max_phases> fraction_storage{}, diameter_storage{};
-  const std::span<double> solids_fractions(fraction_storage.data(), static_cast<std::size_t>(phases - 1));
-  const std::span<double> diameters(diameter_storage.data(), static_cast<std::size_t>(phases - 1));
-  for (int m = 1; m < phases; ++m) diameters[static_cast<std::size_t>(m - 1)] = scene.solids[static_cast<std::size_t>(m - 1)].diameter;
+  // Fixed-size scratch (no allocation per iteration), seen through a span of the solids' count.
+  std::array<double, FlowSolver::max_phases> fraction_storage{};
+  const std::span<double> solids_fractions(fraction_storage.data(), static_cast<std::size_t>(phases_.solid_count()));
+  const std::span<const double> diameters = phases_.solid_diameters();
 
   std::array<std::optional<FieldView>, FlowSolver::max_solids_pairs> solids_drag;
   for (std::size_t pair = 0; pair < coefficients_.solids_drag.size(); ++pair)
@@ -357,14 +351,17 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   for_each_owned(grid_, [&](const GridIndex& g) {
     const PetscInt P = eps.position(g);
     const double eps_f = eps.at(P, 0);
+    // sum_l eps_l g0_ll over the solids in the cell, once per cell when a phase needs it (the
+    // granular energy's dissipation among several solids).
+    std::optional<double> partners;
     viscosity(g, 0) = fluid_viscosity(eps_f, mu_f);
     second_viscosity(g, 0) = fluid_second_viscosity(eps_f, mu_f);
     theta(g, 0) = 0.0;
     double eps_s_total = 0;
-    for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[static_cast<std::size_t>(m - 1)] = std::max(eps.at(P, m), 0.0);
+    for (int m = 1; m < phases; ++m) eps_s_total += solids_fractions[PhaseTable::solid_entry(m)] = std::max(eps.at(P, m), 0.0);
     // The packing limit of this cell's mixture (a fine fraction fills the voids of a coarse one).
     const double eps_star = packing_ && eps_s_total > dilute_fraction
-                                ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, mono_packing_)
+                                ? 1.0 - packing_->max_solids_fraction(diameters, solids_fractions, phases_.solid_max_packings())
                                 : bed_eps_star;
     // Are the points a strain rate reads (the neighbours on either side along every axis) in the
     // local arrays? (Always, with the DMDA's stencil width of 2; the check keeps it so.)
@@ -379,15 +376,16 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
     if (friction_ && eps_s_total > dilute_fraction && eps_f < eps_star) {
       // I2D of the mixture from the first solid phase's strain rate (a packed bed moves as one).
       const double i2d = strain_interior ? closures::strain_rate_second_invariant(first_solid_strain) : 0.0;
-      plastic = friction_->stress({eps_f, eps_star, scene.solids.front().friction_angle, i2d});
+      plastic = friction_->stress({eps_f, eps_star, phases_.mixture_friction_angle(), i2d});
     }
-    p_s(g, 0) = plastic.p_s;
-    // Slot 0: dP/d eps_s of the mixture's frictional pressure, which each solid feels by its share
-    // (the coupled iteration linearises P in every solid's fraction with it).
-    stiffness(g, 0) = plastic.dp_s_deps_s;
+    frictional_pressure(g) = plastic.p_s;
+    // dP/d eps_s of the mixture's frictional pressure, which each solid feels by its share (the
+    // coupled iteration linearises P in every solid's fraction with it).
+    frictional_stiffness(g) = plastic.dp_s_deps_s;
+    p_s(g, 0) = stiffness(g, 0) = 0.0;  // the fluid's slots
     for (int m = 1; m < phases; ++m) {
-      const auto& solid = scene.solids[static_cast<std::size_t>(m - 1)];
-      const double eps_m = solids_fractions[static_cast<std::size_t>(m - 1)];
+      const SolidPhase& solid = phases_.solid(m);
+      const double eps_m = solids_fractions[PhaseTable::solid_entry(m)];
       double slip_squared = 0;
       for (int a = 0; a < dim; ++a) {
         const double difference = centre_velocity(g, P, a, m) - centre_velocity(g, P, a, 0);
@@ -403,8 +401,8 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
       stiffness(g, m) = share * plastic.dp_s_deps_s;
       // Drag between this solid and the following ones (Syamlal 1987), g0 between the two.
       for (int l = m + 1; l < phases && solids_drag_; ++l) {
-        const auto& other = scene.solids[static_cast<std::size_t>(l - 1)];
-        const double eps_l = solids_fractions[static_cast<std::size_t>(l - 1)];
+        const SolidPhase& other = phases_.solid(l);
+        const double eps_l = solids_fractions[PhaseTable::solid_entry(l)];
         double slip_ml = 0;
         for (int a = 0; a < dim; ++a) {
           const double difference = centre_velocity(g, P, a, l) - centre_velocity(g, P, a, m);
@@ -412,8 +410,8 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
         }
         double coupling = 0;
         if (eps_m > dilute_fraction && eps_l > dilute_fraction && eps_s_total < 1.0) {
-          const double g0 = std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                              static_cast<std::size_t>(l - 1)),
+          const double g0 = std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, PhaseTable::solid_entry(m),
+                                                              PhaseTable::solid_entry(l)),
                                      1e6);
           coupling = solids_drag_->coefficient({eps_m, eps_l, solid.density, other.density, solid.diameter, other.diameter, g0,
                                                 0.5 * (solid.restitution + other.restitution), std::sqrt(slip_ml)});
@@ -437,15 +435,29 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
           tr_D = D.trace();
           D_D = D.squaredNorm();
         }
-        auto own_g0 = [&] {
-          return std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, static_cast<std::size_t>(m - 1),
-                                                   static_cast<std::size_t>(m - 1)),
+        auto g0_of = [&](int l) {
+          return std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, PhaseTable::solid_entry(l),
+                                                   PhaseTable::solid_entry(l)),
                           1e6);
+        };
+        auto own_g0 = [&] { return g0_of(m); };
+        auto collision_partners = [&] {
+          if (!partners) {
+            partners = 0.0;
+            for (int l = 1; l < phases; ++l) {
+              const double eps_l = solids_fractions[PhaseTable::solid_entry(l)];
+              if (eps_l > dilute_fraction) *partners += eps_l * g0_of(l);
+            }
+          }
+          return *partners;
         };
         if (transported_theta_) {
           // The coefficients at Theta = 1 are P, M, L, G and kappa / sqrt(Theta) (both theories scale so).
-          const closures::KineticTheoryCoefficients unit =
-              kinetic_theory_->coefficients({eps_m, 1.0, solid.diameter, solid.density, solid.restitution, own_g0()});
+          const double g0_mm = own_g0();
+          closures::KineticTheoryCoefficients unit =
+              kinetic_theory_->coefficients({eps_m, 1.0, solid.diameter, solid.density, solid.restitution, g0_mm});
+          // Several solids: m's grains collide with every phase's (sum_l eps_l g0_ll), as MFiX has it.
+          if (phases > 2) unit.gamma = closures::mixture_collisional_dissipation(unit.gamma, eps_m, g0_mm, collision_partners());
           const double transported = std::max(previous_theta, granular_temperature_floor), root = std::sqrt(transported);
           p_s(g, m) += unit.p_s * transported;
           viscosity(g, m) += unit.mu_s * root;
@@ -499,7 +511,7 @@ TwoFluidModel::SolidsCorrection TwoFluidModel::correct_solids_fractions(double d
   }
   double residual = 0, throughput = 0, clipped = 0;
   for (int m = 1; m < phases; ++m) {
-    const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
+    const double rho = phases_.density(m);
     {
       FieldView eps(pdm, local_fractions_, true), eps_old(pdm, local_old_fractions_, true), K(pdm, local_stiffness_, true);
       std::array<std::optional<FieldView>, 3> u, e;
@@ -629,7 +641,7 @@ bool TwoFluidModel::fractions_in_bounds(std::string* failure) {
   }
   QS_CHECK(MPI_Bcast(description.data(), static_cast<int>(description.size()), MPI_DOUBLE, first, grid_.comm()));
   const int phase = static_cast<int>(description[0]);
-  const std::string name = phase == 0 ? std::string("the fluid") : "solid \"" + scene_.solids.at(static_cast<std::size_t>(phase - 1)).name + "\"";
+  const std::string name = phases_.describe(phase);
   std::string where = "cell (", at = "(";
   for (int a = 0; a < grid_.dimension(); ++a) {
     const auto index = static_cast<PetscInt>(description[static_cast<std::size_t>(2 + a)]);
@@ -667,7 +679,7 @@ TwoFluidModel::GranularEnergySolve TwoFluidModel::solve_granular_energy(double d
   double change[2] = {0, 0};        // largest |change| and largest Theta, of the phase being solved
   double largest_relative = 0;
   for (int m = 1; m < phases; ++m) {
-    const double rho = scene_.solids[static_cast<std::size_t>(m - 1)].density;
+    const double rho = phases_.density(m);
     {
       FieldView eps(pdm, local_fractions_, true), eps_old(pdm, local_old_fractions_, true), theta_old(pdm, local_old_theta_, true);
       FieldView kappa(pdm, local_conductivity_, true), source(pdm, energy_source_, false), rate(pdm, energy_rate_, false);
@@ -817,7 +829,7 @@ StepReport TwoFluidModel::advance(double dt) {
       const auto& factors = scene_.numerics.under_relaxation;
       update_coefficients(outer == 1 ? CoefficientRelaxation{}
                                      : CoefficientRelaxation{factors.frictional_viscosity, factors.granular_temperature});
-      const OuterIterationReport flow = coupled ? flow_.iterate_coupled(state_, old_, coefficients_, solids_stiffness_, dt, damping)
+      const OuterIterationReport flow = coupled ? flow_.iterate_coupled(state_, old_, coefficients_, solids_stiffness_, frictional_stiffness_, dt, damping)
                                                 : flow_.iterate(state_, old_, coefficients_, dt);
       report.momentum_residual = flow.momentum_residual;
       report.continuity_residual = flow.continuity_residual;
@@ -899,7 +911,7 @@ StepReport TwoFluidModel::advance(double dt) {
 void TwoFluidModel::set_patch_pressure(int patch, double pressure) { flow_.set_patch_pressure(patch, pressure, state_); }
 
 double TwoFluidModel::mass(int phase) const {
-  const double rho = phase == 0 ? scene_.fluid.density : scene_.solids[static_cast<std::size_t>(phase - 1)].density;
+  const double rho = phases_.density(phase);
   double total = 0;
   {
     FieldView eps(grid_.phase_dm(), state_.fractions, false);

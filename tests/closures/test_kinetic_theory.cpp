@@ -226,6 +226,25 @@ TEST_CASE("fluid-solid exchange of granular energy is -3 beta Theta", "[kinetic-
   CHECK(fluid_solid_granular_exchange(0.0, 1e-3) == 0.0);
 }
 
+TEST_CASE("among several solids a phase dissipates by collisions with every phase's grains", "[kinetic-theory]") {
+  // gamma_m = 12 (1 - e^2) rho_m eps_m (sum_l eps_l g0_ll) Theta^1.5 / (d_m sqrt(pi)) (MFiX's
+  // multi-type form), by hand for a 0.5 mm sand at eps_m = 0.2 beside a phase at 0.25, g0 of 2.1
+  // and 2.6, Theta = 1e-3: 12 * 0.19 * 2650 * 0.2 * (0.2 * 2.1 + 0.25 * 2.6) * 1e-4.5 / (5e-4 *
+  // 1.7724539) = 46.137 W/m3.
+  const KineticTheoryState own{0.2, 1e-3, 0.5e-3, 2650.0, 0.9, 2.1};
+  for (const auto& coefficients : {syamlal_1993_coefficients(own), lun_1984_coefficients(own)}) {
+    const double partners = 0.2 * 2.1 + 0.25 * 2.6;
+    const double expected = 12.0 * (1.0 - 0.81) * 2650.0 * 0.2 * partners * std::pow(1e-3, 1.5) / (0.5e-3 * std::sqrt(std::numbers::pi));
+    CHECK(expected == Approx(46.137).epsilon(1e-5));
+    CHECK(mixture_collisional_dissipation(coefficients.gamma, 0.2, 2.1, partners) == Approx(expected).epsilon(1e-12));
+    // Alone, the phase dissipates as the single-phase theory has it.
+    CHECK(mixture_collisional_dissipation(coefficients.gamma, 0.2, 2.1, 0.2 * 2.1) == Approx(coefficients.gamma).epsilon(1e-15));
+  }
+  // Partners that do not hold the phase itself are a caller's error.
+  CHECK_THROWS_AS(mixture_collisional_dissipation(1.0, 0.2, 2.1, 0.1), std::domain_error);
+  CHECK_THROWS_AS(mixture_collisional_dissipation(1.0, 0.0, 2.1, 0.5), std::domain_error);
+}
+
 TEST_CASE("kinetic theory through the registry", "[kinetic-theory][registry]") {
   // g0 absent: Carnahan-Starling of eps_s, which is state K1's g0.
   const Outputs out = evaluate(closure(Family::kinetic_theory, "syamlal-1993"),

@@ -129,6 +129,99 @@ TEST_CASE("homogeneous cooling: the transported granular temperature decays as t
 
 namespace {
 
+// The cooling box of one solid at eps_s = 0.3, or of two alike at 0.15 each, with the mixture's
+// radial distribution (Lebowitz, which for equal sizes gives both the one phase's g0).
+std::string cooling_mixture(bool two_phases) {
+  const std::string solid = R"(
+[[solids]]
+name = "grain)";
+  const std::string properties = R"("
+diameter = 1.0e-3
+density = 2500.0
+restitution = 0.9
+friction_angle = 30.0
+)";
+  std::string text = R"(
+[domain]
+dimension = 2
+length = [0.004, 0.004]
+gravity = [1.0e-6, 0.0]
+periodic = ["x", "y"]
+[mesh]
+cells = [2, 2]
+[fluid]
+density = 1.2
+viscosity = 1.8e-5
+)" + solid + "a" + properties;
+  if (two_phases) text += solid + "b" + properties;
+  text += R"(
+[closures]
+drag = "syamlal-obrien"
+radial_distribution = "lebowitz"
+eps_star = 0.36
+granular_temperature = "pde"
+[initial]
+bed_state = "as-filled"
+[[initial.regions]]
+min = [0.0, 0.0]
+max = [0.004, 0.004]
+)";
+  text += two_phases ? "eps_s = [0.15, 0.15]\ntheta = [1.0e-2, 1.0e-2]\n" : "eps_s = [0.3]\ntheta = [1.0e-2]\n";
+  text += R"(
+[time]
+end = 1.0
+dt = 1.0e-4
+[numerics]
+tolerance = 1.0e-6
+linear_tolerance = 1.0e-10
+max_outer_iterations = 50
+)";
+  return text;
+}
+
+double theta_of(const tfm::TwoFluidModel& model, int phase) {
+  FieldView theta(model.grid().phase_dm(), model.granular_temperature(), false);
+  double found = 0;
+  for_each_owned(model.grid(), [&](const GridIndex& c) {
+    if (model.grid().is_cell(c)) found = std::max(found, theta(c, phase));
+  });
+  double global = 0;
+  MPI_Allreduce(&found, &global, 1, MPI_DOUBLE, MPI_MAX, model.grid().comm());
+  return global;
+}
+
+}  // namespace
+
+TEST_CASE("homogeneous cooling: two solid phases of one sand cool as the one phase they split", "[tfm][verification][granular-energy][polydisperse]") {
+  // A grain collides with the grains of every phase, so each phase of an even split dissipates as
+  // the whole (MFiX's sum of eps_l g0_ll); with only its own eps_m g0_mm it would cool at half the
+  // rate, its Theta 44% above the whole's when that has fallen to a ninth. Both runs solve the
+  // same equations, so they agree to the outer iteration's convergence of Theta (10 x the
+  // tolerance 1e-6 of it); 1e-4 leaves room for the steps' accumulation of it.
+  tfm::TwoFluidModel one(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_mixture(false), "one.toml"));
+  tfm::TwoFluidModel two(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_mixture(true), "two.toml"));
+  const double dt = 5e-5;  // the one phase's t0 is about 0.05 s (the test above): 1,000 steps to 2 t0
+  double worst = 0;
+  for (int step = 1; step <= 2000; ++step) {
+    for (tfm::TwoFluidModel* model : {&one, &two}) {
+      const tfm::StepReport r = model->advance(dt);
+      INFO("step " << step << ": " << r.failure);
+      REQUIRE(r.converged);
+    }
+    if (step % 250 == 0) {
+      const double whole = theta_of(one, 1);
+      CAPTURE(step, whole, theta_of(two, 1), theta_of(two, 2));
+      CHECK(theta_of(two, 1) == Approx(whole).epsilon(1e-4));
+      CHECK(theta_of(two, 2) == Approx(whole).epsilon(1e-4));
+      worst = std::max(worst, std::abs(theta_of(two, 1) / whole - 1.0));
+    }
+  }
+  CAPTURE(worst);
+  CHECK(theta_of(one, 1) < 1e-2 / 8.0);  // it did cool
+}
+
+namespace {
+
 // A uniform bed of 5 mm grains at eps_s = 0.5 in a gas, 0.2 m deep between walls, periodic
 // along x; the solids and the gas given the same simple shear u_x = rate (y - 0.1 m).
 std::string shear_column(const std::string& granular_temperature) {

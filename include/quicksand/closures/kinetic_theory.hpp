@@ -60,6 +60,14 @@ struct GranularEnergySource {
 };
 GranularEnergySource granular_energy_source(const KineticTheoryCoefficients& unit, double theta, double tr_D, double D_D, double beta);
 
+// The collisional dissipation of solid m among several solid phases: a grain of m collides with
+// the grains of every phase, so the single phase's eps_m g0_mm becomes sum_l eps_l g0_ll,
+//   gamma_m = 12 (1 - e_m^2) rho_m eps_m (sum_l eps_l g0_ll) Theta_m^1.5 / (d_m sqrt(pi))
+// (MFiX's multi-type form of the Lun and Syamlal dissipation, source_granular_energy.f, the code
+// of seed 001). From the single-phase gamma of m (`own_gamma`, with its own eps_m g0_mm), the
+// sum `partners` = sum_l eps_l g0_ll [-]. One phase: partners = eps_m g0_mm, gamma unchanged.
+double mixture_collisional_dissipation(double own_gamma, double eps_m, double g0_mm, double partners);
+
 // Fluid-solid exchange of granular energy, phi_f = -3 beta Theta [W/m3] (seed 001 eq. 13, the
 // MFiX form without the fluctuating-fluid correlation).
 double fluid_solid_granular_exchange(double beta, double theta);

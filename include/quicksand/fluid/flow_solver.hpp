@@ -38,9 +38,11 @@ struct FlowCoefficients {
   OwnedVec second_viscosity;
   OwnedVec drag;             // phase_dm: slot m >= 1: beta between the fluid and solid m; slot 0 unused [kg/(m3 s)]
   // phase_dm [Pa]: slot m >= 1: the solids pressure of solid m (kinetic, plus its share of the
-  // frictional); slot 0: the frictional (plastic) pressure P of the solids mixture, whose
-  // gradient each solid feels in proportion to its share of the solids volume.
+  // frictional); slot 0 unused.
   OwnedVec solids_pressure;
+  // cell_dm [Pa]: the frictional (plastic) pressure P of the solids mixture, whose gradient each
+  // solid feels in proportion to its share of the solids volume.
+  OwnedVec frictional_pressure;
   // Several solid phases: F_ml between solids m < l, one cell_dm vector per pair in the order
   // (1,2), (1,3), ..., (2,3), ... [kg/(m3 s)]; empty with one solid phase.
   std::vector<OwnedVec> solids_drag;
@@ -111,10 +113,12 @@ class FlowSolver {
   // every phase's velocities, the pressure and every solid's fraction; then the iterate corrected.
   // The momentum rows are those of iterate(); the continuity rows those of its pressure and
   // solids corrections, with the velocities unknown instead of their local estimate d grad p'.
-  // `solids_stiffness` (phase_dm): dp_s,m/d eps_m per cell. Requires settings.coupled.
+  // `solids_stiffness` (phase_dm): dp_s,m/d eps_m per cell (solid m's share of the frictional
+  // part included); `frictional_stiffness` (cell_dm): dP/d eps_s of the mixture's frictional
+  // pressure. Requires settings.coupled.
   // `damping` in (0, 1]: the fraction of the correction taken.
   OuterIterationReport iterate_coupled(FlowState& state, const FlowState& old, const FlowCoefficients& coefficients,
-                                       Vec solids_stiffness, double dt, double damping = 1.0);
+                                       Vec solids_stiffness, Vec frictional_stiffness, double dt, double damping = 1.0);
   // A new time step begins: the next pressure solve builds its preconditioner afresh; within a
   // step the multigrid hierarchy of the first outer iteration is reused.
   void begin_step() { rebuild_pressure_preconditioner_ = true; }
@@ -176,7 +180,7 @@ class FlowSolver {
   std::array<OwnedVec, 3> d_;  // phase_dm: velocity change per unit pressure-correction difference [m/(s Pa)]
   std::array<OwnedVec, 3> solids_response_;
   OwnedVec local_fractions_, local_old_fractions_, local_pressure_, local_viscosity_, local_second_viscosity_, local_drag_,
-      local_solids_pressure_;
+      local_solids_pressure_, local_frictional_pressure_;
   std::array<OwnedVec, 3> local_velocity_, local_old_velocity_, local_d_;
   // The TVD deferred correction of the momentum control-volume face on the +b side of each face
   // (per axis b, per phase), computed once per assembly: neighbouring control volumes share it.
@@ -191,7 +195,7 @@ class FlowSolver {
   // The coupled iteration's system (settings.coupled): created once.
   OwnedDm coupled_dm_;
   OwnedMat coupled_matrix_;
-  OwnedVec coupled_rhs_, coupled_correction_, local_stiffness_;
+  OwnedVec coupled_rhs_, coupled_correction_, local_stiffness_, local_frictional_stiffness_;
   OwnedKsp coupled_ksp_;
   bool assembling_coupled_ = false;  // assemble_momentum writes its rows into coupled_matrix_ too
   bool coupled_factorised_ = false;   // the coupled KSP holds a factorisation (of an earlier matrix)

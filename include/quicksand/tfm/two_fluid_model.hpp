@@ -24,6 +24,7 @@
 #include "quicksand/numerics/time_step_controller.hpp"
 #include "quicksand/physics.hpp"
 #include "quicksand/scene/scene.hpp"
+#include "quicksand/tfm/phases.hpp"
 
 namespace quicksand::tfm {
 
@@ -74,6 +75,7 @@ class TwoFluidModel {
   // the current Theta (for tests of the equation: steady states, cooling, bookkeeping).
   GranularEnergyBudget step_granular_energy(double dt);
   const Physics& physics() const { return physics_; }
+  const PhaseTable& phases() const { return phases_; }
   double mass(int phase) const;
   // (solids mass at the start - the regions' mass as filled) / the latter: what an equilibrium
   // bed's balance changed (0 as filled, or without solids).
@@ -139,6 +141,7 @@ class TwoFluidModel {
   void accelerate(bool first_sweep, bool residual_grew);
 
   const scene::Scene& scene_;
+  const PhaseTable phases_;
   Physics physics_;
   double initial_mass_change_ = 0;
   StaggeredGrid grid_;
@@ -157,7 +160,8 @@ class TwoFluidModel {
   bool transported_theta_ = false;
   OwnedVec old_granular_temperature_, energy_source_, energy_rate_, conductivity_;
   OwnedVec local_theta_, local_old_theta_, local_conductivity_;
-  OwnedVec solids_stiffness_;  // phase_dm: d p_s / d eps_s of each solid [Pa]
+  OwnedVec solids_stiffness_;  // phase_dm: d p_s,m / d eps_m of each solid m, its share of the frictional part included [Pa]
+  OwnedVec frictional_stiffness_;  // cell_dm: dP / d eps_s of the mixture's frictional pressure P [Pa]
   OwnedVec frictional_viscosity_;  // phase_dm: each solid's share of the frictional viscosity at the last update [Pa s]
   OwnedVec local_stiffness_, local_fractions_, local_old_fractions_;
   std::array<OwnedVec, 3> local_velocity_, local_response_;
@@ -180,7 +184,6 @@ class TwoFluidModel {
   // A packing model of the size distribution: eps_star of each cell from its own mixture
   // (none: the scene's constant eps_star everywhere).
   std::unique_ptr<const closures::PackingModel> packing_;
-  std::vector<double> mono_packing_;  // each solid's max_packing alone [-]
   std::unique_ptr<const closures::SolidSolidDragLaw> solids_drag_;
 };
 
