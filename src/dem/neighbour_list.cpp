@@ -93,7 +93,7 @@ std::vector<std::size_t> NeighbourList::cell_order(const std::vector<Vector3>& p
 }
 
 void NeighbourList::build(const std::vector<Vector3>& positions, const std::vector<double>& radii,
-                          const std::vector<std::size_t>& new_index_of_old) {
+                          const std::vector<std::size_t>& new_index_of_old, const std::vector<int>& body) {
   const std::size_t n = positions.size();
   if (n > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("neighbour list: too many spheres");
 
@@ -146,7 +146,9 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
   image_.clear();
   springs_.clear();
   std::vector<std::pair<std::uint32_t, std::uint8_t>> row;
+  const bool bodies = !body.empty();
   for (std::size_t i = 0; i < n; ++i) {
+    const int body_i = bodies ? body[i] : -1;
     const std::array<int, 3> c = grid.coordinates(positions[i]);
     const Vector3& x_i = positions[i];
     const std::size_t row_begin = first_.size();
@@ -178,6 +180,7 @@ void NeighbourList::build(const std::vector<Vector3>& positions, const std::vect
           for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
             const std::uint32_t j = cell_particles_[k];
             if (j <= i) continue;
+            if (body_i >= 0 && body[j] == body_i) continue;  // members of one clump
             const Vector3 d = positions[j] + shift - x_i;
             const double reach = radii[i] + radii[j] + skin_;
             if (d.squaredNorm() >= reach * reach) continue;

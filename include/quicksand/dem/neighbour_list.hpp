@@ -25,8 +25,10 @@ class NeighbourList {
   // The springs of the last build are carried over to the pairs still listed; if the spheres were
   // reordered since, `new_index_of_old[k]` is the current index of the sphere that had index k
   // (an index at or beyond positions.size(): the sphere was taken out, and its springs with it).
+  // `body`, if not empty, names each sphere's rigid body (a clump's index, or -1 for a free
+  // sphere): two spheres of one body never touch as a contact, and are not listed.
   void build(const std::vector<Vector3>& positions, const std::vector<double>& radii,
-             const std::vector<std::size_t>& new_index_of_old = {});
+             const std::vector<std::size_t>& new_index_of_old = {}, const std::vector<int>& body = {});
 
   // True when some sphere moved more than skin/2 since the last build.
   bool needs_rebuild(const std::vector<Vector3>& positions) const;
