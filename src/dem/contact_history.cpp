@@ -48,7 +48,7 @@ void DemEngine::set_springs(const ContactHistory& history) {
 void DemEngine::restore_contact_history(const ContactHistory& history) {
   set_springs(history);
   measure_next_ = true;  // the forces with the springs restored, measured as at construction
-  compute_forces(0.0);
+  evaluate_forces(0.0);
   // The springs' stored energy is the run's from here: its budget begins again.
   if (settings_.energy_budget) begin_budget();
 }

@@ -4,7 +4,9 @@
 // Velocity Verlet (Allen & Tildesley 2017, section 3.2.1) for translation and rotation: half kick,
 // drift, forces at the new positions, half kick. The damping and friction forces see the
 // half-step velocities, as in LIGGGHTS (first order in dt for damped contacts, second order
-// for elastic ones). A sphere's angular velocity needs no Euler equations: I is isotropic.
+// for elastic ones). A sphere's angular velocity needs no Euler equations: I is isotropic. A
+// clump's does, and turns by the splitting of quicksand/dem/clump.hpp between the torque's half
+// kicks; its members are kicked and drifted as spheres too (one loop for all), then set from it.
 #include "quicksand/dem/engine.hpp"
 
 #include "quicksand/closures/contact_kernels.hpp"
@@ -352,7 +354,7 @@ double characteristic_contact_time(const DemSettings& settings, const Particles&
   return time;
 }
 
-DemEngine::DemEngine(DemSettings settings, Particles particles)
+DemEngine::DemEngine(DemSettings settings, Particles particles, std::vector<Clump> clumps)
     : settings_(std::move(settings)),
       particles_(std::move(particles)),
       walls_(settings_.walls),
@@ -395,18 +397,50 @@ DemEngine::DemEngine(DemSettings settings, Particles particles)
                              " x the " + (settings_.contact_law == ContactLaw::hertz_mindlin ? "Rayleigh/Hertz" : "spring's") +
                              " contact time " + seconds_text(contact_time) + ")");
 
+  if (!clumps.empty()) {
+    if (settings_.energy_budget)
+      throw std::invalid_argument("DEM: the energy budget does not take clumps yet (it sums its works over the spheres' half kicks, "
+                                  "not a rigid body's); run clumps with energy_budget off");
+    std::vector<int> owner(particles_.size(), -1);
+    clumps_.reserve(clumps.size());
+    for (std::size_t c = 0; c < clumps.size(); ++c) {
+      for (std::size_t i : clumps[c].members)
+        if (i < owner.size()) {
+          if (owner[i] >= 0)
+            throw std::invalid_argument("DEM: sphere " + std::to_string(i) + " is a member of clump " + std::to_string(owner[i]) +
+                                        " and of clump " + std::to_string(c) + "; a sphere belongs to one clump at most");
+          owner[i] = static_cast<int>(c);
+        }
+      clumps_.push_back(make_clump_state(particles_, clumps[c]));
+    }
+    index_clump_members();
+    for (ClumpState& clump : clumps_) place_members(clump, true);
+  }
+
   wall_springs_.assign(particles_.size() * walls_.size(), Vector3::Zero());
   rebuild_neighbour_list(settings_.sort_every > 0);
   // The first forces: the springs are turned into the current tangent plane but not advanced;
   // measured, for the state at t = 0.
   const auto start = Clock::now();
   measure_next_ = true;
-  compute_forces(0.0);
+  evaluate_forces(0.0);
   statistics_.contact_seconds += seconds_since(start);
   if (settings_.energy_budget) begin_budget();
 }
 
+void DemEngine::refuse_with_clumps(const char* what) const {
+  if (!clumps_.empty())
+    throw std::logic_error(std::string("DEM: ") + what + " is not supported with clumps yet (a checkpoint keeps spheres, not the " +
+                           "clumps' orientations and angular momenta)");
+}
+
+void DemEngine::prepare_checkpoint() {
+  refuse_with_clumps("a checkpoint");
+  rebuild_neighbour_list(settings_.sort_every > 0);
+}
+
 void DemEngine::resume(const Resume& saved) {
+  refuse_with_clumps("resuming from a checkpoint");
   if (saved.wall_positions.size() != walls_.size() || saved.force.size() != particles_.size() || saved.torque.size() != particles_.size())
     throw std::invalid_argument("DEM: a checkpoint of " + std::to_string(saved.force.size()) + " spheres and " +
                                 std::to_string(saved.wall_positions.size()) + " walls, for an engine of " + std::to_string(particles_.size()) +
@@ -430,7 +464,17 @@ bool DemEngine::sort_due() const {
 
 void DemEngine::rebuild_neighbour_list(bool sort) {
   const auto start = Clock::now();
+  // A clump's centre is wrapped, and its members placed about it afresh; each member is then
+  // wrapped as a sphere is, and the image it went to kept until the next build (its position is
+  // set from the centre each step, and must stay where the list saw it).
+  for (ClumpState& clump : clumps_) {
+    clump.position = settings_.domain.wrap(clump.position);
+    for (std::size_t k = 0; k < clump.members.size(); ++k) particles_.position[clump.members[k]] = clump.position + clump.offsets[k];
+  }
   for (Vector3& x : particles_.position) x = settings_.domain.wrap(x);
+  for (ClumpState& clump : clumps_)
+    for (std::size_t k = 0; k < clump.members.size(); ++k)
+      clump.images[k] = particles_.position[clump.members[k]] - (clump.position + clump.offsets[k]);
   std::vector<std::size_t> new_index_of_old;
   if (sort && particles_.size() > 0) {
     const std::vector<std::size_t> order = list_.cell_order(particles_.position, particles_.radius);
@@ -447,6 +491,11 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
         for (std::size_t m = 0; m < w; ++m) springs[k * w + m] = wall_springs_[order[k] * w + m];
       wall_springs_.swap(springs);
     }
+    if (!clumps_.empty()) {
+      for (ClumpState& clump : clumps_)
+        for (std::size_t& i : clump.members) i = new_index_of_old[i];
+      index_clump_members();
+    }
     ++statistics_.sorts;
   }
   build_list(new_index_of_old);
@@ -456,6 +505,11 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
 std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
   const std::size_t n = particles_.size();
   if (remove.size() != n) throw std::invalid_argument("DEM: remove_spheres needs one flag per sphere");
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    for (std::size_t i : clumps_[c].members)
+      if (remove[i])
+        throw std::invalid_argument("DEM: remove_spheres: sphere " + std::to_string(i) + " (id " + std::to_string(particles_.id[i]) +
+                                    ") is a member of clump " + std::to_string(c) + "; taking out clumps or their members is not supported");
   // The kept spheres first, in their order, then the others, which are cut off.
   std::vector<std::size_t> order;
   order.reserve(n);
@@ -496,6 +550,11 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
   for (std::size_t k = 0; k < kept; ++k)
     for (std::size_t m = 0; m < w; ++m) springs[k * w + m] = wall_springs_[order[k] * w + m];
   wall_springs_.swap(springs);
+  if (!clumps_.empty()) {
+    for (ClumpState& clump : clumps_)
+      for (std::size_t& i : clump.members) i = new_index_of_old[i];
+    index_clump_members();
+  }
   const auto start = Clock::now();
   build_list(new_index_of_old);
   ++statistics_.sorts;  // the spheres' indices changed, as a sort changes them
@@ -510,13 +569,15 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
 }
 
 void DemEngine::build_list(const std::vector<std::size_t>& new_index_of_old) {
-  list_.build(particles_.position, particles_.radius, new_index_of_old);
+  list_.build(particles_.position, particles_.radius, new_index_of_old, body_of_);
   pair_radius_mass_.resize(list_.pair_count());
+  // A clump's member takes the clump's mass (contact_mass_).
+  const std::vector<double>& mass = clumps_.empty() ? particles_.mass : contact_mass_;
   for (std::size_t k = 0; k < list_.pair_count(); ++k) {
     const std::uint32_t i = list_.first()[k], j = list_.second()[k];
     const Particles& p = particles_;
     // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j)
-    pair_radius_mass_[k] = {p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
+    pair_radius_mass_[k] = {p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), mass[i] * mass[j] / (mass[i] + mass[j])};
   }
   ++statistics_.list_builds;
 }
@@ -560,6 +621,7 @@ void DemEngine::step() {
   }
   Particles& p = particles_;
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
+  if (!clumps_.empty()) advance_clumps(0.5 * dt, dt);
   statistics_.integration_seconds += seconds_since(start);
 
   start = Clock::now();
@@ -568,7 +630,7 @@ void DemEngine::step() {
   if (rebuild) rebuild_neighbour_list(sort_due());
 
   start = Clock::now();
-  compute_forces(dt);
+  evaluate_forces(dt);
   statistics_.contact_seconds += seconds_since(start);
 
   start = Clock::now();
@@ -577,6 +639,7 @@ void DemEngine::step() {
     kick_with_budget(0.5 * dt);
   else
     kick(0.5 * dt);
+  if (!clumps_.empty()) advance_clumps(0.5 * dt, 0.0);
   time_ += dt;
   ++statistics_.steps;
   statistics_.integration_seconds += seconds_since(start);
@@ -584,6 +647,74 @@ void DemEngine::step() {
 
 void DemEngine::run(long steps) {
   for (long s = 0; s < steps; ++s) step();
+}
+
+void DemEngine::evaluate_forces(double spring_dt) {
+  compute_forces(spring_dt);
+  if (!clumps_.empty()) sum_clump_forces();
+}
+
+void DemEngine::index_clump_members() {
+  body_of_.assign(particles_.size(), -1);
+  contact_mass_ = particles_.mass;
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    for (std::size_t i : clumps_[c].members) {
+      body_of_[i] = static_cast<int>(c);
+      contact_mass_[i] = clumps_[c].mass;
+    }
+}
+
+void DemEngine::sum_clump_forces() {
+  const Particles& p = particles_;
+  const Vector3 gravity = settings_.gravity;
+  for (ClumpState& clump : clumps_) {
+    Vector3 force = Vector3::Zero(), torque = Vector3::Zero();
+    for (std::size_t k = 0; k < clump.members.size(); ++k) {
+      const std::size_t i = clump.members[k];
+      // T = sum (x_i - x_c) x F_i + T_i
+      force += p.force[i];
+      torque += clump.offsets[k].cross(p.force[i]) + p.torque[i];
+    }
+    // The members' weights sum to member_mass g with the moment (sum m_i r_i) x g about x_c; the
+    // body's weight is M g at x_c. (Both corrections are zero for the members' own mass properties.)
+    force += (clump.mass - clump.member_mass) * gravity;
+    torque -= (clump.orientation * clump.member_mass_moment).cross(gravity);
+    clump.force = force;
+    clump.torque = torque;
+  }
+}
+
+void DemEngine::advance_clumps(double half_step, double drift_step) {
+  for (ClumpState& clump : clumps_) {
+    // The torque's half kick acts on the space-frame angular momentum with the orientation held:
+    // the kick flow of the splitting (Dullweber, Leimkuhler & McLachlan 1997).
+    clump.velocity += (half_step / clump.mass) * clump.force;
+    clump.angular_momentum += half_step * clump.torque;
+    const bool drift = drift_step != 0.0;
+    if (drift) {
+      clump.position += drift_step * clump.velocity;
+      clump.orientation = free_rotation(clump.orientation, clump.angular_momentum, clump.principal_moments, drift_step);
+    }
+    place_members(clump, drift);
+  }
+}
+
+void DemEngine::place_members(ClumpState& clump, bool positions) {
+  Particles& p = particles_;
+  if (positions) {
+    const Eigen::Matrix3d rotation = clump.orientation.toRotationMatrix();
+    for (std::size_t k = 0; k < clump.members.size(); ++k) {
+      clump.offsets[k] = rotation * clump.body_offsets[k];
+      p.position[clump.members[k]] = clump.position + clump.offsets[k] + clump.images[k];
+    }
+  }
+  // v_i = v_c + w x r_i, w_i = w
+  const Vector3 w = clump.angular_velocity();
+  for (std::size_t k = 0; k < clump.members.size(); ++k) {
+    const std::size_t i = clump.members[k];
+    p.velocity[i] = clump.velocity + w.cross(clump.offsets[k]);
+    p.angular_velocity[i] = w;
+  }
 }
 
 // The energy budget's half kicks. A half kick v -> v' = v + F h/m changes 0.5 m v^2 by
@@ -793,6 +924,8 @@ void DemEngine::compute_forces_with(double spring_dt) {
   const Vector3* angular_velocity = p.angular_velocity.data();
   const double* radius = p.radius.data();
   const double* mass = p.mass.data();
+  // The mass a sphere's wall contacts take in m*: a clump member's is its clump's.
+  const double* contact_mass = clumps_.empty() ? mass : contact_mass_.data();
   const int* material = p.material.data();
   Vector3* force = p.force.data();
   Vector3* torque = p.torque.data();
@@ -1001,7 +1134,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
         Vector3& spring = wall_springs[i * wall_count + w];
         const ContactResponse<double, Budget> c = contact_response<Budget>(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i),
-                                                                   Vec3<double>{}, r_i, mass[i], [&] { return vec3(spring); },
+                                                                   Vec3<double>{}, r_i, contact_mass[i], [&] { return vec3(spring); },
                                                                    spring_dt, rolling, w_min);
         const Vector3 force_c = eigen(c.force);
         spring = eigen(c.spring);
@@ -1045,14 +1178,18 @@ void DemEngine::compute_forces_with(double spring_dt) {
 
 double DemEngine::translational_kinetic_energy() const {
   double energy = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (!is_member(i)) energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+  for (const ClumpState& clump : clumps_) energy += 0.5 * clump.mass * clump.velocity.squaredNorm();
   return energy;
 }
 
 double DemEngine::rotational_kinetic_energy() const {
   double energy = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i)
-    if (std::isfinite(particles_.inertia[i])) energy += 0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+    if (!is_member(i) && std::isfinite(particles_.inertia[i]))
+      energy += 0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+  for (const ClumpState& clump : clumps_) energy += clump.rotational_kinetic_energy();
   return energy;
 }
 
@@ -1117,21 +1254,28 @@ double DemEngine::mechanical_energy() const {
 
 Vector3 DemEngine::linear_momentum() const {
   Vector3 momentum = Vector3::Zero();
-  for (std::size_t i = 0; i < particles_.size(); ++i) momentum += particles_.mass[i] * particles_.velocity[i];
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (!is_member(i)) momentum += particles_.mass[i] * particles_.velocity[i];
+  for (const ClumpState& clump : clumps_) momentum += clump.mass * clump.velocity;
   return momentum;
 }
 
 Vector3 DemEngine::angular_momentum() const {
   Vector3 momentum = Vector3::Zero();
   for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (is_member(i)) continue;
     momentum += particles_.mass[i] * particles_.position[i].cross(particles_.velocity[i]);
     if (std::isfinite(particles_.inertia[i])) momentum += particles_.inertia[i] * particles_.angular_velocity[i];
   }
+  for (const ClumpState& clump : clumps_)
+    momentum += clump.mass * clump.position.cross(clump.velocity) + clump.angular_momentum;
   return momentum;
 }
 
 double DemEngine::coordination_number() const {
-  return particles_.size() ? 2.0 * static_cast<double>(contacts_) / static_cast<double>(particles_.size()) : 0.0;
+  std::size_t bodies = particles_.size();
+  for (const ClumpState& clump : clumps_) bodies -= clump.members.size() - 1;
+  return bodies ? 2.0 * static_cast<double>(contacts_) / static_cast<double>(bodies) : 0.0;
 }
 
 }  // namespace quicksand::dem

@@ -11,6 +11,13 @@
 // `pair granular` puts it: the tangential torques then balance the pair's tangential forces exactly,
 // and the angular momentum of a free cluster is kept to round-off). v_n = v_c . n > 0 approaching.
 // A wall is a sphere of infinite radius and mass, at rest or moving along its normal.
+//
+// Spheres may be joined into rigid clumps (quicksand/dem/clump.hpp): a clump's members touch
+// other bodies and walls as spheres do, never each other; their forces and torques are summed
+// into the body's, the body is integrated, and the members' positions, velocities and spins are
+// set from it. The dashpots of a member's contacts take the clump's mass as the member's in m*
+// (LAMMPS's granular pair styles do the same with the bodies of fix rigid, its `mass_rigid`), so
+// that a clump landing flat on a wall rebounds with the restitution asked for.
 #include <array>
 #include <functional>
 #include <optional>
@@ -19,6 +26,7 @@
 
 #include "quicksand/closures/contact.hpp"
 #include "quicksand/closures/contact_kernels.hpp"
+#include "quicksand/dem/clump.hpp"
 #include "quicksand/dem/domain.hpp"
 #include "quicksand/dem/neighbour_list.hpp"
 #include "quicksand/dem/particles.hpp"
@@ -88,7 +96,8 @@ struct DemSettings {
   // and of the walls, and the contacts' dissipation, summed over the steps. It costs the contact
   // loop three more per-sphere sums and the closing half kick the works, about a quarter more
   // time (validation/benchmark_dem/README.md); off, nothing of it is computed or allocated. The
-  // motion is the same bit for bit either way.
+  // motion is the same bit for bit either way. Not with clumps yet (refused at construction): its
+  // works are summed per sphere's half kick, and a clump's members are not kicked as spheres.
   bool energy_budget = false;
 };
 
@@ -178,19 +187,30 @@ struct DemStatistics {
 
 // The largest stable step for these materials and spheres (see engine.cpp for the times used),
 // before the safety factor: the contact time (linear), or the smaller of the Rayleigh time and
-// Hertz's contact time at the impact velocity (Hertz-Mindlin).
+// Hertz's contact time at the impact velocity (Hertz-Mindlin). A clump's members count as the
+// spheres they are: a rigid clump's effective mass at a member's centre along the normal n,
+// 1/m_eff = 1/M + (r x n)^T I^-1 (r x n), is not below the member's own mass m (Kelvin's minimum
+// energy theorem: of all motions that give the member's centre the normal speed u, the member
+// moving alone has the least kinetic energy, 0.5 m u^2; the clump's rigid motion has at least
+// that), so a clump's contacts are no shorter than its members' alone would be. A clump given a
+// smaller mass or inertia than its members' (Clump::mass_properties) may contact more briefly.
 double characteristic_contact_time(const DemSettings& settings, const Particles& particles);
 
 class DemEngine {
  public:
   // Validates the settings (std::invalid_argument) and the time step: a step above
   // safety x characteristic_contact_time is refused with a std::runtime_error naming the
-  // largest stable step. Builds the neighbour list and evaluates the first forces.
-  DemEngine(DemSettings settings, Particles particles);
+  // largest stable step. Joins the spheres of each clump into one rigid body (their indices are
+  // those of `particles`; each sphere in one clump at most; std::invalid_argument otherwise, or
+  // with the energy budget on), whose motion is the one their momenta carry (make_clump_state)
+  // and from which their positions, velocities and spins are set at once. Builds the neighbour
+  // list and evaluates the first forces.
+  DemEngine(DemSettings settings, Particles particles, std::vector<Clump> clumps = {});
 
   // A force from outside the DEM (the fluid's, in CFD-DEM), added to every sphere's at each force
   // evaluation: it sees the spheres at the new positions with the half-step velocities, and adds
-  // into `force`. None by default.
+  // into `force`. None by default. On a clump's members it acts as on spheres: their sum, and its
+  // moment about the clump's centre, move the clump.
   using ExternalForce = std::function<void(const Particles& particles, std::vector<Vector3>& force)>;
   void set_external_force(ExternalForce force) { external_force_ = std::move(force); }
 
@@ -205,6 +225,8 @@ class DemEngine {
   const DemSettings& settings() const { return settings_; }
   const std::vector<PlaneWall>& walls() const { return walls_; }
   const NeighbourList& neighbour_list() const { return list_; }
+  // The rigid clumps, in the order given; their members' indices follow the spheres' sorting.
+  const std::vector<ClumpState>& clumps() const { return clumps_; }
   const DemStatistics& statistics() const { return statistics_; }
 
   // The springs of the contacts now (those not zero).
@@ -216,6 +238,8 @@ class DemEngine {
   // Takes out the spheres with remove[i] set (spheres that left the box through an opening),
   // with their contacts; the others keep their order and springs, the list is built again.
   // Counts as a sort (statistics().sorts): indices change. Returns how many were taken out.
+  // A clump's member is not taken out (std::invalid_argument): a clump leaves whole or not at all,
+  // and taking out clumps is not supported yet.
   std::size_t remove_spheres(const std::vector<bool>& remove);
 
   // Checkpoint and restart. prepare_checkpoint() rebuilds the neighbour list now, sorting the
@@ -225,8 +249,9 @@ class DemEngine {
   // without a contact history) the saved time, wall positions and counters, the saved springs as
   // they were (a force evaluation would turn them into the tangent plane once more, which moves
   // them by round-off), and the saved last forces and torques, which its own evaluation at
-  // construction made without the external force.
-  void prepare_checkpoint() { rebuild_neighbour_list(settings_.sort_every > 0); }
+  // construction made without the external force. Neither with clumps yet (std::logic_error): a
+  // checkpoint keeps spheres, not the clumps' orientation and angular momentum.
+  void prepare_checkpoint();
   // The energy budget's running sums as a checkpoint keeps them: the works of the force's parts in
   // the spheres' frame up to now (done) and those of the first half kick of the next step (pending,
   // from the last forces, which are not kept in this form), and the budget's references [J].
@@ -257,7 +282,8 @@ class DemEngine {
   // Rebuild the neighbour list now (a test's handle on the history's carry-over).
   void rebuild_neighbour_list(bool sort);
 
-  // Diagnostics at the current (full) step.
+  // Diagnostics at the current (full) step. A clump counts as one body: 0.5 M v_c^2, 0.5 w . L,
+  // M v_c and x_c x M v_c + L, its members' own motions left out.
   double translational_kinetic_energy() const;  // sum 0.5 m v^2 [J]
   double rotational_kinetic_energy() const;     // sum 0.5 I w^2 [J] (held rotations excluded)
   // The normal springs' stored energy [J]: 0.5 k_n delta^2 (linear) or (8/15) E* sqrt(R*) delta^(5/2)
@@ -273,7 +299,9 @@ class DemEngine {
   EnergyBudget energy_budget() const;
   Vector3 linear_momentum() const;   // sum m v
   Vector3 angular_momentum() const;  // sum x x m v + I w, about the origin (open boxes only)
-  // Contacts per sphere: 2 x (sphere-sphere contacts) / N, at the last force evaluation.
+  // Contacts per body: 2 x (sphere-sphere contacts) / (free spheres + clumps), at the last force
+  // evaluation; a clump's members do not touch each other, and a clump touching another body at
+  // two members has two contacts. Without clumps, contacts per sphere.
   double coordination_number() const;
   long contact_count() const { return contacts_; }
 
@@ -300,6 +328,21 @@ class DemEngine {
   template <class Law, bool Measure, bool Budget> void compute_forces_for(double spring_dt);
   template <class Law, bool Measure, bool OneMaterial, bool Budget> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
+  // compute_forces, and the clumps' forces and torques summed from their members'.
+  void evaluate_forces(double spring_dt);
+  // Each clump's force and torque about its centre from its members': F = sum F_i, T = sum r_i x
+  // F_i + T_i, the members' weights replaced by the body's (they differ with given mass properties).
+  void sum_clump_forces();
+  // The clumps' half kick v_c += F h/M, L += T h; then, unless drift_step is 0, the drift
+  // x_c += v_c dt and the free rotation over dt (free_rotation); then the members set from them.
+  void advance_clumps(double half_step, double drift_step);
+  // A clump's members' velocities and spins from its motion, and with `positions` their positions
+  // and offsets from its orientation.
+  void place_members(ClumpState& clump, bool positions);
+  // body_of_ and contact_mass_ from the clumps' members (after their indices changed).
+  void index_clump_members();
+  bool is_member(std::size_t i) const { return !body_of_.empty() && body_of_[i] >= 0; }
+  void refuse_with_clumps(const char* what) const;
   // The springs of `history` given to the listed pairs and wall contacts they name, as saved
   // (a force evaluation turns them into the tangent plane, which a spring at rest is already in).
   void set_springs(const ContactHistory& history);
@@ -348,6 +391,11 @@ class DemEngine {
   std::vector<double> thread_wall_power_;  // per thread: sum F . v_wall, and its dashpots' part
   double wall_power_ = 0, wall_damping_power_ = 0;
   BudgetState budget_;
+  // The clumps; per sphere, its clump (-1: free) and the mass its contacts' dashpots take as its
+  // own in m* (the clump's for a member). Both empty without clumps.
+  std::vector<ClumpState> clumps_;
+  std::vector<int> body_of_;
+  std::vector<double> contact_mass_;
 };
 
 }  // namespace quicksand::dem
