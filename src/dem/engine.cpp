@@ -1157,6 +1157,17 @@ void DemEngine::compute_forces_with(double spring_dt) {
     }
   }
   contacts_ = contacts;
+  if constexpr (Measure) {
+    // A clump's member's moment is taken about the clump's centre X: x_c - X = (x_c - x_i) + r_i,
+    // so W_i += r_i (x) F_i over its contact forces (the force less its weight; the external force
+    // comes after). The members' moments then sum to the rigid body's, whose internal forces hold
+    // no moment of the body's own (they are not computed, as a rigid body has none to measure).
+    for (const ClumpState& clump : clumps_)
+      for (std::size_t k = 0; k < clump.members.size(); ++k) {
+        const std::size_t i = clump.members[k];
+        stress_moments_[i] += clump.offsets[k] * (force[i] - mass[i] * gravity).transpose();
+      }
+  }
   if constexpr (Budget) {
     wall_power_ = wall_damping_power_ = 0.0;
     for (int t = 0; t < threads; ++t) {

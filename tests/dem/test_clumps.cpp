@@ -243,6 +243,18 @@ TEST_CASE("a clump at rest on a floor carries its weight and does not turn", "[d
   CAPTURE(on_floor.transpose(), weight, settling, zeta_v, w_n * dt);
   CHECK(std::abs(on_floor[2] + weight) < tolerance * weight);
   CHECK(std::hypot(on_floor[0], on_floor[1]) < tolerance * weight);
+  // The stress moment: the members' sum is the body's, sum over contacts c of (x_c - X) (x) f_c
+  // about the centre X. Each base contact carries f = (0, 0, M g/3) at the middle of its overlap,
+  // z = -delta/2 (the member's centre at r - delta), straight below its member: by symmetry
+  // W_zz = -(X_z + delta/2) M g and the other entries vanish. (The members' moments about their
+  // own centres would sum to -(r - delta/2) M g.)
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& w : engine.stress_moments()) moment += w;
+  const double delta = r - engine.particles().position[clump.members[0]][2];
+  CAPTURE(moment, delta);
+  CHECK(std::abs(moment(2, 2) + (clump.position[2] + 0.5 * delta) * weight) < tolerance * weight * clump.position[2]);
+  moment(2, 2) = 0.0;
+  CHECK(moment.norm() < tolerance * weight * clump.position[2]);
   // At rest, not turning: its spin at round-off, its orientation as it started.
   CHECK(clump.angular_velocity().norm() < 1e-12);
   CHECK(clump.velocity.norm() < tolerance * 9.81 / w_n);
@@ -324,6 +336,31 @@ TEST_CASE("a dumbbell landing on one end: energy through the impact and the rigi
   CHECK(std::abs(clump.velocity[1]) < 1e-12 * v0);
   CHECK(std::abs(w[0]) < 1e-12 * w_y);
   CHECK(std::abs(w[2]) < 1e-12 * w_y);
+}
+
+TEST_CASE("the external force on a member moves the clump with its moment about the centre", "[dem][clumps]") {
+  // A dumbbell at rest, no gravity, with a constant force F on one member only (as the CFD-DEM
+  // coupling adds the fluid's per sphere). The construction's forces do not see it, so the first
+  // step's closing half kick is its first: v_c = F dt/(2M), L = r_0 x F dt/2 exactly, r_0 the
+  // member's offset (the body has not turned yet: its L was zero over the drift).
+  const double r = 0.01, dt = 5e-5;
+  Particles p;
+  p.add_sphere(Vector3(0.0, 0.0, 0.0), r, stone_density, 0);
+  p.add_sphere(Vector3(0.0, 0.0, 0.018), 0.7 * r, stone_density, 0);
+  DemEngine engine(open_space(stone(0.5, 0.5), dt), p, {Clump{{0, 1}, {}}});
+  const ClumpState& clump = engine.clumps()[0];
+  const std::size_t pushed = clump.members[1];
+  const Vector3 offset = p.position[1] - clump.position;
+  const Vector3 force(0.3, -0.2, 0.1);
+  engine.set_external_force([&](const Particles&, std::vector<Vector3>& f) { f[pushed] += force; });
+  engine.step();
+  CHECK((clump.velocity - force * (0.5 * dt / clump.mass)).norm() < 1e-15 * force.norm() * dt / clump.mass);
+  CHECK((clump.angular_momentum - offset.cross(force) * (0.5 * dt)).norm() < 1e-15 * offset.norm() * force.norm() * dt);
+  CHECK((clump.torque - offset.cross(force)).norm() < 1e-15 * offset.norm() * force.norm());
+  // The members move as one: the pushed one's velocity is v_c + w x r.
+  const Vector3 w = clump.angular_velocity();
+  for (std::size_t k = 0; k < 2; ++k)
+    CHECK((engine.particles().velocity[clump.members[k]] - (clump.velocity + w.cross(clump.offsets[k]))).norm() == 0.0);
 }
 
 TEST_CASE("a clump's members feel no contact among themselves", "[dem][clumps]") {

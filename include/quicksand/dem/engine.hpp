@@ -313,6 +313,8 @@ class DemEngine {
   //                        contact's force on i, x_c its contact point (sphere and wall contacts)
   // The mean stress of the spheres in a volume V is sum_i W_i / V (Christoffersen, Mehrabadi &
   // Nemat-Nasser 1981, J. Appl. Mech. 48, 339), tension positive: a packed bed's has a negative trace.
+  // A clump's member's moment is taken about the clump's centre X, with the lever x_c - X, so that
+  // the members of a clump sum to the rigid body's moment.
   // The evaluations at construction and after restore_contact_history measure too, so that a
   // run's state at t = 0 has its walls' forces and stresses (the external force is not set yet
   // there, and the contacts alone make both).
