@@ -398,9 +398,6 @@ DemEngine::DemEngine(DemSettings settings, Particles particles, std::vector<Clum
                              " contact time " + seconds_text(contact_time) + ")");
 
   if (!clumps.empty()) {
-    if (settings_.energy_budget)
-      throw std::invalid_argument("DEM: the energy budget does not take clumps yet (it sums its works over the spheres' half kicks, "
-                                  "not a rigid body's); run clumps with energy_budget off");
     std::vector<int> owner(particles_.size(), -1);
     clumps_.reserve(clumps.size());
     for (std::size_t c = 0; c < clumps.size(); ++c) {
@@ -639,7 +636,14 @@ void DemEngine::step() {
     kick_with_budget(0.5 * dt);
   else
     kick(0.5 * dt);
-  if (!clumps_.empty()) advance_clumps(0.5 * dt, 0.0);
+  if (!clumps_.empty()) {
+    // The clumps' half kick, its works counted as kick_with_budget counts the spheres': this one's
+    // from the velocities before it, the next step's opening one's from those after (the same
+    // forces and orientation: the body turns only after that kick).
+    if (settings_.energy_budget) budget_.done += clump_half_kick_works(0.5 * dt);
+    advance_clumps(0.5 * dt, 0.0);
+    if (settings_.energy_budget) budget_.pending += clump_half_kick_works(0.5 * dt);
+  }
   time_ += dt;
   ++statistics_.steps;
   statistics_.integration_seconds += seconds_since(start);
@@ -736,6 +740,9 @@ void DemEngine::kick_with_budget(double half_step) {
   const Vector3* external = external_force_sum_.size() == p.size() ? external_force_sum_.data() : nullptr;
   const Vector3 gravity = settings_.gravity;
   const std::size_t n = p.size();
+  // A clump's members are kicked as spheres (and set from the clump after), but their works are
+  // the clump's (clump_half_kick_works).
+  const int* body = body_of_.empty() ? nullptr : body_of_.data();
   // This half kick's works (0) and the next one's (1), per part, less the factor h.
   double gravity0 = 0, external0 = 0, damping0 = 0, tangential0 = 0, rolling0 = 0;
   double gravity1 = 0, external1 = 0, damping1 = 0, tangential1 = 0, rolling1 = 0;
@@ -752,6 +759,7 @@ void DemEngine::kick_with_budget(double half_step) {
     const Vector3 w_this = angular_velocity[i] + 0.5 * dw;
     angular_velocity[i] += dw;
     const Vector3 w_next = angular_velocity[i] + 0.5 * dw;
+    if (body && body[i] >= 0) continue;
     const Vector3 weight = mass[i] * gravity;
     gravity0 += weight.dot(v_this);
     gravity1 += weight.dot(v_next);
@@ -792,6 +800,7 @@ DemEngine::BudgetState::Works DemEngine::half_kick_works(double half_step, const
   const bool external = external_force_sum_.size() == p.size();
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (only && !(*only)[i]) continue;
+    if (is_member(i)) continue;  // the clump's works, below
     const Vector3 v = p.velocity[i] + 0.5 * ((half_step / p.mass[i]) * p.force[i]);
     works.gravity += (p.mass[i] * settings_.gravity).dot(v);
     if (external) works.external += external_force_sum_[i].dot(v);
@@ -808,7 +817,39 @@ DemEngine::BudgetState::Works DemEngine::half_kick_works(double half_step, const
   if (!only) {
     works.wall = half_step * wall_power_;
     works.wall_damping = half_step * wall_damping_power_;
+    // A clump's member is never taken out (remove_spheres refuses it).
+    if (!clumps_.empty()) works += clump_half_kick_works(half_step);
   }
+  return works;
+}
+
+// A clump's half kick v_c -> v_c + F h/M, L -> L + T h at a fixed orientation changes
+// 0.5 M v_c^2 by F . v_mid h and 0.5 L^T I^-1 L by T . I^-1 (L + T h/2) h = T . w_mid h exactly
+// (I^-1 symmetric), v_mid and w_mid the middle of the kick. A part P_i of a member's force thus
+// works P_i . v_mid h + (r_i x P_i) . w_mid h, a part tau_i of its torque tau_i . w_mid h, and the
+// body's weight M g . v_mid h (it has no moment about x_c). The parts' works add up to the change.
+DemEngine::BudgetState::Works DemEngine::clump_half_kick_works(double half_step) const {
+  const Particles& p = particles_;
+  BudgetState::Works works;
+  const bool external = external_force_sum_.size() == p.size();
+  for (const ClumpState& clump : clumps_) {
+    const Vector3 v = clump.velocity + (0.5 * half_step / clump.mass) * clump.force;
+    // w_mid = R I_body^-1 R^T (L + T h/2), as ClumpState::angular_velocity() makes w from L.
+    const Vector3 l = clump.angular_momentum + (0.5 * half_step) * clump.torque;
+    const Vector3 w = clump.orientation * (clump.orientation.conjugate() * l).cwiseQuotient(clump.principal_moments);
+    works.gravity += (clump.mass * settings_.gravity).dot(v);
+    for (std::size_t k = 0; k < clump.members.size(); ++k) {
+      const std::size_t i = clump.members[k];
+      const Vector3& r = clump.offsets[k];
+      const ForceParts& part = force_parts_[i];
+      works.normal_damping += part.damping.dot(v) + r.cross(part.damping).dot(w);
+      // The member's torque is the tangential force's and the rolling resistance's.
+      works.tangential += part.tangential.dot(v) + (r.cross(part.tangential) + p.torque[i] - part.rolling).dot(w);
+      works.rolling += part.rolling.dot(w);
+      if (external) works.external += external_force_sum_[i].dot(v) + r.cross(external_force_sum_[i]).dot(w);
+    }
+  }
+  for (double* work : {&works.gravity, &works.external, &works.normal_damping, &works.tangential, &works.rolling}) *work *= half_step;
   return works;
 }
 

@@ -545,6 +545,57 @@ TEST_CASE("sorting the spheres moves clumps as without sorting, to round-off", "
   CHECK(d.velocity < 1e-9 * std::max(d.speed, 1e-3));
 }
 
+TEST_CASE("the energy budget of clumps and spheres settling closes to second order in dt", "[dem][clumps][energy]") {
+  // As for spheres (test_energy_budget.cpp): each part's work is summed kick by kick as the kick
+  // changes the kinetic energy, a clump's over its body's kicks, so what the balance misses is the
+  // springs' work against their stored energy (velocity Verlet's energy error, second order in
+  // dt) and the free rotation's energy error (second order in w dt; w dt < 1e-3 here, 1e-6 of the
+  // energy at most). Expected order 2. Its level, as for spheres, of order (pi dt/t_c)^2/8 of
+  // the energy passing through the springs, which the energy put in bounds (the bodies' initial
+  // kinetic energy, here the most of it, and gravity's work): t_c = 0.12 ms is Hertz's contact
+  // time of two 0.8 mm spheres at 0.3 m/s.
+  const ClumpScene scene = falling_clumps();
+  const Particles& p = scene.spheres;
+  const PairContactLaw law = pair_contact_law(ContactLaw::hertz_mindlin, scene.settings.materials[0], scene.settings.materials[0]);
+  const double t_c = law.hertz->contact_time(0.3, 0.5 * 0.4e-3, 0.5 * p.mass[0]);
+  double residual[2];
+  for (int k = 0; k < 2; ++k) {
+    DemSettings settings = scene.settings;
+    settings.energy_budget = true;
+    settings.time_step = k == 0 ? 5e-6 : 2.5e-6;
+    DemEngine engine(settings, p, scene.clumps);
+    engine.run(std::lround(0.05 / settings.time_step));
+    const EnergyBudget b = engine.energy_budget();
+    CAPTURE(k, b.initial, b.gravity_work, b.normal_damping, b.tangential_dissipation, b.rolling_dissipation, t_c);
+    CHECK(b.normal_damping > 0.05 * b.gravity_work);
+    CHECK(b.tangential_dissipation > 0.01 * b.gravity_work);
+    CHECK(b.rolling_dissipation > 0.0);
+    CHECK(b.external_work == 0.0);
+    residual[k] = b.residual(engine.mechanical_energy()) / (b.initial + b.gravity_work);
+    const double level = std::pow(std::numbers::pi * settings.time_step / t_c, 2) / 8.0;
+    CAPTURE(residual[k], level);
+    CHECK(std::abs(residual[k]) < level);
+  }
+  const double order = std::log2(std::abs(residual[0] / residual[1]));
+  CAPTURE(residual[0], residual[1]);
+  CHECK(order == Approx(2.0).margin(0.3));
+}
+
+TEST_CASE("the energy budget leaves clumps' motion as it is, bit for bit", "[dem][clumps][energy]") {
+  const ClumpScene scene = falling_clumps();
+  const auto run = [&](bool budget) {
+    DemSettings settings = scene.settings;
+    settings.energy_budget = budget;
+    DemEngine engine(settings, scene.spheres, scene.clumps);
+    engine.run(2000);
+    return engine.particles();
+  };
+  const Particles with = run(true), without = run(false);
+  CHECK(with.position == without.position);
+  CHECK(with.velocity == without.velocity);
+  CHECK(with.angular_velocity == without.angular_velocity);
+}
+
 TEST_CASE("a clump crossing a periodic face keeps its shape and its motion", "[dem][clumps]") {
   // A dumbbell sliding along x through a periodic box, spinning about its own axis (a principal
   // axis: the rotation is exact), no gravity: it crosses the face at x = 6 mm twice.
@@ -580,12 +631,6 @@ TEST_CASE("what clumps do not support yet is refused", "[dem][clumps]") {
   p.add_sphere(Vector3(0.015, 0.0, 0.0), r, stone_density, 0);
   p.add_sphere(Vector3(0.05, 0.0, 0.0), r, stone_density, 0);
   const DemSettings settings = open_space(stone(0.5, 0.5), 1e-4);
-  {
-    DemSettings budget = settings;
-    budget.energy_budget = true;
-    CHECK_THROWS_AS(DemEngine(budget, p, {Clump{{0, 1}, {}}}), std::invalid_argument);
-    CHECK_THROWS_WITH(DemEngine(budget, p, {Clump{{0, 1}, {}}}), Catch::Contains("energy budget does not take clumps"));
-  }
   CHECK_THROWS_WITH(DemEngine(settings, p, {Clump{{0, 1}, {}}, Clump{{1, 2}, {}}}),
                     Catch::Contains("sphere 1 is a member of clump 0 and of clump 1"));
   {

@@ -96,8 +96,9 @@ struct DemSettings {
   // and of the walls, and the contacts' dissipation, summed over the steps. It costs the contact
   // loop three more per-sphere sums and the closing half kick the works, about a quarter more
   // time (validation/benchmark_dem/README.md); off, nothing of it is computed or allocated. The
-  // motion is the same bit for bit either way. Not with clumps yet (refused at construction): its
-  // works are summed per sphere's half kick, and a clump's members are not kicked as spheres.
+  // motion is the same bit for bit either way. A clump's works are its body's: its members' force
+  // parts and their moments about its centre over the clump's half kicks; its free rotation's
+  // energy error (second order in w dt, bounded) joins the springs' in the residual.
   bool energy_budget = false;
 };
 
@@ -201,8 +202,8 @@ class DemEngine {
   // Validates the settings (std::invalid_argument) and the time step: a step above
   // safety x characteristic_contact_time is refused with a std::runtime_error naming the
   // largest stable step. Joins the spheres of each clump into one rigid body (their indices are
-  // those of `particles`; each sphere in one clump at most; std::invalid_argument otherwise, or
-  // with the energy budget on), whose motion is the one their momenta carry (make_clump_state)
+  // those of `particles`; each sphere in one clump at most; std::invalid_argument otherwise),
+  // whose motion is the one their momenta carry (make_clump_state)
   // and from which their positions, velocities and spins are set at once. Builds the neighbour
   // list and evaluates the first forces.
   DemEngine(DemSettings settings, Particles particles, std::vector<Clump> clumps = {});
@@ -259,6 +260,11 @@ class DemEngine {
     struct Works {
       double gravity = 0, external = 0, normal_damping = 0, tangential = 0, rolling = 0;
       double wall = 0, wall_damping = 0;  // sum F . v_wall over the wall contacts: all of F, its dashpot's part
+      Works& operator+=(const Works& other) {
+        gravity += other.gravity, external += other.external, normal_damping += other.normal_damping;
+        tangential += other.tangential, rolling += other.rolling, wall += other.wall, wall_damping += other.wall_damping;
+        return *this;
+      }
     };
     Works done, pending;
     double removed = 0, initial = 0;
@@ -359,6 +365,8 @@ class DemEngine {
   // The works of the last forces' parts over a half kick from the velocities now (translation and
   // rotation together), of every sphere or of those `only` flags.
   BudgetState::Works half_kick_works(double half_step, const std::vector<bool>* only = nullptr) const;
+  // The clumps' works over a half kick from their motion now (see engine.cpp).
+  BudgetState::Works clump_half_kick_works(double half_step) const;
   // The budget begins now: nothing done, the mechanical energy now its reference.
   void begin_budget();
   bool sort_due() const;
