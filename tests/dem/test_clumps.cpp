@@ -261,6 +261,41 @@ TEST_CASE("a clump at rest on a floor carries its weight and does not turn", "[d
   CHECK(clump.orientation.angularDistance(start) < 1e-12);
 }
 
+TEST_CASE("a clump given its mass properties weighs its given mass on a floor", "[dem][clumps]") {
+  // The resting clump of the last case, its mass and inertia given as 0.8 of its spheres' sum (say
+  // their overlaps taken out), its centre theirs: the floor carries 0.8 of the spheres' weight.
+  // The members' own weights are replaced by the body's (engine.hpp, sum_clump_forces).
+  const double r = 0.01, a = 2.0 * r / std::sqrt(3.0);
+  Particles p;
+  for (int k = 0; k < 3; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / 3.0;
+    p.add_sphere(Vector3(a * std::cos(angle), a * std::sin(angle), r), r, stone_density, 0);
+  }
+  p.add_sphere(Vector3(0.0, 0.0, r + 0.011), 0.008, stone_density, 0);
+  const std::vector<std::size_t> members{0, 1, 2, 3};
+  RigidBodyMass given = sphere_sum_mass(p, members);
+  const double sum = given.mass;
+  given.mass *= 0.8;
+  given.inertia *= 0.8;
+  DemSettings settings = open_space(stone(0.5, 0.5), 2e-5);
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
+  settings.gravity = Vector3(0, 0, -9.81);
+  DemEngine engine(settings, p, {Clump{members, given}});
+  const ClumpState& clump = engine.clumps()[0];
+  REQUIRE(clump.mass == 0.8 * sum);
+  REQUIRE(clump.member_mass == sum);
+  // As in the last case, the settling at sqrt(3) zeta and sqrt(3 k/M) leaves nothing after 0.1 s
+  // but round-off.
+  engine.run(5000);
+  engine.measure_next_forces();
+  engine.step();
+  const double weight = clump.mass * 9.81;
+  const double round_off = 10.0 * 3.0 * 1e5 * std::numeric_limits<double>::epsilon() * r / weight;
+  CAPTURE(engine.wall_forces()[0].transpose(), weight);
+  CHECK(std::abs(engine.wall_forces()[0][2] + weight) < round_off * weight);
+  CHECK(clump.angular_velocity().norm() < 1e-12);
+}
+
 TEST_CASE("a dumbbell landing on one end: energy through the impact and the rigid-body impulse for e = 1", "[dem][clumps]") {
   // Two touching spheres (radius r, mass m, centres a = r from the centre of mass) with the axis
   // at theta = 30 degrees to a frictionless, undamped floor, falling at v0 without spin, no

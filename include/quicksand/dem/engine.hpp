@@ -17,7 +17,10 @@
 // into the body's, the body is integrated, and the members' positions, velocities and spins are
 // set from it. The dashpots of a member's contacts take the clump's mass as the member's in m*
 // (LAMMPS's granular pair styles do the same with the bodies of fix rigid, its `mass_rigid`), so
-// that a clump landing flat on a wall rebounds with the restitution asked for.
+// that a clump striking a wall or a sphere at one member rebounds with the restitution asked for.
+// A clump on n contacts at once along one normal (flat on a wall) then has sqrt(n) times one
+// contact's damping ratio: a large clump resting on a wall on many members is strongly damped,
+// and with a small restitution its dashpots may need a shorter step than its members' contacts.
 #include <array>
 #include <functional>
 #include <optional>
