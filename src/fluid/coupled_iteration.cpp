@@ -91,12 +91,17 @@ void FlowSolver::create_coupled_system() {
   // kept across iterations as the LU is. Its aggregates are the grid points (the matrix's blocks
   // hold a point's velocities, pressure and fractions together, so a coarse unknown stays one
   // kind of unknown); plain aggregation, as smoothing the prolongator assumes a definite operator,
-  // and this one is a saddle point. Each level is smoothed by 3 GMRES iterations on ILU(1) of
-  // each rank's rows (ILU(0) loses the pressure rows as above; GMRES because the smoother must
-  // take the indefinite rows too, which makes the preconditioner change from one application to
-  // the next, hence the flexible outer GMRES). On PSD1 a solve takes 2 iterations and the run
-  // half the LU's time, on the coarse pipe and the jet 0.6 to 0.9 of it; on the paper's mesh,
-  // whose 0.155 mm columns beside 5 mm rows the ILU smoother does not reach across, 1.5-1.8 times it.
+  // and this one is a saddle point. Each level is smoothed by 2 Richardson iterations on ILU(1)
+  // of each rank's rows (ILU(0) loses the pressure rows as above): the fine level's smoothing is
+  // most of a solve's cost, and against 3 GMRES iterations on the same ILU (the setting before)
+  // the same outer iterations took 15-33% less CPU time (PSD1's first 0.01 s 53.7 s against 63.0,
+  // the coarse pipe's first 4 ms 5.4 against 8.1, the paper's mesh's 12.6 against 18.4, the
+  // jet's first 0.05 s 1.8 against 2.5), one Richardson iteration took 60% more linear
+  // iterations. The outer GMRES is the flexible one, so that a user's GMRES smoother
+  // (-coupled_mg_levels_ksp_type gmres), which changes from one application to the next, works
+  // too. On PSD1 a solve takes 2 to 3 iterations and the run half the LU's time, on the coarse
+  // pipe and the jet about 0.7 of it; on the paper's mesh, whose 0.155 mm columns beside 5 mm rows
+  // the ILU smoother does not reach across, 1.3 times it.
   //
   // Every choice is open to the options with prefix coupled_ (-coupled_ksp_type,
   // -coupled_sub_pc_factor_levels for the blocks of "ilu", -coupled_mg_levels_* for "multigrid").
@@ -134,7 +139,7 @@ void FlowSolver::create_coupled_system() {
       // The levels' smoothers are made by GAMG at its set-up, from the options: these are the
       // defaults, a user's own -coupled_mg_levels_* options taking precedence.
       const std::pair<const char*, const char*> smoother[] = {
-          {"-coupled_mg_levels_ksp_type", "gmres"},       {"-coupled_mg_levels_ksp_max_it", "3"},
+          {"-coupled_mg_levels_ksp_type", "richardson"},  {"-coupled_mg_levels_ksp_max_it", "2"},
           {"-coupled_mg_levels_pc_type", "bjacobi"},      {"-coupled_mg_levels_sub_pc_type", "ilu"},
           {"-coupled_mg_levels_sub_pc_factor_levels", "1"}, {"-coupled_mg_levels_sub_pc_factor_shift_type", "nonzero"}};
       for (const auto& [name, value] : smoother) {
