@@ -27,8 +27,19 @@ particles' kinetic energy under 1% of the input, rotational kinetic energy domin
 fluidization and translational after. The scene must have [dem] energy_budget = true and an
 [[output.monitors]] entry on the inlet patch (the example has both).
 
+Variants (--variant, each in its own out/<variant>/; the default, "column", in out/):
+  walls   the same column with the box's sides as frictional walls instead of periodic (the
+          spheres meet the sand's own material there, the two-fluid model's solids no-slip),
+          and the steps carried on to 500 Pa (i = 3.2): seed 003 found fluidization later with
+          walls, above i = 1.89. Checked: each engine's bed holds past the periodic column's
+          critical gradient (out/<engine>/protocol.csv of a "column" run) and fails within the
+          steps; the paper's 1.89 reported beside (its column is 16 mm wide, ours 8 mm).
+  paper   the paper's column: 16 x 16 mm, 32 mm of sand under 16 mm of water, 4 x 4 x 12 cells,
+          the steps' pressures doubled (the same gradients), about 15,000 spheres: some hours.
+
 Usage:
-  python3 validation/upward_seepage/run.py [--scene FILE] [--engines cfd-dem,tfm] [--no-run]
+  python3 validation/upward_seepage/run.py [--scene FILE] [--engines cfd-dem,tfm]
+                                           [--variant column|walls|paper] [--no-run]
 QUICKSAND=path runs another build; --no-run only summarises the runs already in out/.
 """
 import argparse
@@ -51,9 +62,41 @@ QUICKSAND = os.environ.get("QUICKSAND", os.path.join(ROOT, "build", "quicksand")
 OUT = os.path.join(HERE, "out")
 
 
-def run(engine, scene_file):
+def substitute(text, pattern, replacement, what):
+    """text with the one match of pattern replaced; the scene not being the example's form stops it."""
+    new, count = re.subn(pattern, replacement, text, count=1, flags=re.M)
+    if count != 1:
+        sys.exit(f"--variant: the scene has no line matching {pattern!r} ({what}); give the example's form")
+    return new
+
+
+def variant_text(text, variant):
+    """The scene text of a variant of the example column (see the module's doc)."""
+    if variant == "walls":
+        text = substitute(text, r'^periodic = \["x", "y"\].*$', 'periodic = []                     # the sides are walls', "periodic sides")
+        text = substitute(text, r'^solids = "free-slip".*$', 'solids = "no-slip"                # frictional walls', "[walls] solids")
+        text = substitute(text, r'^pressures = \[(.*)\]', r'pressures = [\1, 320.0, 360.0, 400.0, 450.0, 500.0]', "protocol pressures")
+    elif variant == "paper":
+        text = substitute(text, r'^length = \[0.008, 0.008, 0.024\]', 'length = [0.016, 0.016, 0.048]', "domain length")
+        text = substitute(text, r'^cells = \[2, 2, 6\]', 'cells = [4, 4, 12]', "mesh cells")
+        text = substitute(text, r'^max = \[0.008, 0.008, 0.016\]\neps_s', 'max = [0.016, 0.016, 0.032]\neps_s', "the sand region")
+        text = substitute(text, r'^from = \[0.004, 0.004, 0.0\]', 'from = [0.008, 0.008, 0.0]', "the probe's start")
+        text = substitute(text, r'^to = \[0.004, 0.004, 0.024\]', 'to = [0.008, 0.008, 0.048]', "the probe's end")
+        text = substitute(text, r'^points = 25', 'points = 49', "the probe's points")
+        text = substitute(text, r'^max = \[0.008, 0.008, 0.008\]', 'max = [0.016, 0.016, 0.016]', "the lower region")
+        text = substitute(text, r'^min = \[0.0, 0.0, 0.008\]\nmax = \[0.008, 0.008, 0.016\]',
+                          'min = [0.0, 0.0, 0.016]\nmax = [0.016, 0.016, 0.032]', "the upper region")
+        match = re.search(r'^pressures = \[(.*)\]', text, flags=re.M)
+        if not match:
+            sys.exit("--variant paper: the scene has no protocol pressures")
+        doubled = ", ".join(f"{2 * float(p):.1f}" for p in match.group(1).split(","))
+        text = text[:match.start()] + f"pressures = [{doubled}]" + text[match.end():]
+    return text
+
+
+def run(engine, scene_file, variant):
     directory = os.path.join(OUT, engine)
-    text = open(scene_file).read()
+    text = variant_text(open(scene_file).read(), variant)
     text = re.sub(r'\ndirectory = "[^"]*"', f'\ndirectory = "{directory}"', text)
     scene = os.path.join(OUT, f"scene_{engine}.toml")
     os.makedirs(OUT, exist_ok=True)
@@ -296,15 +339,20 @@ def plot_energy(pyplot, budget, dem):
 
 
 def main():
+    global OUT
     parser = argparse.ArgumentParser()
     parser.add_argument("--scene", default=SCENE)
     parser.add_argument("--engines", default="cfd-dem,tfm")
+    parser.add_argument("--variant", choices=["column", "walls", "paper"], default="column")
     parser.add_argument("--no-run", action="store_true")
     args = parser.parse_args()
     engines = args.engines.split(",")
+    column_out = OUT
+    if args.variant != "column":
+        OUT = os.path.join(OUT, args.variant)
     if not args.no_run:
         for engine in engines:
-            run(engine, args.scene)
+            run(engine, args.scene, args.variant)
 
     steps = {e: read_csv(os.path.join(OUT, e, "protocol.csv")) for e in engines if os.path.exists(os.path.join(OUT, e, "protocol.csv"))}
     start = {}
@@ -350,17 +398,36 @@ def main():
         i_terzaghi = 1.65 * (1 - n0)
         failed = [r for r in s if r["failed"]]
         held = [r for r in s if not r["failed"]]
-        if held:
-            checks.append(Check(f"{e}: last step held, gradient", held[-1]["gradient"], i_terzaghi, terzaghi_source, "at most"))
         if failed:
             failed_step[e] = int(failed[0]["step"])
-            checks.append(Check(f"{e}: first step failed, gradient", failed[0]["gradient"], i_terzaghi, terzaghi_source, "at least"))
+        if args.variant == "walls":
+            # The walls' friction carries part of the bed's weight, so the bed outlasts the
+            # periodic column: judged against that column's run where there is one.
+            periodic = os.path.join(column_out, e, "protocol.csv")
+            periodic_failed = [r for r in read_csv(periodic) if r["failed"]] if os.path.exists(periodic) else []
+            if held and periodic_failed:
+                checks.append(Check(f"{e}: last step held with walls, gradient", held[-1]["gradient"], periodic_failed[0]["gradient"],
+                                    "the periodic column's critical gradient (out/" + e + "/protocol.csv of this script's column run)",
+                                    "at least"))
+            elif not periodic_failed:
+                notes.append(f"- {e}: no periodic column run in {column_out} to judge the walls against (run the column first)")
+            if not failed:
+                checks.append(Check(f"{e}: the walled bed failed within the protocol", 0.0, 1.0, "the protocol's steps to i = 3.2", "absolute"))
+            checks.append(Check(f"{e}: critical gradient with walls against the paper's", failed[0]["gradient"] if failed else float("nan"),
+                                1.89, "seed 003: fluidization above i = 1.89 with stiff frictional walls, in its 16 mm column "
+                                "(ours 8 mm, where the walls carry more of the bed), reported", "reported"))
         else:
-            checks.append(Check(f"{e}: the bed failed within the protocol", 0.0, 1.0, "the protocol's steps pass Terzaghi's i_c", "absolute"))
-        # The paper's column: 16 mm wide, 12,309 spheres, its own packing; ours is another.
-        checks.append(Check(f"{e}: critical gradient against the paper's", failed[0]["gradient"] if failed else float("nan"), 1.47,
-                            "seed 003 (LIGGGHTS + OpenFOAM): not at matched settings (its column is 16 mm wide and packed by "
-                            "its own settling), reported", "reported"))
+            if held:
+                checks.append(Check(f"{e}: last step held, gradient", held[-1]["gradient"], i_terzaghi, terzaghi_source, "at most"))
+            if failed:
+                checks.append(Check(f"{e}: first step failed, gradient", failed[0]["gradient"], i_terzaghi, terzaghi_source, "at least"))
+            else:
+                checks.append(Check(f"{e}: the bed failed within the protocol", 0.0, 1.0, "the protocol's steps pass Terzaghi's i_c", "absolute"))
+            # The paper's column: 16 mm wide, 12,309 spheres, its own packing.
+            matched = "at the paper's column size, packed by our settling" if args.variant == "paper" else \
+                "not at matched settings (its column is 16 mm wide and packed by its own settling)"
+            checks.append(Check(f"{e}: critical gradient against the paper's", failed[0]["gradient"] if failed else float("nan"), 1.47,
+                                f"seed 003 (LIGGGHTS + OpenFOAM): {matched}, reported", "reported"))
         darcy = [r for r in held if r["settled"]]
         if darcy:
             conductivity = sum(r["discharge_velocity"] / r["gradient"] for r in darcy) / len(darcy)
@@ -384,7 +451,7 @@ def main():
 
     budget, dem_rows = None, None
     if "cfd-dem" in steps:
-        with open(args.scene, "rb") as f:
+        with open(os.path.join(OUT, "scene_cfd-dem.toml") if os.path.exists(os.path.join(OUT, "scene_cfd-dem.toml")) else args.scene, "rb") as f:
             scene = tomllib.load(f)
         budget, dem_rows = energy_budget(os.path.join(OUT, "cfd-dem"), scene)
         energy, energy_notes = energy_checks(budget, scene, dem_rows)
