@@ -425,34 +425,71 @@ DemEngine::DemEngine(DemSettings settings, Particles particles, std::vector<Clum
   if (settings_.energy_budget) begin_budget();
 }
 
-void DemEngine::refuse_with_clumps(const char* what) const {
-  if (!clumps_.empty())
-    throw std::logic_error(std::string("DEM: ") + what + " is not supported with clumps yet (a checkpoint keeps spheres, not the " +
-                           "clumps' orientations and angular momenta)");
-}
-
-void DemEngine::prepare_checkpoint() {
-  refuse_with_clumps("a checkpoint");
-  rebuild_neighbour_list(settings_.sort_every > 0);
-}
+void DemEngine::prepare_checkpoint() { rebuild_neighbour_list(settings_.sort_every > 0); }
 
 void DemEngine::resume(const Resume& saved) {
-  refuse_with_clumps("resuming from a checkpoint");
+  if (!clumps_.empty())
+    throw std::logic_error("DEM: resuming an engine made with clumps of its own; make it from the saved spheres alone, and give "
+                           "the saved clumps in Resume::clumps");
   if (saved.wall_positions.size() != walls_.size() || saved.force.size() != particles_.size() || saved.torque.size() != particles_.size())
     throw std::invalid_argument("DEM: a checkpoint of " + std::to_string(saved.force.size()) + " spheres and " +
                                 std::to_string(saved.wall_positions.size()) + " walls, for an engine of " + std::to_string(particles_.size()) +
                                 " spheres and " + std::to_string(walls_.size()) + " walls");
   time_ = saved.time;
   for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].position = saved.wall_positions[w];
+  if (!saved.clumps.empty()) resume_clumps(saved.clumps);
   statistics_ = saved.statistics;
   list_.restore_build_count(saved.list_builds);
   particles_.force = saved.force;
   particles_.torque = saved.torque;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    clumps_[c].force = saved.clumps[c].force;
+    clumps_[c].torque = saved.clumps[c].torque;
+  }
   set_springs(saved.springs);
   if (settings_.energy_budget) {
     if (!saved.budget) throw std::invalid_argument("DEM: a checkpoint without the energy budget, for an engine that keeps one");
     budget_ = *saved.budget;
   }
+}
+
+void DemEngine::resume_clumps(const std::vector<ClumpState>& saved) {
+  const std::size_t n = particles_.size();
+  std::vector<int> owner(n, -1);
+  for (std::size_t c = 0; c < saved.size(); ++c) {
+    const ClumpState& clump = saved[c];
+    const std::string which = "DEM: saved clump " + std::to_string(c);
+    const std::size_t members = clump.members.size();
+    if (members == 0) throw std::invalid_argument(which + " has no members");
+    if (clump.body_offsets.size() != members || clump.offsets.size() != members || clump.images.size() != members)
+      throw std::invalid_argument(which + " has " + std::to_string(members) + " members but " + std::to_string(clump.body_offsets.size()) +
+                                  " body offsets, " + std::to_string(clump.offsets.size()) + " offsets and " +
+                                  std::to_string(clump.images.size()) + " images");
+    for (std::size_t i : clump.members) {
+      if (i >= n) throw std::invalid_argument(which + " names sphere " + std::to_string(i) + " of " + std::to_string(n));
+      if (owner[i] >= 0)
+        throw std::invalid_argument(which + " names sphere " + std::to_string(i) + ", a member of saved clump " + std::to_string(owner[i]));
+      if (!std::isfinite(particles_.inertia[i]))
+        throw std::invalid_argument(which + " names sphere " + std::to_string(i) + ", which is held from turning");
+      owner[i] = static_cast<int>(c);
+    }
+    if (!(clump.mass > 0.0) || !(clump.principal_moments.minCoeff() > 0.0) || !(clump.member_mass > 0.0))
+      throw std::invalid_argument(which + ": its mass, its members' mass and its principal moments must be positive");
+  }
+  clumps_ = saved;
+  index_clump_members();
+  // The list again, without the pairs inside a clump, from unloaded springs as at construction:
+  // resume() sets the saved ones after.
+  for (Vector3& spring : list_.springs()) spring.setZero();
+  build_list({});
+  // The evaluation at construction took the members for free spheres. Without the external
+  // force, as there: resume() sets the saved forces after, and the external force's caller (the
+  // fluid) may not be restored yet.
+  ExternalForce external = std::move(external_force_);
+  external_force_ = nullptr;
+  measure_next_ = true;
+  evaluate_forces(0.0);
+  external_force_ = std::move(external);
 }
 
 bool DemEngine::sort_due() const {

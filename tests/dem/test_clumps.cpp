@@ -1,11 +1,13 @@
 // Rigid clumps: a free body's rotation, a body at rest on a floor, an impact at one end against
 // the rigid-body impulse solution, no contacts inside a clump, momentum across a collision,
-// threads, sorting, periodic wrapping, and what is refused.
+// threads, sorting, periodic wrapping, a checkpoint and restart, and what is refused.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "quicksand/closures/contact.hpp"
 #include "quicksand/dem/clump.hpp"
@@ -674,9 +676,6 @@ TEST_CASE("what clumps do not support yet is refused", "[dem][clumps]") {
     CHECK_THROWS_WITH(DemEngine(settings, held, {Clump{{0, 1}, {}}}), Catch::Contains("held from turning"));
   }
   DemEngine engine(settings, p, {Clump{{0, 1}, {}}});
-  CHECK_THROWS_AS(engine.prepare_checkpoint(), std::logic_error);
-  CHECK_THROWS_WITH(engine.prepare_checkpoint(), Catch::Contains("a checkpoint is not supported with clumps"));
-  CHECK_THROWS_WITH(engine.resume(DemEngine::Resume{}), Catch::Contains("resuming from a checkpoint is not supported with clumps"));
   std::vector<bool> member(3, false);
   member[engine.clumps()[0].members[1]] = true;
   CHECK_THROWS_WITH(engine.remove_spheres(member), Catch::Contains("is a member of clump 0"));
@@ -686,4 +685,123 @@ TEST_CASE("what clumps do not support yet is refused", "[dem][clumps]") {
   CHECK(engine.remove_spheres(free) == 1);
   for (std::size_t i : engine.clumps()[0].members) CHECK(engine.particles().id[i] < 2);
   engine.run(10);
+}
+
+namespace {
+
+// What a checkpoint keeps of an engine after prepare_checkpoint(), as CfdDem::save keeps it.
+DemEngine::Resume checkpoint_of(const DemEngine& engine) {
+  DemEngine::Resume saved;
+  saved.time = engine.time();
+  saved.springs = engine.contact_history();
+  for (const PlaneWall& wall : engine.walls()) saved.wall_positions.push_back(wall.position);
+  saved.statistics = engine.statistics();
+  saved.list_builds = engine.neighbour_list().builds();
+  saved.force = engine.particles().force;
+  saved.torque = engine.particles().torque;
+  if (engine.settings().energy_budget) saved.budget = engine.budget_state();
+  saved.clumps = engine.clumps();
+  return saved;
+}
+
+}  // namespace
+
+TEST_CASE("clumps continued from a checkpoint repeat the uninterrupted run bit for bit", "[dem][clumps][restart]") {
+  // Clumps and spheres falling onto a floor in a box periodic across, with the list rebuilt every
+  // few steps: at the checkpoint the bodies touch each other and the floor, some clumps straddle
+  // a periodic face (members on both sides, held at their images), and the spheres have been
+  // sorted. The uninterrupted run checkpoints too (prepare_checkpoint rebuilds its list, as a
+  // running CFD-DEM run does at each checkpoint); the restarted engine is made from the saved
+  // spheres alone and given the rest by resume().
+  const ClumpScene scene = falling_clumps();
+  const long steps = 8000;  // 40 ms each side of the checkpoint: the bodies land on the floor and on each other
+  for (const int sort_every : {1, 0})
+    for (const bool budget : {false, true}) {
+      CAPTURE(sort_every, budget);
+      DemSettings settings = scene.settings;
+      settings.sort_every = sort_every;
+      settings.skin = 0.1e-3;
+      settings.energy_budget = budget;
+      DemEngine uninterrupted(settings, scene.spheres, scene.clumps);
+      uninterrupted.run(steps);
+      uninterrupted.prepare_checkpoint();
+      REQUIRE(uninterrupted.contact_count() > 5);
+      REQUIRE((uninterrupted.statistics().sorts > 5) == (sort_every > 0));
+      std::size_t straddling = 0;
+      for (const ClumpState& clump : uninterrupted.clumps())
+        straddling += std::any_of(clump.images.begin(), clump.images.end(), [](const Vector3& image) { return !image.isZero(0.0); });
+      REQUIRE(straddling > 0);
+      const Particles saved_spheres = uninterrupted.particles();
+      const DemEngine::Resume saved = checkpoint_of(uninterrupted);
+
+      DemEngine restarted(settings, saved_spheres);
+      restarted.resume(saved);
+      CHECK(restarted.contact_count() == uninterrupted.contact_count());
+      uninterrupted.run(steps);
+      restarted.run(steps);
+
+      const Particles& a = uninterrupted.particles();
+      const Particles& b = restarted.particles();
+      CHECK(restarted.time() == uninterrupted.time());
+      CHECK(b.id == a.id);
+      CHECK(b.position == a.position);
+      CHECK(b.velocity == a.velocity);
+      CHECK(b.angular_velocity == a.angular_velocity);
+      CHECK(b.force == a.force);
+      CHECK(b.torque == a.torque);
+      REQUIRE(restarted.clumps().size() == uninterrupted.clumps().size());
+      for (std::size_t c = 0; c < restarted.clumps().size(); ++c) {
+        const ClumpState& one = uninterrupted.clumps()[c];
+        const ClumpState& two = restarted.clumps()[c];
+        CAPTURE(c);
+        CHECK(two.members == one.members);
+        CHECK(two.position == one.position);
+        CHECK(two.velocity == one.velocity);
+        CHECK(two.orientation.coeffs() == one.orientation.coeffs());
+        CHECK(two.angular_momentum == one.angular_momentum);
+        CHECK(two.images == one.images);
+      }
+      CHECK(restarted.statistics().list_builds == uninterrupted.statistics().list_builds);
+      CHECK(restarted.statistics().sorts == uninterrupted.statistics().sorts);
+      CHECK(restarted.neighbour_list().builds() == uninterrupted.neighbour_list().builds());
+      if (budget) {
+        CHECK(restarted.budget_state().to_values() == uninterrupted.budget_state().to_values());
+        const EnergyBudget one = uninterrupted.energy_budget(), two = restarted.energy_budget();
+        CHECK(two.gravity_work == one.gravity_work);
+        CHECK(two.normal_damping == one.normal_damping);
+        CHECK(two.tangential_dissipation == one.tangential_dissipation);
+        CHECK(two.rolling_dissipation == one.rolling_dissipation);
+        CHECK(two.residual(restarted.mechanical_energy()) == one.residual(uninterrupted.mechanical_energy()));
+      }
+    }
+}
+
+TEST_CASE("a restart's clumps that do not fit the spheres or the engine are refused", "[dem][clumps][restart]") {
+  const ClumpScene scene = falling_clumps();
+  DemEngine engine(scene.settings, scene.spheres, scene.clumps);
+  engine.run(10);
+  engine.prepare_checkpoint();
+  const DemEngine::Resume saved = checkpoint_of(engine);
+  const Particles spheres = engine.particles();
+  // An engine made with clumps of its own placed its members from a principal frame found anew.
+  {
+    DemEngine with_clumps(scene.settings, spheres, scene.clumps);
+    CHECK_THROWS_AS(with_clumps.resume(saved), std::logic_error);
+  }
+  const auto refused = [&](const DemEngine::Resume& broken, const std::string& message) {
+    DemEngine fresh(scene.settings, spheres);
+    CHECK_THROWS_WITH(fresh.resume(broken), Catch::Contains(message));
+  };
+  DemEngine::Resume broken = saved;
+  broken.clumps[3].members[1] = spheres.size();
+  refused(broken, "saved clump 3 names sphere " + std::to_string(spheres.size()) + " of " + std::to_string(spheres.size()));
+  broken = saved;
+  broken.clumps[4].members[0] = broken.clumps[2].members[1];
+  refused(broken, "a member of saved clump 2");
+  broken = saved;
+  broken.clumps[1].images.pop_back();
+  refused(broken, "saved clump 1 has 2 members but 2 body offsets, 2 offsets and 1 images");
+  broken = saved;
+  broken.clumps[0].principal_moments[0] = 0.0;
+  refused(broken, "saved clump 0: its mass, its members' mass and its principal moments must be positive");
 }

@@ -249,12 +249,14 @@ class DemEngine {
   // Checkpoint and restart. prepare_checkpoint() rebuilds the neighbour list now, sorting the
   // spheres if the settings sort at all, as an engine made from the saved spheres does at its
   // construction: the two then list the same pairs in the same order, and the sort being stable,
-  // the same spheres in the same order. resume() gives such an engine (made from the saved spheres,
-  // without a contact history) the saved time, wall positions and counters, the saved springs as
+  // the same spheres in the same order (so a clump's member indices hold in both). The rebuild
+  // wraps the clumps' centres and members and sets the members' images afresh, which the saved
+  // clumps keep. resume() gives such an engine (made from the saved spheres alone, without a
+  // contact history or clumps) the saved time, wall positions and counters, the saved springs as
   // they were (a force evaluation would turn them into the tangent plane once more, which moves
   // them by round-off), and the saved last forces and torques, which its own evaluation at
-  // construction made without the external force. Neither with clumps yet (std::logic_error): a
-  // checkpoint keeps spheres, not the clumps' orientation and angular momentum.
+  // construction made without the external force. The run then goes on as the saved one, bit for
+  // bit.
   void prepare_checkpoint();
   // The energy budget's running sums as a checkpoint keeps them: the works of the force's parts in
   // the spheres' frame up to now (done) and those of the first half kick of the next step (pending,
@@ -284,7 +286,19 @@ class DemEngine {
     long list_builds = 0;                // the neighbour list's own count
     std::vector<Vector3> force, torque;  // per sphere, in the saved order
     std::optional<BudgetState> budget;   // with the energy budget on (required then)
+    // The clumps as clumps() held them after prepare_checkpoint(), every member of ClumpState as it
+    // was: a clump made again from its members (make_clump_state) would find its principal frame,
+    // and the members' positions set from it, to round-off only. Their member indices are into the
+    // saved spheres.
+    std::vector<ClumpState> clumps;
   };
+  // With saved clumps the engine takes them as they are, lists its pairs again without the pairs
+  // inside a clump, and evaluates the forces once more as at construction (the contact count and
+  // the measurement then are the clumps', not those of their members as free spheres). An engine
+  // made with clumps of its own is refused (std::logic_error): its members were placed from a new
+  // principal frame, not where the saved run had them. A saved clump that does not fit the
+  // spheres (a member out of range or in two clumps, its arrays not one entry per member, a mass
+  // or principal moment not positive) is std::invalid_argument.
   void resume(const Resume& saved);
   const BudgetState& budget_state() const { return budget_; }
 
@@ -353,7 +367,9 @@ class DemEngine {
   // body_of_ and contact_mass_ from the clumps' members (after their indices changed).
   void index_clump_members();
   bool is_member(std::size_t i) const { return !body_of_.empty() && body_of_[i] >= 0; }
-  void refuse_with_clumps(const char* what) const;
+  // resume()'s clumps: checked against the spheres, taken as saved, the list built without their
+  // inner pairs and the forces evaluated (without the external force, as at construction).
+  void resume_clumps(const std::vector<ClumpState>& saved);
   // The springs of `history` given to the listed pairs and wall contacts they name, as saved
   // (a force evaluation turns them into the tangent plane, which a spring at rest is already in).
   void set_springs(const ContactHistory& history);
