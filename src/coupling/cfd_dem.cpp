@@ -1,13 +1,15 @@
 #include "quicksand/coupling/cfd_dem.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace quicksand::coupling {
 
 CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles,
-               const dem::ContactHistory& history)
-    : fluid_(comm, scene), dem_(std::move(settings), std::move(particles)) {
+               const dem::ContactHistory& history, std::vector<dem::Clump> clumps)
+    : fluid_(comm, scene), dem_(std::move(settings), std::move(particles), std::move(clumps)) {
   for (int a = 0; a < 3; ++a) {
     periodic_[static_cast<std::size_t>(a)] = scene.domain.periodic[static_cast<std::size_t>(a)];
     low_[a] = scene.domain.origin[static_cast<std::size_t>(a)];
@@ -61,6 +63,29 @@ template <class T> std::vector<T> values_of(const io::CheckpointRecord& record, 
   return out;
 }
 
+// The values of `name`, which must hold `per` for each of `count` things (`what`).
+const std::vector<double>& sized(const io::CheckpointRecord& record, const std::string& name, std::size_t per, std::size_t count,
+                                 const std::string& what) {
+  const std::vector<double>& values = record.numbers(name);
+  if (values.size() != per * count)
+    throw std::runtime_error(record.file.string() + ": the checkpoint's " + name + " holds " + std::to_string(values.size()) +
+                             " values for " + std::to_string(count) + " " + what + " (" + std::to_string(per) + " each)");
+  return values;
+}
+dem::Vector3 vector_at(const std::vector<double>& values, std::size_t k) { return {values[3 * k], values[3 * k + 1], values[3 * k + 2]}; }
+
+// A count or an index as the record holds it: a whole number in [low, high).
+std::size_t whole_number(const io::CheckpointRecord& record, const std::string& name, double value, double low, double high,
+                         const std::string& what) {
+  if (!(value >= low && value < high && value == std::floor(value))) {
+    std::ostringstream text;
+    text.precision(17);
+    text << value;
+    throw std::runtime_error(record.file.string() + ": the checkpoint's " + name + " holds " + text.str() + " as " + what);
+  }
+  return static_cast<std::size_t>(value);
+}
+
 }  // namespace
 
 void CfdDem::save(io::CheckpointRecord& record) {
@@ -97,6 +122,107 @@ void CfdDem::save(io::CheckpointRecord& record) {
   // The energy budget's sums go on from where they stood (the scene's energy_budget is part of
   // the scene a restart must match, so a checkpoint has them where the run needs them).
   if (dem_.settings().energy_budget) record.set("dem.energy_budget", dem_.budget_state().to_values());
+  // The clumps whole, as the engine resumes them (the datasets are listed in cfd_dem.hpp); none
+  // written without clumps, as a checkpoint of a run without them always was.
+  const std::vector<dem::ClumpState>& clumps = dem_.clumps();
+  if (clumps.empty()) return;
+  std::vector<double> member_count, members, body_offsets, offsets, images, mass, member_mass, moments, orientation, position,
+      velocity, angular_momentum, force, torque, member_mass_moment;
+  const auto add = [](std::vector<double>& out, const dem::Vector3& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
+  for (const dem::ClumpState& c : clumps) {
+    member_count.push_back(static_cast<double>(c.members.size()));
+    for (std::size_t k = 0; k < c.members.size(); ++k) {
+      members.push_back(static_cast<double>(c.members[k]));
+      add(body_offsets, c.body_offsets[k]);
+      add(offsets, c.offsets[k]);
+      add(images, c.images[k]);
+    }
+    mass.push_back(c.mass);
+    member_mass.push_back(c.member_mass);
+    add(moments, c.principal_moments);
+    orientation.insert(orientation.end(), {c.orientation.w(), c.orientation.x(), c.orientation.y(), c.orientation.z()});
+    add(position, c.position);
+    add(velocity, c.velocity);
+    add(angular_momentum, c.angular_momentum);
+    add(force, c.force);
+    add(torque, c.torque);
+    add(member_mass_moment, c.member_mass_moment);
+  }
+  record.set("dem.clump_member_count", std::move(member_count));
+  record.set("dem.clump_members", std::move(members));
+  record.set("dem.clump_body_offsets", std::move(body_offsets));
+  record.set("dem.clump_offsets", std::move(offsets));
+  record.set("dem.clump_images", std::move(images));
+  record.set("dem.clump_mass", std::move(mass));
+  record.set("dem.clump_member_mass", std::move(member_mass));
+  record.set("dem.clump_principal_moments", std::move(moments));
+  record.set("dem.clump_orientation", std::move(orientation));
+  record.set("dem.clump_position", std::move(position));
+  record.set("dem.clump_velocity", std::move(velocity));
+  record.set("dem.clump_angular_momentum", std::move(angular_momentum));
+  record.set("dem.clump_force", std::move(force));
+  record.set("dem.clump_torque", std::move(torque));
+  record.set("dem.clump_member_mass_moment", std::move(member_mass_moment));
+}
+
+std::vector<dem::ClumpState> CfdDem::saved_clumps(const io::CheckpointRecord& record, std::size_t spheres) {
+  std::vector<dem::ClumpState> clumps;
+  if (!record.has("dem.clump_member_count")) return clumps;
+  const std::vector<double>& member_count = record.numbers("dem.clump_member_count");
+  const std::size_t count = member_count.size();
+  std::size_t members = 0;
+  for (double m : member_count)
+    members += whole_number(record, "dem.clump_member_count", m, 1.0, static_cast<double>(spheres) + 1.0, "a clump's member count");
+  const std::vector<double>& indices = sized(record, "dem.clump_members", 1, members, "clump members");
+  const std::vector<double>& body_offsets = sized(record, "dem.clump_body_offsets", 3, members, "clump members");
+  const std::vector<double>& offsets = sized(record, "dem.clump_offsets", 3, members, "clump members");
+  const std::vector<double>& images = sized(record, "dem.clump_images", 3, members, "clump members");
+  const std::vector<double>& mass = sized(record, "dem.clump_mass", 1, count, "clumps");
+  const std::vector<double>& member_mass = sized(record, "dem.clump_member_mass", 1, count, "clumps");
+  const std::vector<double>& moments = sized(record, "dem.clump_principal_moments", 3, count, "clumps");
+  const std::vector<double>& orientation = sized(record, "dem.clump_orientation", 4, count, "clumps");
+  const std::vector<double>& position = sized(record, "dem.clump_position", 3, count, "clumps");
+  const std::vector<double>& velocity = sized(record, "dem.clump_velocity", 3, count, "clumps");
+  const std::vector<double>& angular_momentum = sized(record, "dem.clump_angular_momentum", 3, count, "clumps");
+  const std::vector<double>& force = sized(record, "dem.clump_force", 3, count, "clumps");
+  const std::vector<double>& torque = sized(record, "dem.clump_torque", 3, count, "clumps");
+  const std::vector<double>& member_mass_moment = sized(record, "dem.clump_member_mass_moment", 3, count, "clumps");
+  const auto refuse = [&](const std::string& name, std::size_t c, const std::string& problem) {
+    throw std::runtime_error(record.file.string() + ": the checkpoint's " + name + ": clump " + std::to_string(c) + " " + problem);
+  };
+  std::vector<long> owner(spheres, -1);
+  clumps.resize(count);
+  std::size_t next = 0;  // the first member of clump c in the per-member datasets
+  for (std::size_t c = 0; c < count; ++c) {
+    dem::ClumpState& s = clumps[c];
+    const std::size_t size = static_cast<std::size_t>(member_count[c]);
+    for (std::size_t k = next; k < next + size; ++k) {
+      const std::size_t i = whole_number(record, "dem.clump_members", indices[k], 0.0, static_cast<double>(spheres),
+                                         "the index of one of " + std::to_string(spheres) + " spheres");
+      if (owner[i] >= 0) refuse("dem.clump_members", c, "names sphere " + std::to_string(i) + " of clump " + std::to_string(owner[i]));
+      owner[i] = static_cast<long>(c);
+      s.members.push_back(i);
+      s.body_offsets.push_back(vector_at(body_offsets, k));
+      s.offsets.push_back(vector_at(offsets, k));
+      s.images.push_back(vector_at(images, k));
+    }
+    next += size;
+    s.mass = mass[c];
+    s.member_mass = member_mass[c];
+    if (!(s.mass > 0.0)) refuse("dem.clump_mass", c, "has a mass that is not positive");
+    if (!(s.member_mass > 0.0)) refuse("dem.clump_member_mass", c, "has a members' mass that is not positive");
+    s.principal_moments = vector_at(moments, c);
+    if (!(s.principal_moments.minCoeff() > 0.0)) refuse("dem.clump_principal_moments", c, "has a principal moment that is not positive");
+    s.orientation = Eigen::Quaterniond(orientation[4 * c], orientation[4 * c + 1], orientation[4 * c + 2], orientation[4 * c + 3]);
+    if (!(std::abs(s.orientation.squaredNorm() - 1.0) < 1e-9)) refuse("dem.clump_orientation", c, "is not a unit quaternion");
+    s.position = vector_at(position, c);
+    s.velocity = vector_at(velocity, c);
+    s.angular_momentum = vector_at(angular_momentum, c);
+    s.force = vector_at(force, c);
+    s.torque = vector_at(torque, c);
+    s.member_mass_moment = vector_at(member_mass_moment, c);
+  }
+  return clumps;
 }
 
 dem::Particles CfdDem::saved_particles(const io::CheckpointRecord& record) {
@@ -140,6 +266,7 @@ void CfdDem::resume(const io::CheckpointRecord& record) {
   saved.force = vectors_of(record, "dem.force", n);
   saved.torque = vectors_of(record, "dem.torque", n);
   saved.springs = saved_contacts(record);
+  saved.clumps = saved_clumps(record, n);
   if (dem_.settings().energy_budget) {
     try {
       saved.budget = dem::DemEngine::BudgetState::from_values(record.numbers("dem.energy_budget"));

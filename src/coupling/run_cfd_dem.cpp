@@ -243,7 +243,8 @@ class CfdDemEngine final : public run::Engine {
       const io::CheckpointRecord& checkpoint = *start.checkpoint;
       try {
         packing_.particles = CfdDem::saved_particles(checkpoint);
-        CfdDem::saved_contacts(checkpoint);  // read here for its message; resume() sets the springs
+        CfdDem::saved_contacts(checkpoint);  // read here for their messages; resume() sets the springs and clumps
+        CfdDem::saved_clumps(checkpoint, packing_.particles.size());
       } catch (const std::runtime_error& error) {
         throw InputError({file}, "--restart", checkpoint.file.string(), std::string("cannot restart from it: ") + error.what(),
                          "the checkpoint.h5 of a CFD-DEM run of this scene");

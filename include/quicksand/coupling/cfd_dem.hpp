@@ -13,9 +13,10 @@ namespace quicksand::coupling {
 
 class CfdDem {
  public:
-  // `history`: the particles' contact springs (a saved packing's).
+  // `history`: the particles' contact springs (a saved packing's); `clumps`: spheres joined into
+  // rigid bodies (dem::DemEngine's constructor).
   CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles,
-         const dem::ContactHistory& history = {});
+         const dem::ContactHistory& history = {}, std::vector<dem::Clump> clumps = {});
   // The engine's external force refers to this object: it stays where it was made.
   CfdDem(const CfdDem&) = delete;
   CfdDem& operator=(const CfdDem&) = delete;
@@ -30,13 +31,33 @@ class CfdDem {
   // Checkpoint and restart. save() records the spheres (every array, in the engine's order after
   // DemEngine::prepare_checkpoint), their contact springs, the engine's time, counters and walls,
   // and the spheres taken out; the fluid's state goes in checkpoint_vectors(). A restart makes
-  // the run with saved_particles() (and no contact history: resume() sets the springs as saved),
-  // fills checkpoint_vectors() from the file, and calls resume(): the run then goes on as the
-  // saved one does, step for step.
+  // the run with saved_particles() (and no contact history and no clumps: resume() sets the
+  // springs and the clumps as saved), fills checkpoint_vectors() from the file, and calls
+  // resume(): the run then goes on as the saved one does, step for step.
+  //
+  // The clumps, when there are any, are saved whole (dem::DemEngine::Resume::clumps), with C
+  // clumps of M members in all, members listed clump after clump:
+  //   dem.clump_member_count  C    members of each clump
+  //   dem.clump_members       M    their sphere indices, in the saved order of the spheres
+  //   dem.clump_body_offsets  3M   x_i - x_c in the body frame [m]
+  //   dem.clump_offsets       3M   x_i - x_c in the space frame [m]
+  //   dem.clump_images        3M   each member's periodic image at the last list build [m]
+  //   dem.clump_mass, dem.clump_member_mass                 C    M, and the members' sum [kg]
+  //   dem.clump_principal_moments                           3C   I_1, I_2, I_3 [kg m2]
+  //   dem.clump_orientation                                 4C   the unit quaternion w, x, y, z
+  //   dem.clump_position, dem.clump_velocity                3C   x_c [m], v_c [m/s]
+  //   dem.clump_angular_momentum                            3C   L [kg m2/s]
+  //   dem.clump_force, dem.clump_torque                     3C   the last force [N] and torque [N m]
+  //   dem.clump_member_mass_moment                          3C   sum m_i r_i, body frame [kg m]
+  // A checkpoint without them (of a run without clumps, or older) has no clumps.
   void save(io::CheckpointRecord& record);
   std::vector<io::CheckpointVector> checkpoint_vectors() { return fluid_.checkpoint_vectors(); }
   static dem::Particles saved_particles(const io::CheckpointRecord& record);
   static dem::ContactHistory saved_contacts(const io::CheckpointRecord& record);
+  // The saved clumps of a checkpoint of `spheres` spheres; std::runtime_error naming the file and
+  // the dataset for one that does not fit (a size, a member out of range or in two clumps, a
+  // count, mass or moment that is not positive).
+  static std::vector<dem::ClumpState> saved_clumps(const io::CheckpointRecord& record, std::size_t spheres);
   void resume(const io::CheckpointRecord& record);
 
   const ParticleFluid& fluid() const { return fluid_; }
