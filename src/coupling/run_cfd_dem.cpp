@@ -16,7 +16,7 @@
 #include "quicksand/io/field_writer.hpp"
 #include "quicksand/io/run_output.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
-#include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/protocol/pressure_protocol.hpp"
 #include "quicksand/run/run.hpp"
 
 namespace quicksand::coupling {
@@ -365,7 +365,13 @@ class CfdDemEngine final : public run::Engine {
       std::cout << " in CFD-DEM)";
     }
     std::cout << "; particles with the fields; dem.csv every " << scene_.dem.monitor_every << " s";
-    if (scene_.protocol.enabled) std::cout << "; protocol on " << scene_.protocol.patch << ", " << scene_.protocol.pressures.size() << " steps";
+    if (scene_.protocol.enabled) {
+      std::cout << "; protocol on " << scene_.protocol.patch << ", ";
+      if (scene_.protocol.kind == scene::ProtocolKind::ramped_pressure)
+        std::cout << "ramped at " << scene_.protocol.rate << " Pa/s to " << scene_.protocol.end_pressure << " Pa";
+      else
+        std::cout << scene_.protocol.pressures.size() << " steps";
+    }
     std::cout << "\n" << std::flush;
   }
   std::string summary(const run::RunTimes& times) const override {

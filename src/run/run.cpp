@@ -8,7 +8,7 @@
 #include "quicksand/errors.hpp"
 #include "quicksand/format.hpp"
 #include "quicksand/numerics/time_step_controller.hpp"
-#include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/protocol/pressure_protocol.hpp"
 
 namespace quicksand::run {
 namespace {
@@ -53,7 +53,7 @@ std::string run_scene(const scene::Scene& scene, const RunOptions& options, cons
 
   // The heave's reference is the bed at t = 0: a checkpoint keeps it.
   const double initial_height = checkpoint ? checkpoint->number("initial_height") : engine.bed().height;
-  std::optional<protocol::SteppedPressure> steps;
+  std::optional<protocol::PressureProtocol> steps;
   std::optional<protocol::ProtocolWriter> protocol_writer;
   const int vertical = scene.domain.dimension - 1;
   if (scene.protocol.enabled) {
@@ -99,7 +99,10 @@ std::string run_scene(const scene::Scene& scene, const RunOptions& options, cons
   };
   const numerics::ProgressLine progress(start.time.end, start_time);
   double last_progress = -1.0;
+  const bool ramped = steps && scene.protocol.kind == scene::ProtocolKind::ramped_pressure;
   while (!engine.finished()) {
+    // A ramp's pressure follows the clock: each step takes the pressure of its start.
+    if (ramped) engine.set_patch_pressure(scene.protocol.patch_index, steps->pressure_at(engine.time()));
     const StepTaken taken = engine.step();
     if (taken.gave_up) {
       // The engine is back at the start of the step that failed: the last good state.

@@ -714,12 +714,13 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.dem.energy_budget = de.boolean_or("energy_budget", false);
   de.finish();
 
-  // The stepped-pressure protocol.
+  // The pressure protocol: stepped or ramped.
   if (auto protocol_table = top.table_if("protocol")) {
     TableReader& pr = *protocol_table;
-    SteppedPressure& protocol = scene.protocol;
+    PressureProtocol& protocol = scene.protocol;
     protocol.enabled = true;
-    pr.choice("kind", {"stepped-pressure"});
+    protocol.kind = pr.choice("kind", {"stepped-pressure", "ramped-pressure"}) == "ramped-pressure" ? ProtocolKind::ramped_pressure
+                                                                                                   : ProtocolKind::stepped_pressure;
     protocol.patch = pr.text("patch");
     std::vector<std::string> pressure_patches;
     for (std::size_t i = 0; i < scene.patches.size(); ++i) {
@@ -739,27 +740,40 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
       pr.fail("patch", "\"" + protocol.patch + "\"",
               "the protocol's gradient is the excess pressure across the bed, and this patch's pressure is a gauge pressure",
               "a patch with pressure_reference = \"excess\"");
-    protocol.pressures = pr.numbers("pressures", 0, any_number("Pa"));
-    if (protocol.pressures.empty()) pr.fail("pressures", "[]", "no pressure steps", "one or more pressures [Pa], ascending");
-    for (std::size_t i = 1; i < protocol.pressures.size(); ++i)
-      if (!(protocol.pressures[i] > protocol.pressures[i - 1]))
-        pr.fail("pressures", value_list(protocol.pressures), "the pressures do not ascend", "each step's pressure above the last");
-    protocol.hold_min = pr.number_or("hold_min", 0.1, positive("s"));
-    protocol.hold_max = pr.number_or("hold_max", 10.0 * protocol.hold_min, positive("s"));
-    if (protocol.hold_max < protocol.hold_min)
-      pr.fail("hold_max", format_number(protocol.hold_max), "shorter than hold_min = " + format_number(protocol.hold_min), "hold_max >= hold_min");
-    // Seed 003 held each step until the fastest particle was below 6e-6 m/s.
-    protocol.settled_speed = pr.number_or("settled_speed", 6e-6, positive("m/s"));
-    protocol.steady_discharge = pr.number_or("steady_discharge", 0.01, positive("-"));
     protocol.failure_heave = pr.number_or("failure_heave", 0.1, positive("-, of the initial bed height"));
-    pr.finish();
-    const double end = protocol.hold_max * static_cast<double>(protocol.pressures.size());
-    if (scene.time.end < protocol.hold_min * static_cast<double>(protocol.pressures.size()))
-      top.fail("time", "end = " + format_number(scene.time.end),
-               "too short for the protocol's " + std::to_string(protocol.pressures.size()) + " steps of at least hold_min = " +
-                   format_number(protocol.hold_min) + " s",
-               "time.end of at least " + format_number(protocol.hold_min * static_cast<double>(protocol.pressures.size())) +
-                   " s (up to " + format_number(end) + " s if every step holds hold_max)");
+    if (protocol.kind == ProtocolKind::ramped_pressure) {
+      // The ramp starts from the patch's own pressure unless told otherwise.
+      const double patch_pressure = scene.patches[static_cast<std::size_t>(protocol.patch_index)].pressure;
+      protocol.start_pressure = pr.number_or("start_pressure", patch_pressure, any_number("Pa"));
+      protocol.rate = pr.number("rate", positive("Pa/s"));
+      protocol.end_pressure = pr.number("end_pressure", any_number("Pa"));
+      if (!(protocol.end_pressure > protocol.start_pressure))
+        pr.fail("end_pressure", format_number(protocol.end_pressure), "not above start_pressure = " + format_number(protocol.start_pressure),
+                "the pressure the ramp rises to [Pa], above its start");
+      protocol.record_every = pr.number_or("record_every", protocol.ramp_duration() / 100.0, positive("s"));
+      pr.finish();
+    } else {
+      protocol.pressures = pr.numbers("pressures", 0, any_number("Pa"));
+      if (protocol.pressures.empty()) pr.fail("pressures", "[]", "no pressure steps", "one or more pressures [Pa], ascending");
+      for (std::size_t i = 1; i < protocol.pressures.size(); ++i)
+        if (!(protocol.pressures[i] > protocol.pressures[i - 1]))
+          pr.fail("pressures", value_list(protocol.pressures), "the pressures do not ascend", "each step's pressure above the last");
+      protocol.hold_min = pr.number_or("hold_min", 0.1, positive("s"));
+      protocol.hold_max = pr.number_or("hold_max", 10.0 * protocol.hold_min, positive("s"));
+      if (protocol.hold_max < protocol.hold_min)
+        pr.fail("hold_max", format_number(protocol.hold_max), "shorter than hold_min = " + format_number(protocol.hold_min), "hold_max >= hold_min");
+      // Seed 003 held each step until the fastest particle was below 6e-6 m/s.
+      protocol.settled_speed = pr.number_or("settled_speed", 6e-6, positive("m/s"));
+      protocol.steady_discharge = pr.number_or("steady_discharge", 0.01, positive("-"));
+      pr.finish();
+      const double end = protocol.hold_max * static_cast<double>(protocol.pressures.size());
+      if (scene.time.end < protocol.hold_min * static_cast<double>(protocol.pressures.size()))
+        top.fail("time", "end = " + format_number(scene.time.end),
+                 "too short for the protocol's " + std::to_string(protocol.pressures.size()) + " steps of at least hold_min = " +
+                     format_number(protocol.hold_min) + " s",
+                 "time.end of at least " + format_number(protocol.hold_min * static_cast<double>(protocol.pressures.size())) +
+                     " s (up to " + format_number(end) + " s if every step holds hold_max)");
+    }
   }
 
   // PETSc here indexes with 32 bits: the grid's points (cells and boundary cells) times the unknowns

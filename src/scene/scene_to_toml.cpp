@@ -345,13 +345,21 @@ std::string to_toml(const Scene& s) {
   }
   if (s.protocol.enabled) {
     w.section("protocol");
-    w.text("kind", "stepped-pressure");
+    const bool ramped = s.protocol.kind == ProtocolKind::ramped_pressure;
+    w.text("kind", ramped ? "ramped-pressure" : "stepped-pressure");
     w.text("patch", s.protocol.patch);
-    w.key("pressures", numbers(s.protocol.pressures));
-    w.key("hold_min", s.protocol.hold_min);
-    w.key("hold_max", s.protocol.hold_max);
-    w.key("settled_speed", s.protocol.settled_speed);
-    w.key("steady_discharge", s.protocol.steady_discharge);
+    if (ramped) {
+      w.key("start_pressure", s.protocol.start_pressure);
+      w.key("rate", s.protocol.rate);
+      w.key("end_pressure", s.protocol.end_pressure);
+      w.key("record_every", s.protocol.record_every);
+    } else {
+      w.key("pressures", numbers(s.protocol.pressures));
+      w.key("hold_min", s.protocol.hold_min);
+      w.key("hold_max", s.protocol.hold_max);
+      w.key("settled_speed", s.protocol.settled_speed);
+      w.key("steady_discharge", s.protocol.steady_discharge);
+    }
     w.key("failure_heave", s.protocol.failure_heave);
   }
   return w.str();

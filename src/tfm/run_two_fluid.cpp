@@ -8,7 +8,7 @@
 #include "quicksand/errors.hpp"
 #include "quicksand/format.hpp"
 #include "quicksand/fluid/field_view.hpp"
-#include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/protocol/pressure_protocol.hpp"
 #include "quicksand/io/checkpoint.hpp"
 #include "quicksand/io/run_output.hpp"
 #include "quicksand/run/run.hpp"

@@ -59,6 +59,12 @@ const BrokenScene broken_scenes[] = {
      "bad_patch_side.toml:40:8 [boundaries[1].side] \"w+\": unknown choice. Allowed: one of \"x-\", \"x+\", \"y-\", \"y+\". Did you mean \"x+\"?"},
     {"bad_protocol_pressures.toml",
      "bad_protocol_pressures.toml:56:13 [protocol.pressures] [100, 300, 200]: the pressures do not ascend. Allowed: each step's pressure above the last."},
+    {"bad_protocol_ramp_end.toml",
+     "bad_protocol_ramp_end.toml:58:16 [protocol.end_pressure] 5000: not above start_pressure = 9810. Allowed: the pressure the ramp rises "
+     "to [Pa], above its start."},
+    {"bad_protocol_ramp_steps.toml",
+     "bad_protocol_ramp_steps.toml:58:1 [protocol.pressures]: unknown key. Allowed: end_pressure, failure_heave, kind, patch, rate, "
+     "record_every, start_pressure."},
     {"bad_protocol_patch.toml",
      "bad_protocol_patch.toml:55:9 [protocol.patch] \"top\": the protocol's gradient is the excess pressure across the bed, and this patch's "
      "pressure is a gauge pressure. Allowed: a patch with pressure_reference = \"excess\"."},

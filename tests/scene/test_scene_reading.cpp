@@ -255,3 +255,24 @@ TEST_CASE("a coupled scene's printed resolved scene reads back, without the fact
     CHECK(scene::to_toml(second) == printed);
   }
 }
+
+TEST_CASE("a ramped-pressure protocol reads with its defaults and its printed scene reads back", "[scene]") {
+  // The seepage column's [protocol] as a ramp at 100 Pa/s to 400 Pa: it starts from the inlet's
+  // own pressure (0) and records every hundredth of its 4 s, unless told otherwise.
+  std::string text = testing::read_text(examples / "upward_seepage_column.toml");
+  const std::size_t protocol = text.find("\n[protocol]");
+  REQUIRE(protocol != std::string::npos);
+  std::size_t end = text.find("\n[", protocol + 1);
+  if (end == std::string::npos) end = text.size();
+  text.replace(protocol, end - protocol, "\n[protocol]\nkind = \"ramped-pressure\"\npatch = \"inlet\"\nrate = 100.0\nend_pressure = 400.0\n");
+  const scene::Scene ramp = scene::parse_scene(text, "ramp.toml");
+  CHECK(ramp.protocol.kind == scene::ProtocolKind::ramped_pressure);
+  CHECK(ramp.protocol.start_pressure == 0.0);
+  CHECK(ramp.protocol.rate == 100.0);
+  CHECK(ramp.protocol.ramp_duration() == Approx(4.0));
+  CHECK(ramp.protocol.record_every == Approx(0.04));
+  CHECK(ramp.protocol.failure_heave == 0.1);
+  const std::string printed = scene::to_toml(ramp);
+  CHECK_THAT(printed, Contains("kind = \"ramped-pressure\"") && !Contains("hold_min"));
+  CHECK(scene::to_toml(scene::parse_scene(printed, "resolved.toml")) == printed);
+}

@@ -16,7 +16,7 @@
 //   dem.csv                        every dem.monitor_every: spheres (in the box), spheres_out (taken
 //                                  out through openings so far), coordination_number, the translational
 //                                  and rotational kinetic energies, fastest_speed, bed_height and
-//                                  heave (protocol/stepped_pressure.hpp: from the solids'
+//                                  heave (protocol/pressure_protocol.hpp: from the solids'
 //                                  centroid), porosity of that bed, capped_cells (fluid cells
 //                                  whose deposit was held at ParticleFluid::least_fluid_fraction),
 //                                  and each wall's normal force (wall_<side>_force: the spheres'

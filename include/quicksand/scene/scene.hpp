@@ -286,21 +286,34 @@ struct Dem {
   bool energy_budget = false;
 };
 
-// The stepped-pressure protocol (seed 003): a pressure patch's pressure raised step by step, each
-// held until the bed has come to rest (the fastest particle, or solids velocity in the two-fluid
-// model, below `settled_speed`) and the discharge is steady (its relative change over the last
-// half of `hold_min` below `steady_discharge`), for at least hold_min and at most hold_max (then
-// the next step follows, the record saying it did not settle). A heave above failure_heave is
-// the bed's failure: it is recorded and the run ends. protocol.csv gets one line per step.
-struct SteppedPressure {
+// A pressure protocol ([protocol]): a pressure patch's pressure raised while the bed is watched.
+// A heave above failure_heave is the bed's failure: it is recorded and the run ends.
+//   stepped-pressure (seed 003): step by step, each step held until the bed has come to rest
+//     (the fastest particle, or solids velocity in the two-fluid model, below `settled_speed`)
+//     and the discharge is steady (its relative change over the last half of `hold_min` below
+//     `steady_discharge`), for at least hold_min and at most hold_max (then the next step
+//     follows, the record saying it did not settle). protocol.csv gets one line per step.
+//   ramped-pressure (seed 002's rising head): p(t) = start_pressure + rate t up to end_pressure,
+//     where the protocol ends; protocol.csv gets one line every record_every, each a "step" of
+//     the ramp (its pressure the one at the line's time).
+enum class ProtocolKind { stepped_pressure, ramped_pressure };
+struct PressureProtocol {
   bool enabled = false;
+  ProtocolKind kind = ProtocolKind::stepped_pressure;
   std::string patch;
   int patch_index = -1;
+  double failure_heave = 0;           // [-] of the initial bed height
+  // stepped-pressure
   std::vector<double> pressures;  // [Pa], in the patch's terms (gauge or excess), ascending
   double hold_min = 0, hold_max = 0;  // [s]
   double settled_speed = 0;           // [m/s]
   double steady_discharge = 0;        // [-]
-  double failure_heave = 0;           // [-] of the initial bed height
+  // ramped-pressure
+  double start_pressure = 0, end_pressure = 0;  // [Pa], in the patch's terms
+  double rate = 0;                              // [Pa/s]
+  double record_every = 0;                      // [s]
+  // The ramp's length, (end_pressure - start_pressure) / rate [s].
+  double ramp_duration() const { return (end_pressure - start_pressure) / rate; }
 };
 
 // The two-fluid solver's kernels hold the phases of a face in fixed-size scratch (no allocation in
@@ -324,7 +337,7 @@ struct Scene {
   Numerics numerics;
   Output output;
   Dem dem;
-  SteppedPressure protocol;
+  PressureProtocol protocol;
 };
 
 // The keys a probe or a field output may name.

@@ -1,10 +1,13 @@
 #pragma once
-// The stepped-pressure protocol's decisions (scene::SteppedPressure, seed 003's procedure): the
-// run loop reports what it sees after every accepted step, and is told whether to hold the
-// pressure, to go to the next one, or to stop. The same for either engine: the two-fluid model
-// reports its fastest solids velocity where CFD-DEM reports its fastest particle.
+// The pressure protocols' decisions (scene::PressureProtocol): the run loop reports what it sees
+// after every accepted step, and is told whether to hold the pressure, to go to the next step,
+// or to stop. The same for either engine: the two-fluid model reports its fastest solids
+// velocity where CFD-DEM reports its fastest particle.
 //
-// A step ends settled at the first observation with
+// Ramped (seed 002's rising head): the pressure rises at the set rate from the run's start; a
+// record every record_every, and the protocol ends at the heave's failure or at the ramp's end.
+//
+// Stepped (seed 003's procedure): a step ends settled at the first observation with
 //   time held >= hold_min, fastest speed < settled_speed, and the discharge steady: its change
 //   since the observation half of hold_min earlier below steady_discharge of its value;
 // or unsettled at hold_max without that (a few grains still moving, or a bed creeping: the
@@ -68,16 +71,22 @@ class ProtocolWriter {
   std::vector<double> row_;
 };
 
-class SteppedPressure {
+class PressureProtocol {
  public:
-  SteppedPressure(const scene::SteppedPressure& settings, double start_time);
+  PressureProtocol(const scene::PressureProtocol& settings, double start_time);
 
-  double pressure() const { return settings_.pressures[step_]; }
+  // The patch's pressure at time t: the step's (stepped), or start_pressure + rate t up to
+  // end_pressure (ramped; the run sets it before each of its steps, so that a step of dt takes
+  // the pressure of its start: at seed 002's 100 Pa/s and dt = 1e-4 s, 0.01 Pa behind).
+  double pressure_at(double time) const;
+  double pressure() const { return pressure_at(step_start_); }
   std::size_t step() const { return step_; }
   bool finished() const { return finished_; }
   bool failed() const { return failed_; }
 
-  // After each accepted step. On next_step the caller sets pressure(), the new step's.
+  // After each accepted step. On next_step the caller sets pressure(), the new step's. A ramp's
+  // "steps" are its records, one every record_every (next_step at each), the last at the heave's
+  // failure or at the ramp's end (finished).
   Decision observe(const Observation& observation);
   // Checkpoint and restart: the whole state under names starting with "protocol." (the settings
   // are the scene's), and back from such a record. restore throws std::runtime_error for a record
@@ -94,9 +103,12 @@ class SteppedPressure {
   std::string outcome() const;
 
  private:
-  scene::SteppedPressure settings_;
+  bool ramped() const { return settings_.kind == scene::ProtocolKind::ramped_pressure; }
+  std::size_t ramp_records() const;  // the ramp's records to its end
+  scene::PressureProtocol settings_;
   std::size_t step_ = 0;
   double step_start_ = 0;
+  double ramp_start_ = 0;  // the ramp's t = 0: the run's start (a restart keeps it: the scene's run starts at 0)
   bool finished_ = false, failed_ = false;
   std::deque<Observation> history_;  // this step's observations over the last half of hold_min
   StepRecord record_;

@@ -1,5 +1,6 @@
-#include "quicksand/protocol/stepped_pressure.hpp"
+#include "quicksand/protocol/pressure_protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -8,9 +9,22 @@
 
 namespace quicksand::protocol {
 
-SteppedPressure::SteppedPressure(const scene::SteppedPressure& settings, double start_time)
-    : settings_(settings), step_start_(start_time) {
-  if (!settings_.enabled || settings_.pressures.empty()) throw std::invalid_argument("stepped pressure: no steps");
+PressureProtocol::PressureProtocol(const scene::PressureProtocol& settings, double start_time)
+    : settings_(settings), step_start_(start_time), ramp_start_(start_time) {
+  if (!settings_.enabled) throw std::invalid_argument("pressure protocol: not enabled");
+  if (!ramped() && settings_.pressures.empty()) throw std::invalid_argument("stepped pressure: no steps");
+  if (ramped() && !(settings_.rate > 0.0 && settings_.end_pressure > settings_.start_pressure && settings_.record_every > 0.0))
+    throw std::invalid_argument("ramped pressure: needs rate > 0, end_pressure > start_pressure and record_every > 0");
+}
+
+double PressureProtocol::pressure_at(double time) const {
+  if (!ramped()) return settings_.pressures[step_];
+  return std::min(settings_.start_pressure + settings_.rate * std::max(time - ramp_start_, 0.0), settings_.end_pressure);
+}
+
+std::size_t PressureProtocol::ramp_records() const {
+  // One record every record_every to the ramp's end, the last possibly shorter.
+  return static_cast<std::size_t>(std::ceil(settings_.ramp_duration() / settings_.record_every * (1.0 - 1e-12)));
 }
 
 namespace {
@@ -38,7 +52,7 @@ std::vector<double> numbers_of(const Observation& o) { return {o.time, o.fastest
 Observation observation_from(const double* v) { return {v[0], v[1], v[2], v[3]}; }
 }  // namespace
 
-void SteppedPressure::save(io::CheckpointRecord& record) const {
+void PressureProtocol::save(io::CheckpointRecord& record) const {
   record.set("protocol.step", static_cast<double>(step_));
   record.set("protocol.step_start", step_start_);
   record.set("protocol.finished", finished_ ? 1.0 : 0.0);
@@ -53,11 +67,12 @@ void SteppedPressure::save(io::CheckpointRecord& record) const {
   record.set("protocol.last_record", std::move(last));
 }
 
-void SteppedPressure::restore(const io::CheckpointRecord& record) {
+void PressureProtocol::restore(const io::CheckpointRecord& record) {
   const double step = record.number("protocol.step");
-  if (!(step >= 0.0 && step < static_cast<double>(settings_.pressures.size())))
+  const std::size_t steps = ramped() ? ramp_records() : settings_.pressures.size();
+  if (!(step >= 0.0 && step < static_cast<double>(steps)))
     throw std::runtime_error(record.file.string() + ": the checkpoint's protocol is at step " + formatted("%g", step) + ", and the scene's has " +
-                             std::to_string(settings_.pressures.size()) + " steps");
+                             std::to_string(steps) + (ramped() ? " records" : " steps"));
   step_ = static_cast<std::size_t>(step);
   step_start_ = record.number("protocol.step_start");
   finished_ = record.number("protocol.finished") != 0.0;
@@ -79,17 +94,31 @@ void ProtocolWriter::write(const StepRecord& r, double gradient, double porosity
   csv_.write_row(row_);
 }
 
-std::string SteppedPressure::describe_last() const {
+std::string PressureProtocol::describe_last() const {
   const StepRecord& r = record_;
   char text[256];
+  if (ramped()) {
+    std::snprintf(text, sizeof text, "ramp at %g Pa (t = %.4g s)%s: discharge %.4g m/s, heave %.4f, fastest %.2g m/s", r.pressure, r.end,
+                  r.failed ? ", failed (heave above protocol.failure_heave)" : "", r.last.discharge, r.last.heave, r.last.fastest_speed);
+    return text;
+  }
   std::snprintf(text, sizeof text, "step %zu at %g Pa %s after %.3g s: discharge %.4g m/s, heave %.4f, fastest %.2g m/s", r.step,
                 r.pressure, r.failed ? "failed (heave above protocol.failure_heave)" : r.settled ? "settled" : "held to hold_max, not settled",
                 r.end - r.start, r.last.discharge, r.last.heave, r.last.fastest_speed);
   return text;
 }
 
-std::string SteppedPressure::outcome() const {
+std::string PressureProtocol::outcome() const {
   char text[128];
+  if (ramped()) {
+    if (failed_)
+      std::snprintf(text, sizeof text, "the bed failed on the ramp at %g Pa (t = %.4g s)", record_.pressure, record_.end);
+    else if (finished_)
+      std::snprintf(text, sizeof text, "the ramp reached %g Pa without failure", settings_.end_pressure);
+    else
+      std::snprintf(text, sizeof text, "stopped at time.end on the ramp");
+    return text;
+  }
   if (failed_)
     std::snprintf(text, sizeof text, "the bed failed at step %zu (%g Pa)", record_.step, record_.pressure);
   else if (finished_)
@@ -99,8 +128,22 @@ std::string SteppedPressure::outcome() const {
   return text;
 }
 
-Decision SteppedPressure::observe(const Observation& o) {
+Decision PressureProtocol::observe(const Observation& o) {
   if (finished_) return Decision::finished;
+  if (ramped()) {
+    const bool heaved = o.heave > settings_.failure_heave;
+    const bool ramp_done = o.time >= ramp_start_ + settings_.ramp_duration() * (1.0 - 1e-12);
+    if (!heaved && !ramp_done && o.time < step_start_ + settings_.record_every * (1.0 - 1e-9)) return Decision::hold;
+    record_ = StepRecord{step_, pressure_at(o.time), step_start_, o.time, false, heaved, o};
+    step_start_ = o.time;
+    if (heaved || ramp_done) {
+      finished_ = true;
+      failed_ = heaved;
+      return Decision::finished;
+    }
+    ++step_;
+    return Decision::next_step;
+  }
   const double window = 0.5 * settings_.hold_min;
   history_.push_back(o);
   // Keep the newest observation at least `window` old, the reference of the discharge's change.
