@@ -837,6 +837,20 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   }
   if (scene.model == Model::cfd_dem) {
     if (phases == 0) top.fail("solids", "", "a CFD-DEM scene needs at least one solid phase", "one or more [[solids]] entries");
+    // Along a periodic axis the DEM's neighbour list takes each pair by its nearest image, which
+    // holds only while the axis spans at least three cutoffs (the largest sphere's diameter plus
+    // the skin); a shorter one is refused here, before the packing is made.
+    double largest = 0.0;
+    for (const SolidPhase& s : scene.solids)
+      largest = std::max(largest, s.size_distribution ? s.size_distribution->sieve_diameters.back() : s.diameter);
+    const double three_cutoffs = 3.0 * largest * (1.0 + scene.dem.skin);
+    for (int a = 0; a < d.dimension; ++a)
+      if (d.periodic[static_cast<std::size_t>(a)] && d.length[static_cast<std::size_t>(a)] < three_cutoffs)
+        domain.fail("length", value_list(length),
+                    std::string("the periodic axis ") + axis_names[a] + " is " + format_number(d.length[static_cast<std::size_t>(a)]) +
+                        " m long, shorter than the DEM's three neighbour cutoffs, 3 x (the largest diameter " + format_number(largest) +
+                        " m) x (1 + dem.skin " + format_number(scene.dem.skin) + ") = " + format_number(three_cutoffs) + " m",
+                    "a periodic axis of at least " + format_number(three_cutoffs) + " m in a CFD-DEM scene, or the axis not periodic");
     for (std::size_t i = 0; i < phases; ++i) {
       const DemMaterial& m = scene.solids[i].dem;
       auto fail = [&](const char* key, const char* law) {

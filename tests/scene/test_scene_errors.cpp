@@ -111,6 +111,10 @@ const BrokenScene broken_scenes[] = {
      "bad_two_axis_gravity.toml:6:11 [domain.gravity] [1, -9.81]: has components on two axes, and the hydrostatic start state and the bed's columns lie along one axis of the mesh. Allowed: gravity along one axis of the mesh."},
     {"bad_periodic_equilibrium.toml",
      "bad_periodic_equilibrium.toml:22:13 [initial.bed_state] \"equilibrium\": gravity acts along the periodic axis y, so a bed has no top to load it from. Allowed: bed_state = \"as-filled\", or a domain that is not periodic along gravity."},
+    {"bad_dem_periodic_short.toml",
+     "bad_dem_periodic_short.toml:6:10 [domain.length] [0.0015, 0.2]: the periodic axis x is 0.0015 m long, shorter than the DEM's three "
+     "neighbour cutoffs, 3 x (the largest diameter 0.0009 m) x (1 + dem.skin 0.3) = 0.00351 m. Allowed: a periodic axis of at least "
+     "0.00351 m in a CFD-DEM scene, or the axis not periodic."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_energy_budget.toml", "bad_energy_budget.toml:59:17 [dem.energy_budget] 'yes': not a boolean. Allowed: true or false."},
