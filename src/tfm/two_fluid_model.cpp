@@ -351,8 +351,10 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
   for_each_owned(grid_, [&](const GridIndex& g) {
     const PetscInt P = eps.position(g);
     const double eps_f = eps.at(P, 0);
-    // sum_l eps_l g0_ll over the solids in the cell, once per cell when a phase needs it (the
-    // granular energy's dissipation among several solids).
+    // Each solid's own g0_ll in this cell, evaluated once when first asked for (negative: not yet),
+    // and their sum_l eps_l g0_ll likewise (the granular energy's dissipation among several solids).
+    std::array<double, FlowSolver::max_phases> own_g0_storage;
+    own_g0_storage.fill(-1.0);
     std::optional<double> partners;
     viscosity(g, 0) = fluid_viscosity(eps_f, mu_f);
     second_viscosity(g, 0) = fluid_second_viscosity(eps_f, mu_f);
@@ -436,9 +438,12 @@ void TwoFluidModel::update_coefficients(const CoefficientRelaxation& relaxation)
           D_D = D.squaredNorm();
         }
         auto g0_of = [&](int l) {
-          return std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, PhaseTable::solid_entry(l),
+          double& g0 = own_g0_storage[PhaseTable::solid_entry(l)];
+          if (g0 < 0.0)
+            g0 = std::min(radial_distribution_->g0(solids_fractions, diameters, eps_star, PhaseTable::solid_entry(l),
                                                    PhaseTable::solid_entry(l)),
                           1e6);
+          return g0;
         };
         auto own_g0 = [&] { return g0_of(m); };
         auto collision_partners = [&] {

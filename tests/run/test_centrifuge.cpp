@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/csv.hpp"
 #include "../support/run_program.hpp"
 #include "../support/temporary_directory.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -89,15 +90,10 @@ patch = "screen"
 
 // The last row's fluid volume flow into the domain through the screen [m2/s].
 double last_inflow(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  std::vector<double> values;
-  std::stringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::stod(cell));
-  REQUIRE(values.size() >= 3);
-  return values[2];
+  const auto rows = testing::csv_rows(csv);
+  REQUIRE(!rows.empty());
+  REQUIRE(rows.back().size() >= 3);
+  return rows.back()[2];
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../support/csv.hpp"
 #include "../support/run_program.hpp"
 #include "../support/temporary_directory.hpp"
 
@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // The example column with its [protocol] a ramp from 0 at 400 Pa/s to 400 Pa (i about 2.5), a
-// record every 0.02 s, and its output in `directory`.
+// record every 0.02 s, written to work/name.toml with its output in work/name/.
 fs::path ramp_scene(const fs::path& work, const std::string& name) {
   std::string text = testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "examples/upward_seepage_column.toml");
   text = std::regex_replace(text, std::regex(R"(\ndirectory = [^\n]*)"), "\ndirectory = \"" + (work / name).generic_string() + "\"");
@@ -36,22 +36,6 @@ fs::path ramp_scene(const fs::path& work, const std::string& name) {
   return file;
 }
 
-// protocol.csv's rows as numbers, keyed by the header's names (their units cut off).
-std::vector<std::vector<double>> rows_of(const fs::path& csv, std::vector<std::string>& names) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream header(line);
-  for (std::string cell; std::getline(header, cell, ',');) names.push_back(cell.substr(0, cell.find(' ')));
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    rows.emplace_back();
-    for (std::string cell; std::getline(row, cell, ',');) rows.back().push_back(std::stod(cell));
-  }
-  return rows;
-}
-
 }  // namespace
 
 TEST_CASE("a ramped-pressure protocol raises the inlet at its rate, and the bed holds until past Terzaghi's gradient", "[run][protocol]") {
@@ -61,14 +45,9 @@ TEST_CASE("a ramped-pressure protocol raises the inlet at its rate, and the bed 
   INFO(run.out << run.err);
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.out, Contains("protocol: the bed failed on the ramp at"));
-  std::vector<std::string> names;
-  const auto rows = rows_of(work.path() / "ramp" / "protocol.csv", names);
-  auto column = [&](const std::string& name) {
-    for (std::size_t c = 0; c < names.size(); ++c)
-      if (names[c] == name) return c;
-    FAIL("no column " << name);
-    return std::size_t{0};
-  };
+  const fs::path csv = work.path() / "ramp" / "protocol.csv";
+  const auto rows = testing::csv_rows(csv);
+  auto column = [&](const std::string& name) { return testing::csv_column_index(csv, name); };
   REQUIRE(rows.size() >= 5);
   const std::size_t pressure = column("pressure"), end = column("time_end"), failed = column("failed"), gradient = column("gradient"),
                     heave = column("heave"), porosity = column("porosity");

@@ -14,11 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "../support/csv.hpp"
 #include "../support/run_program.hpp"
 #include "../support/temporary_directory.hpp"
 #include "quicksand/io/field_writer.hpp"
 
 using namespace quicksand;
+using testing::csv_column;
+using testing::csv_rows;
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
@@ -98,22 +101,6 @@ std::vector<fs::path> files_in(const fs::path& directory, const std::string& ext
     if (entry.path().extension() == extension && entry.path().filename() != "checkpoint.h5") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
-}
-
-// The rows of a CSV file after its header, as numbers.
-std::vector<std::vector<double>> csv_rows(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 std::string first_line(const fs::path& file) {
@@ -476,22 +463,6 @@ name = "ball"
 centre = [0.002, 0.002, 0.002]
 radius = 0.0015
 )";
-}
-
-// The named column of a CSV file (its header's "name [unit]").
-std::vector<double> csv_column(const fs::path& file, const std::string& name) {
-  std::ifstream in(file);
-  std::string header;
-  std::getline(in, header);
-  std::stringstream cells(header);
-  std::string cell;
-  std::size_t index = 0, found = std::string::npos;
-  for (; std::getline(cells, cell, ','); ++index)
-    if (cell.rfind(name + " [", 0) == 0) found = index;
-  REQUIRE(found != std::string::npos);
-  std::vector<double> values;
-  for (const auto& row : csv_rows(file)) values.push_back(row.at(found));
-  return values;
 }
 
 }  // namespace

@@ -22,7 +22,10 @@ namespace {
 // momentum residual its scale (it is measured against the phases' weight; a box at rest without
 // gravity has none, and its round-off reads as a residual of order one); the mixture falls along
 // the periodic x, uniformly, at a terminal slip of about 3e-6 m/s, which leaves beta as at rest.
-const char* const cooling_box = R"(
+// `solids` phases of that sand share the 0.3 evenly (two: 0.15 each, which a mixture's g0 sees as
+// the one phase's), with `radial_distribution`'s g0.
+std::string cooling_box(int solids, const std::string& radial_distribution) {
+  std::string text = R"(
 [domain]
 dimension = 2
 length = [0.004, 0.004]
@@ -33,13 +36,17 @@ cells = [2, 2]
 [fluid]
 density = 1.2
 viscosity = 1.8e-5
-[[solids]]
-diameter = 1.0e-3
-density = 2500.0
-restitution = 0.9
-friction_angle = 30.0
-[closures]
+)";
+  std::string fractions, temperatures;
+  for (int m = 0; m < solids; ++m) {
+    text += "[[solids]]\nname = \"grain " + std::to_string(m + 1) +
+            "\"\ndiameter = 1.0e-3\ndensity = 2500.0\nrestitution = 0.9\nfriction_angle = 30.0\n";
+    fractions += (m ? ", " : "") + std::to_string(0.3 / solids);
+    temperatures += std::string(m ? ", " : "") + "1.0e-2";
+  }
+  return text + R"([closures]
 drag = "syamlal-obrien"
+radial_distribution = ")" + radial_distribution + R"("
 eps_star = 0.36
 granular_temperature = "pde"
 [initial]
@@ -47,8 +54,7 @@ bed_state = "as-filled"
 [[initial.regions]]
 min = [0.0, 0.0]
 max = [0.004, 0.004]
-eps_s = [0.3]
-theta = [1.0e-2]
+eps_s = [)" + fractions + "]\ntheta = [" + temperatures + R"(]
 [time]
 end = 1.0
 dt = 1.0e-4
@@ -57,6 +63,7 @@ tolerance = 1.0e-6
 linear_tolerance = 1.0e-10
 max_outer_iterations = 50
 )";
+}
 
 double largest(Vec v) {
   PetscReal value = 0;
@@ -77,7 +84,7 @@ double smallest_solid_theta(const tfm::TwoFluidModel& model) {
 }  // namespace
 
 TEST_CASE("homogeneous cooling: the transported granular temperature decays as the exact solution of its equation", "[tfm][verification][granular-energy]") {
-  const scene::Scene s = testing::parse_test_scene(cooling_box, "cooling.toml");
+  const scene::Scene s = testing::parse_test_scene(cooling_box(1, "carnahan-starling"), "cooling.toml");
   tfm::TwoFluidModel model(PETSC_COMM_WORLD, s);
   // At rest and uniform, the equation is 3/2 rho eps dTheta/dt = -G Theta^1.5 - 3 beta Theta
   // (collisional and drag dissipation). With x = sqrt(Theta), a = G / (3 rho eps), b = beta /
@@ -129,56 +136,6 @@ TEST_CASE("homogeneous cooling: the transported granular temperature decays as t
 
 namespace {
 
-// The cooling box of one solid at eps_s = 0.3, or of two alike at 0.15 each, with the mixture's
-// radial distribution (Lebowitz, which for equal sizes gives both the one phase's g0).
-std::string cooling_mixture(bool two_phases) {
-  const std::string solid = R"(
-[[solids]]
-name = "grain)";
-  const std::string properties = R"("
-diameter = 1.0e-3
-density = 2500.0
-restitution = 0.9
-friction_angle = 30.0
-)";
-  std::string text = R"(
-[domain]
-dimension = 2
-length = [0.004, 0.004]
-gravity = [1.0e-6, 0.0]
-periodic = ["x", "y"]
-[mesh]
-cells = [2, 2]
-[fluid]
-density = 1.2
-viscosity = 1.8e-5
-)" + solid + "a" + properties;
-  if (two_phases) text += solid + "b" + properties;
-  text += R"(
-[closures]
-drag = "syamlal-obrien"
-radial_distribution = "lebowitz"
-eps_star = 0.36
-granular_temperature = "pde"
-[initial]
-bed_state = "as-filled"
-[[initial.regions]]
-min = [0.0, 0.0]
-max = [0.004, 0.004]
-)";
-  text += two_phases ? "eps_s = [0.15, 0.15]\ntheta = [1.0e-2, 1.0e-2]\n" : "eps_s = [0.3]\ntheta = [1.0e-2]\n";
-  text += R"(
-[time]
-end = 1.0
-dt = 1.0e-4
-[numerics]
-tolerance = 1.0e-6
-linear_tolerance = 1.0e-10
-max_outer_iterations = 50
-)";
-  return text;
-}
-
 double theta_of(const tfm::TwoFluidModel& model, int phase) {
   FieldView theta(model.grid().phase_dm(), model.granular_temperature(), false);
   double found = 0;
@@ -198,8 +155,8 @@ TEST_CASE("homogeneous cooling: two solid phases of one sand cool as the one pha
   // rate, its Theta 44% above the whole's when that has fallen to a ninth. Both runs solve the
   // same equations, so they agree to the outer iteration's convergence of Theta (10 x the
   // tolerance 1e-6 of it); 1e-4 leaves room for the steps' accumulation of it.
-  tfm::TwoFluidModel one(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_mixture(false), "one.toml"));
-  tfm::TwoFluidModel two(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_mixture(true), "two.toml"));
+  tfm::TwoFluidModel one(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_box(1, "lebowitz"), "one.toml"));
+  tfm::TwoFluidModel two(PETSC_COMM_WORLD, testing::parse_test_scene(cooling_box(2, "lebowitz"), "two.toml"));
   const double dt = 5e-5;  // the one phase's t0 is about 0.05 s (the test above): 1,000 steps to 2 t0
   double worst = 0;
   for (int step = 1; step <= 2000; ++step) {

@@ -405,12 +405,16 @@ def main():
             # periodic column: judged against that column's run where there is one.
             periodic = os.path.join(column_out, e, "protocol.csv")
             periodic_failed = [r for r in read_csv(periodic) if r["failed"]] if os.path.exists(periodic) else []
-            if held and periodic_failed:
-                checks.append(Check(f"{e}: last step held with walls, gradient", held[-1]["gradient"], periodic_failed[0]["gradient"],
+            if periodic_failed:
+                # A bed that failed at the first step held no gradient at all.
+                checks.append(Check(f"{e}: last step held with walls, gradient", held[-1]["gradient"] if held else 0.0,
+                                    periodic_failed[0]["gradient"],
                                     "the periodic column's critical gradient (out/" + e + "/protocol.csv of this script's column run)",
                                     "at least"))
-            elif not periodic_failed:
-                notes.append(f"- {e}: no periodic column run in {column_out} to judge the walls against (run the column first)")
+            else:
+                # Without the periodic column's failure the walls' claim cannot be judged: a failed check, not a pass.
+                checks.append(Check(f"{e}: a periodic column run that failed, to judge the walls against", 0.0, 1.0,
+                                    f"{periodic} (run the script without --variant first)", "absolute"))
             if not failed:
                 checks.append(Check(f"{e}: the walled bed failed within the protocol", 0.0, 1.0, "the protocol's steps to i = 3.2", "absolute"))
             checks.append(Check(f"{e}: critical gradient with walls against the paper's", failed[0]["gradient"] if failed else float("nan"),
