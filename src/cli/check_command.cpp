@@ -9,6 +9,7 @@
 #include "quicksand/coupling/particle_cells.hpp"
 #include "quicksand/dem/from_scene.hpp"
 #include "quicksand/dem/size_sampler.hpp"
+#include "quicksand/dem/structure.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/format.hpp"
 #include "quicksand/physics.hpp"
@@ -46,6 +47,17 @@ long print_dem_step(const scene::Scene& s) {
 
 }  // namespace
 namespace {
+
+// Each structure's spheres, as the packing will lay them, and what the fluid sees of it.
+void print_structures(const scene::Scene& s) {
+  for (const scene::Structure& structure : s.dem.structures) {
+    const dem::StructureSpheres shell = dem::box_shell(structure);
+    std::cout << "structure \"" << structure.name << "\": " << shell.centres.size() << " spheres of " << structure.sphere_diameter
+              << " m at " << shell.density << " kg/m3 (" << structure.mass << " kg); base spacing " << shell.base_spacing_x << " x "
+              << shell.base_spacing_y << " m, walls " << shell.wall_spacing_x << " x " << shell.wall_spacing_y << " x "
+              << shell.wall_spacing_z << " m; the fluid sees its spheres as it sees grains\n";
+  }
+}
 
 // What the run pays for, in counts (the benchmarks give the cost of each: validation/benchmark_*):
 // cells and unknowns, the steps to time.end at the largest step, and for CFD-DEM the spheres the
@@ -195,6 +207,7 @@ int check_command(const std::vector<std::string>& arguments) {
       const std::string warning = cells.warning(file);
       if (!warning.empty()) std::cerr << warning << "\n";
       dem_substeps = print_dem_step(s);
+      print_structures(s);
     }
     print_cost(s, dem_substeps);
     std::cout << "scene OK\n";

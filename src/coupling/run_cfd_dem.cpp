@@ -59,7 +59,10 @@ struct Schedule {
 // two-fluid model reads its cells), and the fastest sphere.
 run::BedReading bed_state(const dem::Particles& p, const scene::Scene& scene) {
   double volume = 0.0, moment = 0.0, fastest = 0.0;
+  // The bed is the grains: a structure's spheres (materials after the solid phases') are not sand.
+  const int grains = static_cast<int>(scene.solids.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] >= grains) continue;
     const double v = 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
     volume += v;
     moment += v * p.position[i].z();
@@ -112,6 +115,16 @@ class DemMonitors {
                                                        {"effective_stress_xx", "Pa"}, {"effective_stress_yy", "Pa"},
                                                        {"effective_stress_zz", "Pa"}},
                             restart);
+    // Each structure's rigid motion, absolute (settlement and tilt are against its first row).
+    for (const scene::Structure& structure : scene.dem.structures)
+      structures_.emplace_back(directory / ("structure_" + io::file_name_safe(structure.name) + ".csv"),
+                               std::vector<io::CsvColumn>{{"x", "m"}, {"y", "m"}, {"z", "m"},
+                                                          {"orientation_w", "1"}, {"orientation_x", "1"}, {"orientation_y", "1"}, {"orientation_z", "1"},
+                                                          {"velocity_x", "m/s"}, {"velocity_y", "m/s"}, {"velocity_z", "m/s"},
+                                                          {"angular_velocity_x", "rad/s"}, {"angular_velocity_y", "rad/s"}, {"angular_velocity_z", "rad/s"},
+                                                          {"force_x", "N"}, {"force_y", "N"}, {"force_z", "N"},
+                                                          {"torque_x", "N m"}, {"torque_y", "N m"}, {"torque_z", "N m"}},
+                               restart);
   }
 
   void write(const CfdDem& coupled, double initial_height) {
@@ -127,6 +140,14 @@ class DemMonitors {
     if (engine.settings().energy_budget)
       for (double value : energy_values(engine)) row_.push_back(value);
     dem_->write(engine.time(), row_);
+    for (std::size_t c = 0; c < structures_.size(); ++c) {
+      const dem::ClumpState& body = engine.clumps().at(c);
+      const dem::Vector3 x = engine.settings().domain.wrap(body.position), w = body.angular_velocity();
+      const Eigen::Quaterniond& q = body.orientation;
+      structures_[c].write(engine.time(), std::vector<double>{x.x(), x.y(), x.z(), q.w(), q.x(), q.y(), q.z(), body.velocity.x(), body.velocity.y(),
+                                           body.velocity.z(), w.x(), w.y(), w.z(), body.force.x(), body.force.y(), body.force.z(),
+                                           body.torque.x(), body.torque.y(), body.torque.z()});
+    }
     if (!measured) return;
     if (regions_.empty()) return;
     const dem::Particles& p = engine.particles();
@@ -153,7 +174,7 @@ class DemMonitors {
  private:
   const scene::Scene& scene_;
   std::optional<io::MonitorWriter> dem_;
-  std::vector<io::MonitorWriter> regions_;
+  std::vector<io::MonitorWriter> regions_, structures_;
   std::vector<double> row_;
   std::vector<scene::Vector> wrapped_;  // the spheres' centres in the periodic box
 };
@@ -265,7 +286,9 @@ class CfdDemEngine final : public run::Engine {
       }
     }
     try {
-      coupled_ = std::make_unique<CfdDem>(comm, scene, settings_, packing_.particles, packing_.history);
+      // The structures' clumps from their spheres at t = 0; a restart takes them from its checkpoint.
+      std::vector<dem::Clump> clumps = start.checkpoint ? std::vector<dem::Clump>{} : dem::structure_clumps(scene, packing_.particles);
+      coupled_ = std::make_unique<CfdDem>(comm, scene, settings_, packing_.particles, packing_.history, std::move(clumps));
     } catch (const std::invalid_argument& error) {
       throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");
     }

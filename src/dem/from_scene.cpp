@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
 
 #include "quicksand/dem/packing.hpp"
+#include "quicksand/dem/structure.hpp"
 #include "quicksand/errors.hpp"
 #include "quicksand/format.hpp"
 
@@ -38,6 +40,10 @@ double scene_contact_time(const scene::Scene& scene, const DemSettings& settings
   for (std::size_t phase = 0; phase < scene.solids.size(); ++phase)
     smallest.add_sphere(Vector3::Zero(), 0.5 * size_sampler(scene.solids[phase]).smallest_diameter(), scene.solids[phase].density,
                         static_cast<int>(phase));
+  for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
+    const StructureSpheres shell = box_shell(scene.dem.structures[s]);
+    smallest.add_sphere(Vector3::Zero(), shell.radius, shell.density, structure_material(scene, s));
+  }
   return characteristic_contact_time(settings, smallest);
 }
 
@@ -57,6 +63,9 @@ DemSettings dem_settings(const scene::Scene& scene) {
     s.materials.push_back(material_of(phase.dem, phase.density, phase.restitution));
     largest_diameter = std::max(largest_diameter, size_sampler(phase).largest_diameter());
   }
+  // Each structure's spheres: the solid's contact properties at the structure's own density.
+  for (const scene::Structure& structure : scene.dem.structures)
+    s.materials.push_back(material_of(scene.solids.front().dem, box_shell(structure).density, scene.solids.front().restitution));
   s.wall_material = material_of(scene.dem.wall, scene.solids.front().density, scene.solids.front().restitution);
   s.rolling_resistance = scene.closures.rolling_resistance.model != "none";
   for (int a = 0; a < 3; ++a) {
@@ -164,40 +173,89 @@ ScenePacking make_packing(const scene::Scene& scene) {
     for (Material& m : settings.materials) m.friction = scene.dem.packing.friction;
     settings.wall_material.friction = scene.dem.packing.friction;
   }
-  double rest_energy = 0.0;
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    rest_energy += particles.mass[i] * settings.gravity.norm() * 2.0 * particles.radius[i];
-  rest_energy *= scene.dem.packing.rest_energy;
+  // Settles `spheres` (with `clumps`) in the settling box into result: the particles and the
+  // springs the run keeps.
   ScenePacking result;
-  try {
-    DemEngine engine(settings, std::move(particles));
-    const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time);
-    result.settle_time = engine.time();
-    result.settle_steps = engine.statistics().steps;
-    if (!settled)
-      throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
-                       "the inserted bed did not come to rest in that time (kinetic energy " +
-                           number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
-                           " J, asked below " + number_text(rest_energy) + " J)",
-                       "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
-    result.particles = engine.particles();
-    result.history = engine.contact_history();
-    // The springs on the settling box's walls, by the run's wall indices (the run has no wall
-    // where its scene opens a whole side, and those springs go).
-    const std::vector<PlaneWall> run_walls = dem_settings(scene).walls;
-    std::vector<ContactHistory::WallSpring> kept;
-    for (ContactHistory::WallSpring spring : result.history.walls) {
-      const PlaneWall& settling_wall = engine.walls().at(static_cast<std::size_t>(spring.wall));
-      for (std::size_t w = 0; w < run_walls.size(); ++w)
-        if (run_walls[w].axis == settling_wall.axis && run_walls[w].high_side == settling_wall.high_side) {
-          spring.wall = static_cast<int>(w);
-          kept.push_back(spring);
-        }
+  const std::vector<PlaneWall> run_walls = dem_settings(scene).walls;
+  const auto settle_in_box = [&](Particles spheres, std::vector<Clump> clumps) {
+    double rest_energy = 0.0;
+    for (std::size_t i = 0; i < spheres.size(); ++i)
+      rest_energy += spheres.mass[i] * settings.gravity.norm() * 2.0 * spheres.radius[i];
+    rest_energy *= scene.dem.packing.rest_energy;
+    try {
+      DemEngine engine(settings, std::move(spheres), std::move(clumps));
+      const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time);
+      result.settle_time += engine.time();
+      result.settle_steps += engine.statistics().steps;
+      if (!settled)
+        throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
+                         std::string(clumps.empty() ? "the inserted bed" : "the bed with its structures") +
+                             " did not come to rest in that time (kinetic energy " +
+                             number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
+                             " J, asked below " + number_text(rest_energy) + " J)",
+                         "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
+      result.particles = engine.particles();
+      result.history = engine.contact_history();
+      // The springs on the settling box's walls, by the run's wall indices (the run has no wall
+      // where its scene opens a whole side, and those springs go).
+      std::vector<ContactHistory::WallSpring> kept;
+      for (ContactHistory::WallSpring spring : result.history.walls) {
+        const PlaneWall& settling_wall = engine.walls().at(static_cast<std::size_t>(spring.wall));
+        for (std::size_t w = 0; w < run_walls.size(); ++w)
+          if (run_walls[w].axis == settling_wall.axis && run_walls[w].high_side == settling_wall.high_side) {
+            spring.wall = static_cast<int>(w);
+            kept.push_back(spring);
+          }
+      }
+      result.history.walls = std::move(kept);
+    } catch (const std::runtime_error& error) {
+      if (dynamic_cast<const InputError*>(&error) != nullptr) throw;
+      throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
+    } catch (const std::invalid_argument& error) {
+      throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
     }
-    result.history.walls = std::move(kept);
-  } catch (const std::runtime_error& error) {
-    if (dynamic_cast<const InputError*>(&error) != nullptr) throw;
-    throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
+  };
+  settle_in_box(std::move(particles), {});
+
+  // The structures on the settled bed: the grains that reach into a structure's box go, the
+  // structures' spheres come, and all settle again (the bed takes the structures' weight).
+  if (!scene.dem.structures.empty()) {
+    const Particles& bed = result.particles;
+    Particles spheres;
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      const Vector3 x = settings.domain.wrap(bed.position[i]);
+      bool clear = true;
+      for (const scene::Structure& structure : scene.dem.structures) clear = clear && !reaches_into(structure.box, x, bed.radius[i]);
+      if (clear) spheres.add_sphere(x, bed.radius[i], settings.materials.at(static_cast<std::size_t>(bed.material[i])).density, bed.material[i]);
+    }
+    // The settling gravity is the sand's buoyant one, g (1 - rho_f / rho_s): a structure's spheres
+    // settle at the density rho' = (rho - rho_f) / (1 - rho_f / rho_s) that gives them their own
+    // buoyant weight in still water under it, and get their own mass back once settled.
+    std::vector<Clump> clumps;
+    std::vector<StructureSpheres> shells;
+    for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
+      shells.push_back(box_shell(scene.dem.structures[s]));
+      const StructureSpheres& shell = shells.back();
+      const double settling_density = (shell.density - scene.fluid.density) / buoyancy;
+      if (!(settling_density > 0.0))
+        throw InputError({file}, "dem.structures[" + std::to_string(s) + "].mass", number_text(scene.dem.structures[s].mass),
+                         "makes the structure's spheres (" + number_text(shell.density) + " kg/m3) no heavier than the fluid: it would float off the bed",
+                         "a mass above the fluid's density times the spheres' volume, " +
+                             number_text(scene.fluid.density * shell.centres.size() * 4.0 / 3.0 * M_PI * std::pow(shell.radius, 3)) + " kg");
+      Clump clump;
+      for (const Vector3& centre : shell.centres)
+        clump.members.push_back(spheres.add_sphere(centre, shell.radius, settling_density, structure_material(scene, s)));
+      clumps.push_back(std::move(clump));
+    }
+    settle_in_box(std::move(spheres), std::move(clumps));
+    Particles& settled = result.particles;
+    for (std::size_t i = 0; i < settled.size(); ++i) {
+      const int material = settled.material[i];
+      if (material < static_cast<int>(scene.solids.size())) continue;
+      const double r = settled.radius[i];
+      settled.mass[i] = shells.at(static_cast<std::size_t>(material) - scene.solids.size()).density * 4.0 / 3.0 * M_PI * r * r * r;
+      settled.inertia[i] = 0.4 * settled.mass[i] * r * r;
+    }
   }
   Particles& p = result.particles;
   double highest = -std::numeric_limits<double>::infinity();
@@ -259,10 +317,27 @@ std::string packing_provenance(const scene::Scene& scene) {
     for (double v : r.eps_s) text += formatted("%.17g", v) + ",";
     text += ";";
   }
+  for (const scene::Structure& st : scene.dem.structures) {
+    item("structure_min", {st.box.min[0], st.box.min[1], st.box.min[2]});
+    item("structure_max", {st.box.max[0], st.box.max[1], st.box.max[2]});
+    item("structure", {st.sphere_diameter, st.base_spacing, st.wall_spacing, st.mass});
+  }
   const scene::DemPacking& pk = scene.dem.packing;
   item("packing", {static_cast<double>(pk.seed), pk.insertion_fraction, pk.friction, pk.rest_energy, pk.max_time});
   item("dem", {scene.dem.time_step_safety, scene.dem.skin});
   return text;
+}
+
+std::vector<Clump> structure_clumps(const scene::Scene& scene, const Particles& particles) {
+  std::vector<Clump> clumps(scene.dem.structures.size());
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const int s = particles.material[i] - static_cast<int>(scene.solids.size());
+    if (s >= 0 && static_cast<std::size_t>(s) < clumps.size()) clumps[static_cast<std::size_t>(s)].members.push_back(i);
+  }
+  for (std::size_t s = 0; s < clumps.size(); ++s)
+    if (clumps[s].members.empty())
+      throw std::invalid_argument("structure \"" + scene.dem.structures[s].name + "\" has no sphere among the particles");
+  return clumps;
 }
 
 ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file) {
@@ -300,7 +375,7 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
     result.loaded = true;
     const Particles& p = result.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      bool inside = p.material[i] == 0;
+      bool inside = p.material[i] >= 0 && p.material[i] < structure_material(scene, scene.dem.structures.size());
       for (int a = 0; a < 3; ++a) {
         const double low = scene.domain.origin[static_cast<std::size_t>(a)], high = low + scene.domain.length[static_cast<std::size_t>(a)];
         inside = inside && p.position[i][a] >= low && p.position[i][a] <= high;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -709,6 +710,37 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     for (const auto& other : scene.dem.measurement_regions)
       if (other.name == r.name) region.fail("name", "\"" + r.name + "\"", "two measurement regions share a name", "distinct names");
     scene.dem.measurement_regions.push_back(r);
+  }
+  for (auto& entry : de.tables("structures")) {
+    Structure st;
+    st.name = entry.text("name");
+    entry.choice_or("shape", "box-shell", {"box-shell"});
+    if (d.dimension != 3) entry.fail("name", "\"" + st.name + "\"", "a structure is a DEM body, and the DEM runs in 3D", "domain.dimension = 3");
+    if (scene.model == Model::tfm)
+      entry.fail("name", "\"" + st.name + "\"", "the two-fluid model does not move rigid structures (the CFD-DEM does)",
+                 "model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]");
+    st.box.min = read_point(entry, "min", d, true);
+    st.box.max = read_point(entry, "max", d, true);
+    st.sphere_diameter = entry.number("sphere_diameter", positive("m"));
+    double thinnest = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) thinnest = std::min(thinnest, st.box.max[a] - st.box.min[a]);
+    if (!(thinnest >= st.sphere_diameter))
+      entry.fail("sphere_diameter", format_number(st.sphere_diameter),
+                 "larger than the structure's box along its thinnest axis (" + format_number(std::max(thinnest, 0.0)) + " m)",
+                 "a diameter no larger than every side of the box (min, max)");
+    // Spheres further apart than a diameter leave gaps a grain could pass through.
+    const Range spacing{0.0, st.sphere_diameter, true, false, "m, at most sphere_diameter"};
+    st.base_spacing = entry.number_or("base_spacing", 0.5 * st.sphere_diameter, spacing);
+    st.wall_spacing = entry.number_or("wall_spacing", st.sphere_diameter, spacing);
+    st.mass = entry.number("mass", positive("kg"));
+    entry.finish();
+    for (const auto& other : scene.dem.structures) {
+      if (other.name == st.name) entry.fail("name", "\"" + st.name + "\"", "two structures share a name", "distinct names");
+      bool apart = false;
+      for (int a = 0; a < 3; ++a) apart = apart || st.box.min[a] >= other.box.max[a] || other.box.min[a] >= st.box.max[a];
+      if (!apart) entry.fail("min", "", "the structure's box overlaps structure \"" + other.name + "\"'s", "structures apart from each other");
+    }
+    scene.dem.structures.push_back(st);
   }
   scene.dem.monitor_every = de.number_or("monitor_every", 1e-3, positive("s"));
   scene.dem.energy_budget = de.boolean_or("energy_budget", false);

@@ -329,6 +329,17 @@ std::string to_toml(const Scene& s) {
     w.key("friction", s.dem.packing.friction);
     w.key("rest_energy", s.dem.packing.rest_energy);
     w.key("max_time", s.dem.packing.max_time);
+    for (const auto& st : s.dem.structures) {
+      w.entry("dem.structures");
+      w.text("name", st.name);
+      w.text("shape", "box-shell");
+      w.key("min", numbers(st.box.min.data(), n));
+      w.key("max", numbers(st.box.max.data(), n));
+      w.key("sphere_diameter", st.sphere_diameter);
+      w.key("base_spacing", st.base_spacing);
+      w.key("wall_spacing", st.wall_spacing);
+      w.key("mass", st.mass);
+    }
     for (const auto& r : s.dem.measurement_regions) {
       w.entry("dem.measurement_regions");
       w.text("name", r.name);

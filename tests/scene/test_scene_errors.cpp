@@ -115,6 +115,15 @@ const BrokenScene broken_scenes[] = {
      "bad_dem_periodic_short.toml:6:10 [domain.length] [0.0015, 0.2]: the periodic axis x is 0.0015 m long, shorter than the DEM's three "
      "neighbour cutoffs, 3 x (the largest diameter 0.0009 m) x (1 + dem.skin 0.3) = 0.00351 m. Allowed: a periodic axis of at least "
      "0.00351 m in a CFD-DEM scene, or the axis not periodic."},
+    {"bad_structure_spacing.toml",
+     "bad_structure_spacing.toml:65:16 [dem.structures[0].wall_spacing] 0.003: out of range. Allowed: a number in (0, 0.002] (m, at most "
+     "sphere_diameter)."},
+    {"bad_structure_tfm.toml",
+     "bad_structure_tfm.toml:60:8 [dem.structures[0].name] \"block\": the two-fluid model does not move rigid structures (the CFD-DEM "
+     "does). Allowed: model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]."},
+    {"bad_structure_thin.toml",
+     "bad_structure_thin.toml:63:19 [dem.structures[0].sphere_diameter] 0.002: larger than the structure's box along its thinnest axis "
+     "(0.0005 m). Allowed: a diameter no larger than every side of the box (min, max)."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_energy_budget.toml", "bad_energy_budget.toml:59:17 [dem.energy_budget] 'yes': not a boolean. Allowed: true or false."},

@@ -11,7 +11,8 @@
 
 namespace quicksand::dem {
 
-// One material per solid phase, in order; the walls are the box's sides on every non-periodic
+// One material per solid phase, in order, then one per structure ([[dem.structures]]: the first
+// phase's contact properties at the structure's sphere density); the walls are the box's sides on every non-periodic
 // axis, with the scene's wall material and the first phase's restitution (the scene gives walls
 // none of their own). A patch that lets sand through (a pressure outflow, a pressure inflow
 // with solids_pass) is an opening in its wall, and a side that is all one such patch has no
@@ -20,6 +21,14 @@ namespace quicksand::dem {
 // The skin is the scene's fraction of the largest diameter. Throws std::invalid_argument for a
 // scene the engine cannot run (2D, or no DEM contact law).
 DemSettings dem_settings(const scene::Scene& scene);
+
+// The material index of structure s's spheres: after the solid phases'.
+inline int structure_material(const scene::Scene& scene, std::size_t s) { return static_cast<int>(scene.solids.size() + s); }
+
+// The scene's structures as the engine's clumps: structure s's members are the spheres of its
+// material (structure_material), in `particles`' order. A structure that has no sphere there is
+// std::invalid_argument.
+std::vector<Clump> structure_clumps(const scene::Scene& scene, const Particles& particles);
 
 // The diameters of a phase: its size distribution, or its one diameter.
 SizeSampler size_sampler(const scene::SolidPhase& phase);
@@ -35,7 +44,10 @@ double scene_contact_time(const scene::Scene& scene, const DemSettings& settings
 // region's bottom (as tall as that needs; the settling box grows above the domain if it must),
 // then settled under the buoyant gravity g (1 - rho_f/rho_s) with the packing friction, in
 // still fluid, until the kinetic energy is below rest_energy sum m g' d. The settled spheres
-// start at rest, with their contacts' tangential springs. One solid phase, gravity along -z. Throws InputError naming the scene key (or
+// start at rest, with their contacts' tangential springs. With [[dem.structures]] the settled bed
+// then gets each structure (box_shell) in its box: the grains that reach into the box are taken
+// out, and bed and structures (clumps) settle again together, from no springs, to the same rest
+// energy (counted over the grains and the structures). One solid phase, gravity along -z. Throws InputError naming the scene key (or
 // the file) when it cannot: a bed that does not come to rest, a settled bed above the domain,
 // a file made from another scene (its "made from" line, packing_provenance, differs: the box,
 // the sand, the regions or the packing settings changed since).

@@ -271,6 +271,24 @@ struct MeasurementRegion {
   double volume() const;
 };
 
+// A rigid structure of spheres resting on the bed ([[dem.structures]]): seed 002's hydraulic
+// structure, a body that moves as one (a DEM clump) under its weight and its contacts with the
+// sand. The only shape is seed 002's "box-shell": a base of spheres spaced at most base_spacing
+// apart along x and y (seed 002: one radius, a rough underside) and four side walls of spheres
+// spaced at most wall_spacing (one diameter) along them and up, with no lid; every sphere inside
+// `box`, the outermost touching its faces. The spheres' density makes the body's mass `mass` (as
+// seed 002's 12,922 kg/m3 makes its 5,764 spheres weigh what the prototype's structure does);
+// their contact properties are the solid's. The packing sets it on the settled bed: the grains
+// that reach into its box are taken out, and bed and structure settle together.
+struct Structure {
+  std::string name;
+  Box box;                     // [m]
+  double sphere_diameter = 0;  // [m]
+  double base_spacing = 0;     // [m], at most; the base's rows fill the box's x and y exactly
+  double wall_spacing = 0;     // [m], at most
+  double mass = 0;             // [kg]
+};
+
 struct Dem {
   double time_step;         // [s]; 0: from the contact time and `time_step_safety`
   double time_step_safety;  // fraction of the Rayleigh / contact time
@@ -280,6 +298,7 @@ struct Dem {
   DemMaterial wall;         // the walls' own material
   DemPacking packing;
   std::vector<MeasurementRegion> measurement_regions;
+  std::vector<Structure> structures;
   double monitor_every;     // [s] between lines of dem.csv (and of the regions' files)
   // The DEM's energy budget (dem::DemSettings::energy_budget): the work and dissipation columns
   // of dem.csv and protocol.csv.
