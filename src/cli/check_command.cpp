@@ -55,7 +55,16 @@ void print_structures(const scene::Scene& s) {
     std::cout << "structure \"" << structure.name << "\": " << shell.centres.size() << " spheres of " << structure.sphere_diameter
               << " m at " << shell.density << " kg/m3 (" << structure.mass << " kg); base spacing " << shell.base_spacing_x << " x "
               << shell.base_spacing_y << " m, walls " << shell.wall_spacing_x << " x " << shell.wall_spacing_y << " x "
-              << shell.wall_spacing_z << " m; the fluid sees its spheres as it sees grains\n";
+              << shell.wall_spacing_z << " m; ";
+    const double mesh_top = s.domain.origin[2] + s.domain.length[2];
+    if (s.dem.headroom > 0.0 && structure.box.min[2] >= mesh_top - 1e-9 * s.domain.length[2])
+      std::cout << "on the mesh's top, out of the fluid, "
+                << (structure.upstream_patch.empty() ? std::string("with no water loads")
+                                                     : "with the pore water's uplift and the upstream water's thrust from patch \"" +
+                                                           structure.upstream_patch + "\"")
+                << "\n";
+    else
+      std::cout << "the fluid sees its spheres as it sees grains\n";
   }
 }
 

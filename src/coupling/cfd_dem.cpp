@@ -1,6 +1,8 @@
 #include "quicksand/coupling/cfd_dem.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -9,11 +11,11 @@ namespace quicksand::coupling {
 
 CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settings, dem::Particles particles,
                const dem::ContactHistory& history, std::vector<dem::Clump> clumps)
-    : fluid_(comm, scene), dem_(std::move(settings), std::move(particles), std::move(clumps)) {
+    : fluid_(comm, scene), dem_(std::move(settings), std::move(particles), std::move(clumps)), scene_(scene) {
   for (int a = 0; a < 3; ++a) {
     periodic_[static_cast<std::size_t>(a)] = scene.domain.periodic[static_cast<std::size_t>(a)];
     low_[a] = scene.domain.origin[static_cast<std::size_t>(a)];
-    high_[a] = low_[a] + scene.domain.length[static_cast<std::size_t>(a)];
+    high_[a] = low_[a] + scene.domain.length[static_cast<std::size_t>(a)] + (a == 2 ? scene.dem.headroom : 0.0);
   }
   if (!history.pairs.empty() || !history.walls.empty()) dem_.restore_contact_history(history);
   dem_.set_external_force([this](const dem::Particles& p, std::vector<dem::Vector3>& force) {
@@ -26,7 +28,32 @@ CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settin
     fluid_force_.resize(p.size());
     fluid_.forces({{p.position, p.radius}, p.velocity}, fluid_force_);
     for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
+    for (const LoadedStructure& loaded : loaded_structures_)
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.material[i] == loaded.material) force[i] += loaded.load_of_shell[static_cast<std::size_t>(p.id[i] - loaded.first_id)];
   });
+  for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
+    if (scene.dem.structures[s].upstream_patch.empty()) continue;
+    LoadedStructure loaded;
+    loaded.structure = s;
+    loaded.shell = dem::box_shell(scene.dem.structures[s]);
+    loaded.material = static_cast<int>(scene.solids.size() + s);
+    const dem::Particles& p = dem_.particles();
+    std::size_t members = 0;
+    loaded.first_id = std::numeric_limits<std::int64_t>::max();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.material[i] == loaded.material) {
+        loaded.first_id = std::min(loaded.first_id, p.id[i]);
+        ++members;
+      }
+    if (members != loaded.shell.centres.size())
+      throw std::invalid_argument("structure \"" + scene.dem.structures[s].name + "\" has " + std::to_string(members) +
+                                  " spheres among the particles, and its shell " + std::to_string(loaded.shell.centres.size()));
+    loaded.member_of_shell.resize(members);
+    loaded.load_of_shell.assign(members, dem::Vector3::Zero());
+    loaded_structures_.push_back(std::move(loaded));
+  }
+  update_structure_loads();
   // The particles in the cells from the start: the fluid's state at t = 0, and the run's outputs
   // there, hold the bed (the first step deposits them again, where they still are).
   fluid_.deposit(particle_view());
@@ -284,11 +311,50 @@ ParticleView CfdDem::particle_view() const {
   return {{p.position, p.radius}, p.velocity};
 }
 
+void CfdDem::update_structure_loads() {
+  if (loaded_structures_.empty()) return;
+  // The pore pressure at the mesh's top (the ground): the top cell's, less the hydrostatic rise
+  // over the half cell between its centre and the top.
+  const std::vector<double>& z_nodes = scene_.mesh.axes[2].nodes;
+  const double ground = z_nodes.back(), top_centre = 0.5 * (z_nodes[z_nodes.size() - 2] + z_nodes.back());
+  const double water_weight = scene_.fluid.density * std::abs(scene_.domain.gravity[2]);
+  const auto pressure_at_ground = [&](double x, double y) {
+    return fluid_.pressure(fluid_.layout().cell_of({x, y, top_centre})) - water_weight * (ground - top_centre);
+  };
+  const dem::Particles& p = dem_.particles();
+  for (LoadedStructure& loaded : loaded_structures_) {
+    const scene::Structure& structure = scene_.dem.structures[loaded.structure];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.material[i] == loaded.material) loaded.member_of_shell[static_cast<std::size_t>(p.id[i] - loaded.first_id)] = i;
+    // The upstream water's pressure at the ground: the mean over the top cells under its patch.
+    const scene::Patch& patch = scene_.patches.at(static_cast<std::size_t>(structure.upstream_patch_index));
+    const std::vector<double>& x_nodes = scene_.mesh.axes[0].nodes;
+    const std::vector<double>& y_nodes = scene_.mesh.axes[1].nodes;
+    double sum = 0.0;
+    long cells = 0;
+    for (std::size_t j = 0; j + 1 < y_nodes.size(); ++j)
+      for (std::size_t i = 0; i + 1 < x_nodes.size(); ++i) {
+        const double x = 0.5 * (x_nodes[i] + x_nodes[i + 1]), y = 0.5 * (y_nodes[j] + y_nodes[j + 1]);
+        if (x < patch.range_a[0] || x > patch.range_a[1] || y < patch.range_b[0] || y > patch.range_b[1]) continue;
+        sum += pressure_at_ground(x, y);
+        ++cells;
+      }
+    const double upstream_pressure = cells > 0 ? sum / static_cast<double>(cells) : 0.0;
+    member_loads_.clear();
+    structure_water_loads(structure, loaded.shell, loaded.member_of_shell, p, pressure_at_ground, upstream_pressure, ground,
+                          water_weight, member_loads_);
+    std::fill(loaded.load_of_shell.begin(), loaded.load_of_shell.end(), dem::Vector3::Zero());
+    for (const MemberLoad& load : member_loads_)
+      loaded.load_of_shell[static_cast<std::size_t>(p.id[load.sphere] - loaded.first_id)] += load.force;
+  }
+}
+
 FluidStepReport CfdDem::advance(long dem_steps, bool measure) {
   fluid_.deposit(particle_view());
   sorts_located_ = dem_.statistics().sorts;
   const FluidStepReport report = fluid_.advance(static_cast<double>(dem_steps) * dem_.time_step());
   if (!report.converged) return report;
+  update_structure_loads();
   if (measure && dem_steps > 0) {
     dem_.run(dem_steps - 1);
     dem_.measure_next_forces();

@@ -150,7 +150,7 @@ const std::vector<std::array<double, 3>>& ParticleCells::divided_points() {
   return points;
 }
 
-void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method) {
+void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method, double roof) {
   const std::size_t n = spheres.size();
   first_.assign(n + 1, 0);
   cell_.clear();
@@ -160,6 +160,10 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
   for (std::size_t p = 0; p < n; ++p) {
     const std::array<double, 3> centre{spheres.centre[p].x(), spheres.centre[p].y(), spheres.centre[p].z()};
     const double r = spheres.radius[p];
+    if (centre[2] > roof) {
+      first_[p + 1] = cell_.size();
+      continue;
+    }
     // A share of the sphere to a cell, added to the cell's share if the sphere has one there.
     const std::size_t start = cell_.size();
     const auto add = [&](std::size_t cell, double share) {

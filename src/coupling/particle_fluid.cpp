@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "quicksand/closures/registry.hpp"
@@ -106,7 +107,9 @@ void ParticleFluid::restore() {
 void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_patch_pressure(patch, pressure, state_); }
 
 void ParticleFluid::locate(const Spheres& spheres) {
-  shares_.update(layout_, spheres, scene_.dem.void_fraction);
+  // With headroom above the mesh, the spheres above it are out of the fluid.
+  const double roof = scene_.dem.headroom > 0.0 ? scene_.domain.origin[2] + scene_.domain.length[2] : std::numeric_limits<double>::infinity();
+  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof);
   at_particles_stale_ = true;
 }
 
@@ -138,7 +141,7 @@ void ParticleFluid::deposit(const ParticleView& particles) {
     std::array<double, 3> u{};
     for (int a = 0; a < 3; ++a)
       u[static_cast<std::size_t>(a)] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(static_cast<std::size_t>(a) * cells, cells));
-    drag[i] = particle_drag(i, particles, u, shares_.gather(i, fluid_fraction));
+    drag[i] = shares_.in_fluid(i) ? particle_drag(i, particles, u, shares_.gather(i, fluid_fraction)) : 0.0;
   }
   std::fill(drag_.begin(), drag_.end(), 0.0);
   shares_.deposit(drag, drag_);
@@ -277,7 +280,7 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vecto
         at[a] = shares_.gather(i, std::span<const double>(fluid_velocity_).subspan(a * cells, cells));
         at[3 + a] = shares_.gather(i, std::span<const double>(pressure_gradient_).subspan(a * cells, cells));
       }
-      at[6] = particle_drag(i, particles, {at[0], at[1], at[2]}, shares_.gather(i, fluid_fraction_));
+      at[6] = shares_.in_fluid(i) ? particle_drag(i, particles, {at[0], at[1], at[2]}, shares_.gather(i, fluid_fraction_)) : 0.0;
     }
     at_particles_stale_ = false;
   }

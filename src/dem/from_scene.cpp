@@ -70,15 +70,19 @@ DemSettings dem_settings(const scene::Scene& scene) {
   s.rolling_resistance = scene.closures.rolling_resistance.model != "none";
   for (int a = 0; a < 3; ++a) {
     s.domain.origin[a] = scene.domain.origin[a];
-    s.domain.length[a] = scene.domain.length[a];
+    // The headroom above the mesh (dem.headroom) is the DEM's.
+    s.domain.length[a] = scene.domain.length[a] + (a == 2 ? scene.dem.headroom : 0.0);
     s.domain.periodic[a] = scene.domain.periodic[a];
     s.gravity[a] = scene.domain.gravity[a];
     if (scene.domain.periodic[a]) continue;
     for (bool high : {false, true}) {
-      PlaneWall wall{a, high, scene.domain.origin[a] + (high ? scene.domain.length[a] : 0.0), 0.0, {}};
+      PlaneWall wall{a, high, s.domain.origin[a] + (high ? s.domain.length[a] : 0.0), 0.0, {}};
       // The patches that let sand through are openings: an outflow, an inflow without a screen.
+      // Above a headroom the top is closed: the mesh's top patches open into the headroom.
       bool whole_side_open = false;
+      const bool under_headroom = a == 2 && high && scene.dem.headroom > 0.0;
       for (const scene::Patch& patch : scene.patches) {
+        if (under_headroom) break;
         const bool open = patch.type == scene::PatchType::pressure_outflow ||
                           (patch.type == scene::PatchType::pressure_inflow && patch.solids_pass);
         if (!open || patch.axis != a || patch.high_side != high) continue;
@@ -230,18 +234,22 @@ ScenePacking make_packing(const scene::Scene& scene) {
     }
     // The settling gravity is the sand's buoyant one, g (1 - rho_f / rho_s): a structure's spheres
     // settle at the density rho' = (rho - rho_f) / (1 - rho_f / rho_s) that gives them their own
-    // buoyant weight in still water under it, and get their own mass back once settled.
+    // buoyant weight in still water under it, and get their own mass back once settled. A
+    // structure standing on the mesh's top, in the headroom, is out of the water (the water's
+    // level is the ground, as seed 002's downstream one): its whole weight, rho' = rho / (1 - rho_f / rho_s).
+    const double mesh_top = scene.domain.origin[2] + scene.domain.length[2];
     std::vector<Clump> clumps;
     std::vector<StructureSpheres> shells;
     for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
       shells.push_back(box_shell(scene.dem.structures[s]));
       const StructureSpheres& shell = shells.back();
-      const double settling_density = (shell.density - scene.fluid.density) / buoyancy;
+      const bool out_of_water = scene.dem.headroom > 0.0 && scene.dem.structures[s].box.min[2] >= mesh_top - 1e-9 * scene.domain.length[2];
+      const double settling_density = (shell.density - (out_of_water ? 0.0 : scene.fluid.density)) / buoyancy;
       if (!(settling_density > 0.0))
         throw InputError({file}, "dem.structures[" + std::to_string(s) + "].mass", number_text(scene.dem.structures[s].mass),
                          "makes the structure's spheres (" + number_text(shell.density) + " kg/m3) no heavier than the fluid: it would float off the bed",
                          "a mass above the fluid's density times the spheres' volume, " +
-                             number_text(scene.fluid.density * shell.centres.size() * 4.0 / 3.0 * M_PI * std::pow(shell.radius, 3)) + " kg");
+                             number_text(scene.fluid.density * static_cast<double>(shell.centres.size()) * 4.0 / 3.0 * M_PI * std::pow(shell.radius, 3)) + " kg");
       Clump clump;
       for (const Vector3& centre : shell.centres)
         clump.members.push_back(spheres.add_sphere(centre, shell.radius, settling_density, structure_material(scene, s)));
@@ -269,7 +277,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
   }
   if (highest > domain_top)
     throw InputError({file}, "initial.regions", "", "the settled bed reaches z = " + number_text(highest) +
-                         " m, above the domain's top at " + number_text(domain_top) + " m",
+                         " m, above the DEM's top at " + number_text(domain_top) + " m (the domain's, and dem.headroom above it)",
                      "a taller domain, or less solids in the regions");
   result.settle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -325,6 +333,7 @@ std::string packing_provenance(const scene::Scene& scene) {
   const scene::DemPacking& pk = scene.dem.packing;
   item("packing", {static_cast<double>(pk.seed), pk.insertion_fraction, pk.friction, pk.rest_energy, pk.max_time});
   item("dem", {scene.dem.time_step_safety, scene.dem.skin});
+  if (scene.dem.headroom > 0.0) item("headroom", {scene.dem.headroom});
   return text;
 }
 
@@ -377,7 +386,8 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
     for (std::size_t i = 0; i < p.size(); ++i) {
       bool inside = p.material[i] >= 0 && p.material[i] < structure_material(scene, scene.dem.structures.size());
       for (int a = 0; a < 3; ++a) {
-        const double low = scene.domain.origin[static_cast<std::size_t>(a)], high = low + scene.domain.length[static_cast<std::size_t>(a)];
+        const double low = scene.domain.origin[static_cast<std::size_t>(a)],
+                     high = low + scene.domain.length[static_cast<std::size_t>(a)] + (a == 2 ? scene.dem.headroom : 0.0);
         inside = inside && p.position[i][a] >= low && p.position[i][a] <= high;
       }
       if (!inside)

@@ -31,8 +31,13 @@ StructureSpheres box_shell(const scene::Structure& structure) {
   const int nx = intervals(span[0], structure.base_spacing), ny = intervals(span[1], structure.base_spacing);
   shell.base_spacing_x = step(0, nx);
   shell.base_spacing_y = step(1, ny);
+  shell.base_columns = static_cast<std::size_t>(nx + 1);
+  shell.base_rows = static_cast<std::size_t>(ny + 1);
   for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) shell.centres.emplace_back(at(0, i, nx), at(1, j, ny), low[2]);
+    for (int i = 0; i <= nx; ++i) {
+      shell.centres.emplace_back(at(0, i, nx), at(1, j, ny), low[2]);
+      shell.x_face.push_back(0);
+    }
 
   const int mx = intervals(span[0], structure.wall_spacing), my = intervals(span[1], structure.wall_spacing);
   const int mz = intervals(span[2], structure.wall_spacing);
@@ -42,7 +47,10 @@ StructureSpheres box_shell(const scene::Structure& structure) {
   for (int k = 1; k <= mz; ++k)
     for (int j = 0; j <= my; ++j)
       for (int i = 0; i <= mx; ++i)
-        if (i == 0 || i == mx || j == 0 || j == my) shell.centres.emplace_back(at(0, i, mx), at(1, j, my), at(2, k, mz));
+        if (i == 0 || i == mx || j == 0 || j == my) {
+          shell.centres.emplace_back(at(0, i, mx), at(1, j, my), at(2, k, mz));
+          shell.x_face.push_back(static_cast<signed char>(i == 0 ? -1 : i == mx ? 1 : 0));
+        }
 
   const double sphere_volume = 4.0 / 3.0 * M_PI * r * r * r;
   shell.density = structure.mass / (static_cast<double>(shell.centres.size()) * sphere_volume);

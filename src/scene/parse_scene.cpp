@@ -711,6 +711,13 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
       if (other.name == r.name) region.fail("name", "\"" + r.name + "\"", "two measurement regions share a name", "distinct names");
     scene.dem.measurement_regions.push_back(r);
   }
+  scene.dem.headroom = de.number_or("headroom", 0.0, non_negative("m"));
+  if (scene.dem.headroom > 0.0 && (d.dimension != 3 || d.periodic[2] || !(d.gravity[0] == 0.0 && d.gravity[1] == 0.0 && d.gravity[2] < 0.0)))
+    de.fail("headroom", format_number(scene.dem.headroom), "the room above the mesh is along z, up against gravity, and this domain's z is not that",
+            "a 3D domain, not periodic along z, with gravity [0, 0, -g]; or no headroom");
+  // The DEM's box: the domain and the headroom above it.
+  Domain dem_box = d;
+  dem_box.length[2] += scene.dem.headroom;
   for (auto& entry : de.tables("structures")) {
     Structure st;
     st.name = entry.text("name");
@@ -719,8 +726,8 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     if (scene.model == Model::tfm)
       entry.fail("name", "\"" + st.name + "\"", "the two-fluid model does not move rigid structures (the CFD-DEM does)",
                  "model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]");
-    st.box.min = read_point(entry, "min", d, true);
-    st.box.max = read_point(entry, "max", d, true);
+    st.box.min = read_point(entry, "min", dem_box, true);
+    st.box.max = read_point(entry, "max", dem_box, true);
     st.sphere_diameter = entry.number("sphere_diameter", positive("m"));
     double thinnest = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) thinnest = std::min(thinnest, st.box.max[a] - st.box.min[a]);
@@ -733,6 +740,42 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     st.base_spacing = entry.number_or("base_spacing", 0.5 * st.sphere_diameter, spacing);
     st.wall_spacing = entry.number_or("wall_spacing", st.sphere_diameter, spacing);
     st.mass = entry.number("mass", positive("kg"));
+    if (auto loads_table = entry.table_if("water_loads")) {
+      TableReader& loads = *loads_table;
+      st.upstream_patch = loads.text("upstream_patch");
+      const double mesh_top = d.origin[2] + d.length[2];
+      if (!(scene.dem.headroom > 0.0 && st.box.min[2] >= mesh_top - 1e-9 * d.length[2]))
+        loads.fail("upstream_patch", "\"" + st.upstream_patch + "\"",
+                   "water loads act on a structure standing on the mesh's top, out of the fluid, and this one's box starts at z = " +
+                       format_number(st.box.min[2]) + " m" + (scene.dem.headroom > 0.0 ? "" : " with no dem.headroom above the mesh"),
+                   "a structure whose min z is the domain's top (" + format_number(mesh_top) + " m), with dem.headroom above it");
+      std::vector<std::string> top_patches;
+      for (std::size_t i = 0; i < scene.patches.size(); ++i) {
+        const Patch& patch = scene.patches[i];
+        const bool pressure = patch.type == PatchType::pressure_inflow || patch.type == PatchType::pressure_outflow;
+        if (!pressure || patch.axis != 2 || !patch.high_side) continue;
+        top_patches.push_back(patch.name);
+        if (patch.name == st.upstream_patch) st.upstream_patch_index = static_cast<int>(i);
+      }
+      if (st.upstream_patch_index < 0) {
+        std::string allowed;
+        for (const auto& name : top_patches) allowed += (allowed.empty() ? "\"" : ", \"") + name + "\"";
+        throw InputError(loads.where("upstream_patch"), loads.key_path("upstream_patch"), "\"" + st.upstream_patch + "\"",
+                         "no pressure patch of that name on the mesh's top (z+)",
+                         allowed.empty() ? "a pressure-inflow or pressure-outflow patch on side z+ (there is none)" : allowed,
+                         nearest_name(st.upstream_patch, top_patches));
+      }
+      // Along z the patch's first range is along x.
+      const Patch& upstream = scene.patches[static_cast<std::size_t>(st.upstream_patch_index)];
+      st.upstream_side = upstream.range_a[1] <= st.box.min[0] + 1e-12 ? -1 : upstream.range_a[0] >= st.box.max[0] - 1e-12 ? 1 : 0;
+      if (st.upstream_side == 0)
+        loads.fail("upstream_patch", "\"" + st.upstream_patch + "\"",
+                   "the patch (x from " + format_number(upstream.range_a[0]) + " to " + format_number(upstream.range_a[1]) +
+                       " m) is not wholly on one side of the structure (x from " + format_number(st.box.min[0]) + " to " +
+                       format_number(st.box.max[0]) + " m)",
+                   "the patch of the upstream water, beside the structure");
+      loads.finish();
+    }
     entry.finish();
     for (const auto& other : scene.dem.structures) {
       if (other.name == st.name) entry.fail("name", "\"" + st.name + "\"", "two structures share a name", "distinct names");

@@ -320,6 +320,7 @@ std::string to_toml(const Scene& s) {
     w.key("substeps", s.dem.substeps);
     w.key("monitor_every", s.dem.monitor_every);
     w.key("energy_budget", s.dem.energy_budget);
+    w.key("headroom", s.dem.headroom);
     w.section("dem.wall");
     material(w, s.dem.wall);
     w.section("dem.packing");
@@ -339,6 +340,10 @@ std::string to_toml(const Scene& s) {
       w.key("base_spacing", st.base_spacing);
       w.key("wall_spacing", st.wall_spacing);
       w.key("mass", st.mass);
+      if (!st.upstream_patch.empty()) {
+        w.section("dem.structures.water_loads");
+        w.text("upstream_patch", st.upstream_patch);
+      }
     }
     for (const auto& r : s.dem.measurement_regions) {
       w.entry("dem.measurement_regions");

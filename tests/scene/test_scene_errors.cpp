@@ -124,6 +124,10 @@ const BrokenScene broken_scenes[] = {
     {"bad_structure_thin.toml",
      "bad_structure_thin.toml:63:19 [dem.structures[0].sphere_diameter] 0.002: larger than the structure's box along its thinnest axis "
      "(0.0005 m). Allowed: a diameter no larger than every side of the box (min, max)."},
+    {"bad_structure_water_loads.toml",
+     "bad_structure_water_loads.toml:66:18 [dem.structures[0].water_loads.upstream_patch] \"upstream\": water loads act on a structure "
+     "standing on the mesh's top, out of the fluid, and this one's box starts at z = 0.007 m with no dem.headroom above the mesh. "
+     "Allowed: a structure whose min z is the domain's top (0.03 m), with dem.headroom above it."},
     {"bad_dem_time_step.toml",
      "bad_dem_time_step.toml:59:13 [dem.time_step] 1e-300: so short that one fluid step of time.dt = 0.0001 s would hold more than 100,000 DEM steps. Allowed: a DEM step of at least time.dt / 100000 = 1e-09 s, or 0 to choose."},
     {"bad_energy_budget.toml", "bad_energy_budget.toml:59:17 [dem.energy_budget] 'yes': not a boolean. Allowed: true or false."},

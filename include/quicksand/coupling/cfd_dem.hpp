@@ -7,7 +7,9 @@
 //   taken at its velocity of every DEM step, K_i once per fluid step (a drag force held over the
 //   fluid's step would be unstable for fine grains; one that follows the DEM's steps is not).
 #include "quicksand/coupling/particle_fluid.hpp"
+#include "quicksand/coupling/structure_loads.hpp"
 #include "quicksand/dem/engine.hpp"
+#include "quicksand/dem/structure.hpp"
 
 namespace quicksand::coupling {
 
@@ -76,6 +78,21 @@ class CfdDem {
   long removed_ = 0;
   std::array<bool, 3> periodic_{};
   Eigen::Vector3d low_, high_;  // the box [m]
+  // The structures with water loads (scene::Structure::upstream_patch): their spheres are known by
+  // id, the shell's sphere k having id first_id + k; the loads are made after each fluid step
+  // and held over its DEM steps.
+  struct LoadedStructure {
+    std::size_t structure = 0;  // index into scene.dem.structures
+    dem::StructureSpheres shell;
+    int material = 0;
+    std::int64_t first_id = 0;
+    std::vector<std::size_t> member_of_shell;  // scratch: the spheres' indices now
+    std::vector<dem::Vector3> load_of_shell;    // [N], by the shell's order
+  };
+  std::vector<LoadedStructure> loaded_structures_;
+  std::vector<MemberLoad> member_loads_;  // scratch
+  const scene::Scene& scene_;
+  void update_structure_loads();
 };
 
 }  // namespace quicksand::coupling

@@ -18,6 +18,7 @@
 // cells (x fastest, then y, then z).
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
@@ -80,8 +81,13 @@ class ParticleCells {
   static constexpr int divided_directions = 20;
   static const std::vector<std::array<double, 3>>& divided_points();
 
-  // Work out every sphere's cells and shares (their sum is 1 for each sphere).
-  void update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method);
+  // Work out every sphere's cells and shares (their sum is 1 for each sphere). A sphere whose
+  // centre is above `roof` (the mesh's top where the DEM has headroom above it) has none: the
+  // fluid does not see it, and it feels no fluid.
+  void update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method,
+              double roof = std::numeric_limits<double>::infinity());
+  // Whether particle i has cells (is in the fluid).
+  bool in_fluid(std::size_t particle) const { return first_[particle + 1] > first_[particle]; }
 
   // per_cell[c] += sum over particles i of share(i, c) * per_particle[i].
   void deposit(std::span<const double> per_particle, std::span<double> per_cell) const;

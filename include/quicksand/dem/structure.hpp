@@ -18,6 +18,13 @@ struct StructureSpheres {
   // faces: the base's along x and y, the walls' along x, along y and up [m].
   double base_spacing_x = 0, base_spacing_y = 0;
   double wall_spacing_x = 0, wall_spacing_y = 0, wall_spacing_z = 0;
+  // The base is centres[0 .. base_columns * base_rows), x fastest: its corners are 0,
+  // base_columns - 1 and (base_rows - 1) * base_columns. x_face[k] is -1 for a wall sphere of the
+  // x-min face, +1 for one of the x-max face, 0 for the others (a corner sphere, on two faces,
+  // counts in the x faces).
+  std::size_t base_columns = 0, base_rows = 0;
+  std::vector<signed char> x_face;
+  std::size_t base_count() const { return base_columns * base_rows; }
 };
 
 // The box-shell of `structure`: the base, one layer of spheres at the box's bottom on a grid of

@@ -287,6 +287,14 @@ struct Structure {
   double base_spacing = 0;     // [m], at most; the base's rows fill the box's x and y exactly
   double wall_spacing = 0;     // [m], at most
   double mass = 0;             // [kg]
+  // Seed 002's water loads ([dem.structures.water_loads], its Fig. 6), for a structure standing on
+  // the mesh's top in the DEM's headroom: the pore water's uplift under its base (the fluid's
+  // pressure at the mesh's top under each base sphere) and the upstream water's thrust on its
+  // face towards `upstream_patch`, a pressure patch on the mesh's top whose pressure there over
+  // rho_f g is the water's depth above the ground. Empty: no water loads.
+  std::string upstream_patch;
+  int upstream_patch_index = -1;
+  int upstream_side = 0;  // -1: the patch lies at lower x (the load on the x-min face), +1 at higher x
 };
 
 struct Dem {
@@ -299,6 +307,11 @@ struct Dem {
   DemPacking packing;
   std::vector<MeasurementRegion> measurement_regions;
   std::vector<Structure> structures;
+  // How far the DEM's box reaches above the domain's top, the fluid mesh's [m]: room for a
+  // structure on the bed's surface (seed 002's mesh holds the deposit only) and for grains that
+  // heave out of it. A sphere whose centre is above the mesh feels no fluid and the fluid does
+  // not see it; the DEM's top is a closed wall there.
+  double headroom = 0;
   double monitor_every;     // [s] between lines of dem.csv (and of the regions' files)
   // The DEM's energy budget (dem::DemSettings::energy_budget): the work and dissipation columns
   // of dem.csv and protocol.csv.
