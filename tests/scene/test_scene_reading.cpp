@@ -2,6 +2,8 @@
 // reads back as the same scene; the physics summary says what the scene switches on.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <numbers>
 
@@ -161,7 +163,13 @@ TEST_CASE("every example scene passes quicksand check", "[scene][examples][cli]"
     INFO(entry.path().filename().string());
     const auto result = testing::run_quicksand("check \"" + entry.path().string() + "\"");
     CHECK(result.exit_code == 0);
-    CHECK(result.err.empty());
+    // Seed 002's own fluid cells (12.1 mm) are 1.4 of its largest grain (8.5 mm): its example keeps
+    // them, matched to the paper, and check's cell-size warning is the one line it may print.
+    if (entry.path().filename() == "levee_piping_100g.toml") {
+      CHECK_THAT(result.err, Contains("the smallest fluid cell (0.0121 m) is 1.43 of the largest particle diameter"));
+      CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+    } else
+      CHECK(result.err.empty());
     CHECK_THAT(result.out, Contains("scene OK") && Contains("# physics this scene switches on"));
   }
   CHECK(scenes >= 4);  // the leaking pipe and at least three other scenes from the papers
