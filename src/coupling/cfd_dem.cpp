@@ -27,10 +27,18 @@ CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settin
     }
     fluid_force_.resize(p.size());
     fluid_.forces({{p.position, p.radius}, p.velocity}, fluid_force_);
-    for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
-    for (const LoadedStructure& loaded : loaded_structures_)
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.material[i] == loaded.material) force[i] += loaded.load_of_shell[static_cast<std::size_t>(p.id[i] - loaded.first_id)];
+    if (loaded_structures_.empty()) {
+      for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
+      return;
+    }
+    // A structure with water loads takes the water's action through them alone (not the still
+    // water's buoyancy that the fluid gives the spheres above the mesh).
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto loaded = std::find_if(loaded_structures_.begin(), loaded_structures_.end(),
+                                       [&](const LoadedStructure& l) { return l.material == p.material[i]; });
+      force[i] += loaded == loaded_structures_.end() ? fluid_force_[i]
+                                                     : loaded->load_of_shell[static_cast<std::size_t>(p.id[i] - loaded->first_id)];
+    }
   });
   for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
     if (scene.dem.structures[s].upstream_patch.empty()) continue;

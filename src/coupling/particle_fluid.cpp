@@ -285,6 +285,13 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vecto
     at_particles_stale_ = false;
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (!shares_.in_fluid(i)) {
+      // Above the mesh (dem.headroom): the water over the ground, at rest, buoys it.
+      const double r = particles.spheres.radius[i];
+      for (std::size_t a = 0; a < 3; ++a)
+        force[i][static_cast<Eigen::Index>(a)] = -scene_.fluid.density * 4.0 / 3.0 * M_PI * r * r * r * scene_.domain.gravity[a];
+      continue;
+    }
     const std::array<double, 7>& at = at_particles_[i];
     const std::array<double, 3> u{at[0], at[1], at[2]};
     const double K = at[6];

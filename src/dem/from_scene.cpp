@@ -235,15 +235,14 @@ ScenePacking make_packing(const scene::Scene& scene) {
     // The settling gravity is the sand's buoyant one, g (1 - rho_f / rho_s): a structure's spheres
     // settle at the density rho' = (rho - rho_f) / (1 - rho_f / rho_s) that gives them their own
     // buoyant weight in still water under it, and get their own mass back once settled. A
-    // structure standing on the mesh's top, in the headroom, is out of the water (the water's
-    // level is the ground, as seed 002's downstream one): its whole weight, rho' = rho / (1 - rho_f / rho_s).
-    const double mesh_top = scene.domain.origin[2] + scene.domain.length[2];
+    // structure with water loads (seed 002's, on the mesh's top) has the water's action in them,
+    // none at rest (the water's level at the ground): its whole weight, rho' = rho / (1 - rho_f / rho_s).
     std::vector<Clump> clumps;
     std::vector<StructureSpheres> shells;
     for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
       shells.push_back(box_shell(scene.dem.structures[s]));
       const StructureSpheres& shell = shells.back();
-      const bool out_of_water = scene.dem.headroom > 0.0 && scene.dem.structures[s].box.min[2] >= mesh_top - 1e-9 * scene.domain.length[2];
+      const bool out_of_water = !scene.dem.structures[s].upstream_patch.empty();
       const double settling_density = (shell.density - (out_of_water ? 0.0 : scene.fluid.density)) / buoyancy;
       if (!(settling_density > 0.0))
         throw InputError({file}, "dem.structures[" + std::to_string(s) + "].mass", number_text(scene.dem.structures[s].mass),
@@ -328,7 +327,7 @@ std::string packing_provenance(const scene::Scene& scene) {
   for (const scene::Structure& st : scene.dem.structures) {
     item("structure_min", {st.box.min[0], st.box.min[1], st.box.min[2]});
     item("structure_max", {st.box.max[0], st.box.max[1], st.box.max[2]});
-    item("structure", {st.sphere_diameter, st.base_spacing, st.wall_spacing, st.mass});
+    item("structure", {st.sphere_diameter, st.base_spacing, st.wall_spacing, st.mass, st.upstream_patch.empty() ? 0.0 : 1.0});
   }
   const scene::DemPacking& pk = scene.dem.packing;
   item("packing", {static_cast<double>(pk.seed), pk.insertion_fraction, pk.friction, pk.rest_energy, pk.max_time});

@@ -10,7 +10,7 @@
 namespace quicksand::protocol {
 
 PressureProtocol::PressureProtocol(const scene::PressureProtocol& settings, double start_time)
-    : settings_(settings), step_start_(start_time), ramp_start_(start_time) {
+    : settings_(settings), step_start_(start_time), ramp_start_(start_time + (settings.kind == scene::ProtocolKind::ramped_pressure ? settings.ramp_after : 0.0)) {
   if (!settings_.enabled) throw std::invalid_argument("pressure protocol: not enabled");
   if (!ramped() && settings_.pressures.empty()) throw std::invalid_argument("stepped pressure: no steps");
   if (ramped() && !(settings_.rate > 0.0 && settings_.end_pressure > settings_.start_pressure && settings_.record_every > 0.0))
@@ -23,8 +23,8 @@ double PressureProtocol::pressure_at(double time) const {
 }
 
 std::size_t PressureProtocol::ramp_records() const {
-  // One record every record_every to the ramp's end, the last possibly shorter.
-  return static_cast<std::size_t>(std::ceil(settings_.ramp_duration() / settings_.record_every * (1.0 - 1e-12)));
+  // One record every record_every to the ramp's end (the hold before it included), the last possibly shorter.
+  return static_cast<std::size_t>(std::ceil((settings_.ramp_after + settings_.ramp_duration()) / settings_.record_every * (1.0 - 1e-12)));
 }
 
 namespace {

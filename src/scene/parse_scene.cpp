@@ -826,6 +826,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
         pr.fail("end_pressure", format_number(protocol.end_pressure), "not above start_pressure = " + format_number(protocol.start_pressure),
                 "the pressure the ramp rises to [Pa], above its start");
       protocol.record_every = pr.number_or("record_every", protocol.ramp_duration() / 100.0, positive("s"));
+      protocol.ramp_after = pr.number_or("ramp_after", 0.0, non_negative("s"));
       pr.finish();
     } else {
       protocol.pressures = pr.numbers("pressures", 0, any_number("Pa"));

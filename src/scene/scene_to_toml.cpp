@@ -369,6 +369,7 @@ std::string to_toml(const Scene& s) {
       w.key("rate", s.protocol.rate);
       w.key("end_pressure", s.protocol.end_pressure);
       w.key("record_every", s.protocol.record_every);
+      w.key("ramp_after", s.protocol.ramp_after);
     } else {
       w.key("pressures", numbers(s.protocol.pressures));
       w.key("hold_min", s.protocol.hold_min);

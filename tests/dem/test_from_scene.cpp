@@ -1,6 +1,7 @@
 // A CFD-DEM scene file read into the DEM engine's settings: the same sand as the two-fluid model.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "quicksand/closures/contact.hpp"
@@ -131,4 +132,28 @@ insertion_fraction = 0.2   # the x walls keep whole spheres inside: less room th
   CHECK(on_wall[0] > 0);   // x+
   CHECK(on_wall[1] > 0);   // the floor
   CHECK(on_wall[2] == 0);  // the lid, far above the bed
+}
+
+TEST_CASE("the levee's scene as DEM settings: headroom above the mesh, the structure's material", "[dem][scene][structures]") {
+  const scene::Scene scene = scene::load_scene(std::filesystem::path(QUICKSAND_SOURCE_DIR) / "examples" / "levee_piping_100g.toml");
+  const DemSettings s = dem_settings(scene);
+  // The DEM's box is the deposit's 0.097 m and the 0.075 m of headroom above it.
+  CHECK(s.domain.length.z() == Approx(0.097 + 0.075).epsilon(1e-12));
+  // Walls on every side; the top one above the headroom, closed (the mesh's top patches open
+  // into the headroom, not through it).
+  REQUIRE(s.walls.size() == 6);
+  for (const PlaneWall& wall : s.walls)
+    if (wall.axis == 2 && wall.high_side) {
+      CHECK(wall.position == Approx(0.172).epsilon(1e-12));
+      CHECK(wall.openings.empty());
+    }
+  // The sand, then the structure's spheres: the sand's contact law at the structure's density,
+  // 0.325 kg over its 5,473 spheres of 2 mm.
+  REQUIRE(s.materials.size() == 2);
+  CHECK(structure_material(scene, 0) == 1);
+  CHECK(s.materials[1].normal_stiffness == 1e5);
+  CHECK(s.materials[1].friction == 0.5);
+  CHECK(s.materials[1].density == Approx(0.325 / (5473 * 4.0 / 3.0 * M_PI * 1e-9)).epsilon(1e-12));
+  // At 100 g (the centrifuge's g_level times domain.gravity).
+  CHECK(s.gravity.z() == Approx(-981.0));
 }

@@ -107,10 +107,21 @@ scene::PressureProtocol ramp() {
 TEST_CASE("ramped pressure: the pressure rises at the rate from the run's start and stops at its end", "[protocol]") {
   const protocol::PressureProtocol rising(ramp(), 0.0);
   CHECK(rising.pressure_at(0.0) == 9810.0);
-  CHECK(rising.pressure_at(16.0) == Approx(9810.0 + 1600.0).epsilon(1e-15));  // seed 002's first settlement at t = 16 s, H = 2.6 m
+  CHECK(rising.pressure_at(16.0) == Approx(9810.0 + 1600.0).epsilon(1e-15));  // 16 s at 100 Pa/s
   CHECK(rising.pressure_at(304.11) == Approx(40221.0).epsilon(1e-12));
   CHECK(rising.pressure_at(400.0) == 40221.0);  // held at the end
   CHECK(rising.pressure_at(-1.0) == 9810.0);
+}
+
+TEST_CASE("ramped pressure: with ramp_after the start pressure holds that long, then rises at the rate", "[protocol]") {
+  scene::PressureProtocol settings = ramp();
+  settings.ramp_after = 5.0;
+  const protocol::PressureProtocol rising(settings, 0.0);
+  CHECK(rising.pressure_at(0.0) == 9810.0);
+  CHECK(rising.pressure_at(5.0) == 9810.0);
+  CHECK(rising.pressure_at(21.0) == Approx(9810.0 + 1600.0).epsilon(1e-15));  // 16 s of the rise at 100 Pa/s
+  CHECK(rising.pressure_at(5.0 + 304.11) == Approx(40221.0).epsilon(1e-12));
+  CHECK(rising.pressure_at(400.0) == 40221.0);
 }
 
 TEST_CASE("ramped pressure: a record every record_every, the last at the ramp's end or at the heave's failure", "[protocol]") {

@@ -63,7 +63,7 @@ const BrokenScene broken_scenes[] = {
      "bad_protocol_ramp_end.toml:58:16 [protocol.end_pressure] 5000: not above start_pressure = 9810. Allowed: the pressure the ramp rises "
      "to [Pa], above its start."},
     {"bad_protocol_ramp_steps.toml",
-     "bad_protocol_ramp_steps.toml:58:1 [protocol.pressures]: unknown key. Allowed: end_pressure, failure_heave, kind, patch, rate, "
+     "bad_protocol_ramp_steps.toml:58:1 [protocol.pressures]: unknown key. Allowed: end_pressure, failure_heave, kind, patch, ramp_after, rate, "
      "record_every, start_pressure."},
     {"bad_protocol_patch.toml",
      "bad_protocol_patch.toml:55:9 [protocol.patch] \"top\": the protocol's gradient is the excess pressure across the bed, and this patch's "

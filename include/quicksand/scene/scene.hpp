@@ -309,8 +309,8 @@ struct Dem {
   std::vector<Structure> structures;
   // How far the DEM's box reaches above the domain's top, the fluid mesh's [m]: room for a
   // structure on the bed's surface (seed 002's mesh holds the deposit only) and for grains that
-  // heave out of it. A sphere whose centre is above the mesh feels no fluid and the fluid does
-  // not see it; the DEM's top is a closed wall there.
+  // heave out of it. A sphere whose centre is above the mesh is not in the fluid's cells: it
+  // feels only the buoyancy of still water over the ground. The DEM's top is a closed wall there.
   double headroom = 0;
   double monitor_every;     // [s] between lines of dem.csv (and of the regions' files)
   // The DEM's energy budget (dem::DemSettings::energy_budget): the work and dissipation columns
@@ -325,7 +325,7 @@ struct Dem {
 //     and the discharge is steady (its relative change over the last half of `hold_min` below
 //     `steady_discharge`), for at least hold_min and at most hold_max (then the next step
 //     follows, the record saying it did not settle). protocol.csv gets one line per step.
-//   ramped-pressure (seed 002's rising head): p(t) = start_pressure + rate t up to end_pressure,
+//   ramped-pressure (seed 002's rising head): p(t) = start_pressure + rate (t - ramp_after)+ up to end_pressure,
 //     where the protocol ends; protocol.csv gets one line every record_every, each a "step" of
 //     the ramp (its pressure the one at the line's time).
 enum class ProtocolKind { stepped_pressure, ramped_pressure };
@@ -344,6 +344,9 @@ struct PressureProtocol {
   double start_pressure = 0, end_pressure = 0;  // [Pa], in the patch's terms
   double rate = 0;                              // [Pa/s]
   double record_every = 0;                      // [s]
+  // The ramp starts this long after the run's start, the pressure held at start_pressure until
+  // then (seed 002 let the flow under its first head come to steady state before the rise) [s].
+  double ramp_after = 0;
   // The ramp's length, (end_pressure - start_pressure) / rate [s].
   double ramp_duration() const { return (end_pressure - start_pressure) / rate; }
 };
