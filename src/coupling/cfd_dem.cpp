@@ -22,11 +22,11 @@ CfdDem::CfdDem(MPI_Comm comm, const scene::Scene& scene, dem::DemSettings settin
     // The fluid's shares of the particles are by index: after a neighbour-list sort has
     // reordered the arrays, the particles are located again.
     if (dem_.statistics().sorts != sorts_located_) {
-      fluid_.locate({p.position, p.radius});
+      fluid_.locate({p.position, p.radius, p.material});
       sorts_located_ = dem_.statistics().sorts;
     }
     fluid_force_.resize(p.size());
-    fluid_.forces({{p.position, p.radius}, p.velocity}, fluid_force_);
+    fluid_.forces({{p.position, p.radius, p.material}, p.velocity}, fluid_force_);
     if (loaded_structures_.empty()) {
       for (std::size_t i = 0; i < p.size(); ++i) force[i] += fluid_force_[i];
       return;
@@ -316,7 +316,7 @@ void CfdDem::resume(const io::CheckpointRecord& record) {
 
 ParticleView CfdDem::particle_view() const {
   const dem::Particles& p = dem_.particles();
-  return {{p.position, p.radius}, p.velocity};
+  return {{p.position, p.radius, p.material}, p.velocity};
 }
 
 void CfdDem::update_structure_loads() {

@@ -150,7 +150,8 @@ const std::vector<std::array<double, 3>>& ParticleCells::divided_points() {
   return points;
 }
 
-void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method, double roof) {
+void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method, double roof,
+                           const std::vector<bool>& kept_out) {
   const std::size_t n = spheres.size();
   first_.assign(n + 1, 0);
   cell_.clear();
@@ -160,7 +161,8 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
   for (std::size_t p = 0; p < n; ++p) {
     const std::array<double, 3> centre{spheres.centre[p].x(), spheres.centre[p].y(), spheres.centre[p].z()};
     const double r = spheres.radius[p];
-    if (centre[2] > roof) {
+    const bool excluded = !kept_out.empty() && kept_out.at(static_cast<std::size_t>(spheres.material[p]));
+    if (centre[2] > roof || excluded) {
       first_[p + 1] = cell_.size();
       continue;
     }

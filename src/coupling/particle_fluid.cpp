@@ -109,7 +109,13 @@ void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_p
 void ParticleFluid::locate(const Spheres& spheres) {
   // With headroom above the mesh, the spheres above it are out of the fluid.
   const double roof = scene_.dem.headroom > 0.0 ? scene_.domain.origin[2] + scene_.domain.length[2] : std::numeric_limits<double>::infinity();
-  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof);
+  // A structure with water loads is impervious: the fluid meets it through its loads alone.
+  std::vector<bool>& kept_out = kept_out_materials_;
+  if (kept_out.empty())
+    for (std::size_t m = 0; m < scene_.solids.size() + scene_.dem.structures.size(); ++m)
+      kept_out.push_back(m >= scene_.solids.size() && !scene_.dem.structures[m - scene_.solids.size()].upstream_patch.empty());
+  const bool any = std::find(kept_out.begin(), kept_out.end(), true) != kept_out.end();
+  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof, any ? kept_out : std::vector<bool>{});
   at_particles_stale_ = true;
 }
 

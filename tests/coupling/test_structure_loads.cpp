@@ -138,7 +138,7 @@ TEST_CASE("a structure's water loads turn with it", "[coupling][structures]") {
   CHECK((after.moment - turn * level.moment).norm() < 1e-9 * level.moment.norm());
 }
 
-TEST_CASE("the fluid leaves out the spheres above a mesh's roof", "[coupling][structures]") {
+TEST_CASE("the fluid leaves out the spheres above a mesh's roof, and those of a structure kept out", "[coupling][structures]") {
   scene::Mesh mesh;
   for (int a = 0; a < 3; ++a) mesh.axes[static_cast<std::size_t>(a)].nodes = {0.0, 0.01, 0.02};
   const CellLayout layout(mesh, {false, false, false});
@@ -157,5 +157,10 @@ TEST_CASE("the fluid leaves out the spheres above a mesh's roof", "[coupling][st
     for (double v : per_cell) total += v;
     CHECK(total == Approx(2.0).epsilon(1e-12));
     CHECK(cells.gather(2, per_cell) == 0.0);
+    // A structure with water loads (its material kept out) is not in the fluid below the roof either.
+    const std::vector<int> materials{0, 1, 0, 0};
+    cells.update(layout, {centres, radii, materials}, method, 0.02, {false, true});
+    CHECK(cells.in_fluid(0));
+    CHECK_FALSE(cells.in_fluid(1));
   }
 }

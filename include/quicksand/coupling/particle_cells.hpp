@@ -70,6 +70,7 @@ class CellLayout {
 struct Spheres {
   std::span<const Eigen::Vector3d> centre;
   std::span<const double> radius;
+  std::span<const int> material = {};  // each sphere's material index, where kept_out asks for it
   std::size_t size() const { return radius.size(); }
 };
 
@@ -84,8 +85,10 @@ class ParticleCells {
   // Work out every sphere's cells and shares (their sum is 1 for each sphere). A sphere whose
   // centre is above `roof` (the mesh's top where the DEM has headroom above it) has none: the
   // fluid does not see it, and it feels no fluid.
+  // So has a sphere of a material that `kept_out` (by material index, where it is not empty) marks:
+  // a structure the fluid meets only through its water loads.
   void update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method,
-              double roof = std::numeric_limits<double>::infinity());
+              double roof = std::numeric_limits<double>::infinity(), const std::vector<bool>& kept_out = {});
   // Whether particle i has cells (is in the fluid).
   bool in_fluid(std::size_t particle) const { return first_[particle + 1] > first_[particle]; }
 

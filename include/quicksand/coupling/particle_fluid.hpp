@@ -107,6 +107,7 @@ class ParticleFluid {
   FlowCoefficients coefficients_;
   CellLayout layout_;
   ParticleCells shares_;
+  std::vector<bool> kept_out_materials_;  // by material: the spheres the fluid does not see
   std::unique_ptr<const closures::DragLaw> drag_law_;
   bool deposited_ = false;  // the first deposit sets the start-of-step fractions too
   std::vector<double> solids_, drag_, solid_velocity_;  // per cell: eps_s, K, and v_s (3 per cell)
