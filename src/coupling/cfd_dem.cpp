@@ -348,8 +348,32 @@ void CfdDem::update_structure_loads() {
         ++cells;
       }
     const double upstream_pressure = cells > 0 ? sum / static_cast<double>(cells) : 0.0;
+    // The uplift as seed 002 takes it (its Fig. 6, the forces "calculated analytically"): the pore
+    // pressure at the ground falling linearly under the base from the upstream water's at the heel
+    // to the ground's beyond the toe (the top cells of the column past the structure's downstream
+    // face, mean over y). Not the cells under the base themselves: under an impervious base their
+    // pressure answers every vibration of the structure on the bed undrained, by hundreds of kPa
+    // at the DEM's frequencies, and lifts a structure that the seepage does not.
+    const double heel = structure.upstream_side < 0 ? structure.box.min[0] : structure.box.max[0];
+    const double toe = structure.upstream_side < 0 ? structure.box.max[0] : structure.box.min[0];
+    double beyond = 0.0;
+    long beyond_cells = 0;
+    for (std::size_t i = 0; i + 1 < x_nodes.size(); ++i) {
+      const bool past = structure.upstream_side < 0 ? x_nodes[i] >= toe - 1e-12 : x_nodes[i + 1] <= toe + 1e-12;
+      const bool next = structure.upstream_side < 0 ? (i == 0 || x_nodes[i - 1] < toe - 1e-12) : (i + 2 >= x_nodes.size() || x_nodes[i + 2] > toe + 1e-12);
+      if (!(past && next)) continue;
+      for (std::size_t j = 0; j + 1 < y_nodes.size(); ++j) {
+        beyond += pressure_at_ground(0.5 * (x_nodes[i] + x_nodes[i + 1]), 0.5 * (y_nodes[j] + y_nodes[j + 1]));
+        ++beyond_cells;
+      }
+    }
+    const double toe_pressure = beyond_cells > 0 ? beyond / static_cast<double>(beyond_cells) : 0.0;
+    const auto linear_uplift = [&](double x, double) {
+      const double s = std::clamp((x - heel) / (toe - heel), 0.0, 1.0);
+      return upstream_pressure + (toe_pressure - upstream_pressure) * s;
+    };
     member_loads_.clear();
-    structure_water_loads(structure, loaded.shell, loaded.member_of_shell, p, pressure_at_ground, upstream_pressure, ground,
+    structure_water_loads(structure, loaded.shell, loaded.member_of_shell, p, linear_uplift, upstream_pressure, ground,
                           water_weight, member_loads_);
     std::fill(loaded.load_of_shell.begin(), loaded.load_of_shell.end(), dem::Vector3::Zero());
     for (const MemberLoad& load : member_loads_)

@@ -288,8 +288,9 @@ struct Structure {
   double wall_spacing = 0;     // [m], at most
   double mass = 0;             // [kg]
   // Seed 002's water loads ([dem.structures.water_loads], its Fig. 6), for a structure standing on
-  // the mesh's top in the DEM's headroom: the pore water's uplift under its base (the fluid's
-  // pressure at the mesh's top under each base sphere) and the upstream water's thrust on its
+  // the mesh's top in the DEM's headroom: the pore water's uplift under its base (as the seed's,
+  // linear from the upstream water's pressure at the heel to the fluid's at the ground past the
+  // toe) and the upstream water's thrust on its
   // face towards `upstream_patch`, a pressure patch on the mesh's top whose pressure there over
   // rho_f g is the water's depth above the ground. Empty: no water loads.
   std::string upstream_patch;
