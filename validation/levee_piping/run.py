@@ -28,7 +28,7 @@ in the model): i is the excess pressure's drop between its two top cells over rh
 top cell's porosity (the fluid fraction), as the seed evaluates it in its toe cell.
 
 Usage:
-  python3 validation/levee_piping/run.py [--scene FILE] [--end SECONDS] [--no-run] [--resume]
+  python3 validation/levee_piping/run.py [--scene FILE] [--end SECONDS] [--no-run] [--resume] [--threads N]
 --no-run judges the run already in out/; --resume continues a killed run from its checkpoint.
 QUICKSAND=path runs another build. The seed's run is hours on this machine (quicksand check
 prints its particle-steps); --end shortens it (the checks past the end are then failures).
@@ -79,7 +79,7 @@ def checkpoint_time(directory):
         return float(f["run/time"][()])
 
 
-def run_scene(scene_file, end, resume):
+def run_scene(scene_file, end, resume, threads):
     """Runs the scene into OUT (its output directory set there); returns the summary line."""
     text = open(scene_file).read()
     text = re.sub(r'(?m)^directory = "[^"]*"', f'directory = "{OUT}"', text)
@@ -88,7 +88,7 @@ def run_scene(scene_file, end, resume):
     with open(run_file, "w") as f:
         f.write(text)
     at = checkpoint_time(OUT) if resume else None
-    command = [QUICKSAND, "run", run_file, "--end", repr(end), "--quiet"]
+    command = [QUICKSAND, "run", run_file, "--end", repr(end), "--quiet", "--threads", str(threads)]
     command += ["--restart"] if at is not None else ["--overwrite"]
     print(" ".join(command) + (f"   (from its checkpoint at {at:g} s)" if at is not None else ""), flush=True)
     started = time.time()
@@ -133,11 +133,12 @@ def main():
     parser.add_argument("--end", type=float)
     parser.add_argument("--no-run", action="store_true")
     parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--threads", type=int, default=1, help="the DEM's threads")
     args = parser.parse_args()
     with open(args.scene, "rb") as f:
         scene = tomllib.load(f)
     end = args.end if args.end is not None else scene["time"]["end"]
-    summary = "" if args.no_run else run_scene(args.scene, end, args.resume)
+    summary = "" if args.no_run else run_scene(args.scene, end, args.resume, args.threads)
 
     protocol = scene["protocol"]
     g_level = scene.get("centrifuge", {}).get("g_level", 1.0)
