@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/seed_002_structure.hpp"
 #include "quicksand/coupling/particle_cells.hpp"
 #include "quicksand/coupling/structure_loads.hpp"
 
@@ -13,20 +14,7 @@ using namespace quicksand::coupling;
 
 namespace {
 
-// Seed 002's structure (El Shamy & Aydin 2008, Table 1): 0.05 x 0.05 x 0.065 m of 2 mm spheres,
-// standing on the ground at z = 0.097 m, the upstream water at lower x.
-scene::Structure seed_002_structure() {
-  scene::Structure s;
-  s.name = "structure";
-  s.box.min = {0.25, 0.0, 0.097};
-  s.box.max = {0.30, 0.05, 0.162};
-  s.sphere_diameter = 2e-3;
-  s.base_spacing = 1e-3;
-  s.wall_spacing = 2e-3;
-  s.mass = 0.325;
-  s.upstream_side = -1;
-  return s;
-}
+using testing::seed_002_structure;
 
 struct Placed {
   dem::Particles spheres;

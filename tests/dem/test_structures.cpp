@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "../support/seed_002_structure.hpp"
 #include "quicksand/dem/from_scene.hpp"
 #include "quicksand/dem/structure.hpp"
 #include "quicksand/scene/scene.hpp"
@@ -13,24 +14,7 @@
 using namespace quicksand;
 using namespace quicksand::dem;
 
-namespace {
-
-// Seed 002's structure (El Shamy & Aydin 2008, Table 1): 0.05 m along x and y, 0.065 m tall,
-// spheres of 2 mm, the base spaced one radius apart and the walls one diameter; the prototype's
-// 6.5 x 5 x 5 m block of 2,000 kg/m3 at 1/100 scale weighs 2000 x 0.05 x 0.05 x 0.065 = 0.325 kg.
-scene::Structure seed_002_structure() {
-  scene::Structure s;
-  s.name = "structure";
-  s.box.min = {0.25, 0.0, 0.097};
-  s.box.max = {0.30, 0.05, 0.162};
-  s.sphere_diameter = 2e-3;
-  s.base_spacing = 1e-3;
-  s.wall_spacing = 2e-3;
-  s.mass = 0.325;
-  return s;
-}
-
-}  // namespace
+using testing::seed_002_structure;
 
 TEST_CASE("seed 002's structure as a box shell: the hand count, the spacings, the density", "[dem][structures]") {
   const scene::Structure structure = seed_002_structure();
