@@ -23,7 +23,8 @@ units for the 5 m wide structure:
                                 structure's seating on the bed as the head starts);
   failure:                      the settlement since t = 0 exceeds 0.5 m (10% of its width) or
                                 the tilt 5 degrees.
-The toe is the column of cells beside the structure's downstream face (x from 0.30 to 0.3125 m
+The toe is judged from the rise's start (protocol.ramp_after: the steady state under the first
+head) to the failure; it is the column of cells beside the structure's downstream face (x from 0.30 to 0.3125 m
 in the model): i is the excess pressure's drop between its two top cells over rho_f g dz, n the
 top cell's porosity (the fluid fraction), as the seed evaluates it in its toe cell.
 
@@ -191,7 +192,10 @@ def main():
         earlier = [e for e in rows[:k] if e["time"] >= SEATING and r["time"] - e["time"] <= SETTLING_WINDOW + 1e-9]
         if earlier and r["settlement"] - earlier[0]["settlement"] > SETTLING_STEP:
             settled_at = r["head"]
-    judged = [r for r in rows if "safety_factor" in r and (math.isnan(failed_at) or r["head"] <= failed_at)]
+    # The toe is judged from the rise's start (after the hold at the first head, the seed's steady
+    # state: before it the bed's last settling pumps the pore water) to the failure.
+    rise = protocol.get("ramp_after", 0.0)
+    judged = [r for r in rows if "safety_factor" in r and r["time"] >= rise - 1e-9 and (math.isnan(failed_at) or r["head"] <= failed_at)]
     initial_critical = judged[0]["critical_gradient"] if judged else math.nan
     smallest_safety = min((r["safety_factor"] for r in judged), default=math.nan)
     last = rows[-1]
