@@ -18,7 +18,8 @@ namespace quicksand::dem {
 // with solids_pass) is an opening in its wall, and a side that is all one such patch has no
 // wall: spheres leave there (CfdDem takes out those whose centre has left the box). Other
 // patches (screens, velocity inflows) hold the spheres back like walls.
-// The skin is the scene's fraction of the largest diameter. Throws std::invalid_argument for a
+// With dem.headroom the box reaches that far above the domain (the fluid mesh), its top a closed
+// wall with no openings. The skin is the scene's fraction of the largest diameter. Throws std::invalid_argument for a
 // scene the engine cannot run (2D, or no DEM contact law).
 DemSettings dem_settings(const scene::Scene& scene);
 
