@@ -26,7 +26,9 @@ units for the 5 m wide structure:
 The toe is judged from the rise's start (protocol.ramp_after: the steady state under the first
 head) to the failure; it is the column of cells beside the structure's downstream face (x from 0.30 to 0.3125 m
 in the model): i is the excess pressure's drop between its two top cells over rho_f g dz, n the
-top cell's porosity (the fluid fraction), as the seed evaluates it in its toe cell.
+top cell's porosity (the fluid fraction), as the seed evaluates it in its toe cell, each as its
+running mean over 0.1 s about the record (the toe's pore pressure swings between records as the
+grains vibrate; levee.csv keeps the records' own gradient beside the mean).
 
 Usage:
   python3 validation/levee_piping/run.py [--scene FILE] [--end SECONDS] [--no-run] [--resume] [--threads N]
@@ -59,6 +61,7 @@ SETTLING_STEP = 0.05      # [m prototype] over the window: "significant"
 SEATING = 0.1             # [s] the first part of the record left out of the settlement criterion
 FAILED_SETTLEMENT = 0.5   # [m prototype]
 FAILED_TILT = 5.0         # [deg]
+SMOOTHING = 0.1           # [s] the toe's running means
 
 
 def fail(message):
@@ -172,13 +175,23 @@ def main():
         if key is not None and abs(key - t) < 1e-6:
             p, n = pressure[key], porosity[key][-1]
             i = (p[-2] - p[-1]) / (rho_f * g_model * dz)
-            i_c = (rho_s / rho_f - 1.0) * (1.0 - n)
-            row.update({"gradient": i, "porosity": n, "critical_gradient": i_c, "safety_factor": i_c / i if i > 0 else math.inf})
+            row.update({"gradient": i, "porosity": n})
         rows.append(row)
-    columns = ["time", "head", "settlement", "tilt", "rotation", "gradient", "porosity", "critical_gradient", "safety_factor"]
+    # The toe's pore pressure swings from record to record as the grains vibrate at 100 g (the
+    # gradient's sign flips between records 0.01 s apart): the safety factor is taken from the
+    # gradient's and the porosity's running means over SMOOTHING seconds about each record.
+    with_toe = [r for r in rows if "gradient" in r]
+    for r in with_toe:
+        near = [e for e in with_toe if abs(e["time"] - r["time"]) <= 0.5 * SMOOTHING + 1e-9]
+        i = sum(e["gradient"] for e in near) / len(near)
+        n = sum(e["porosity"] for e in near) / len(near)
+        i_c = (rho_s / rho_f - 1.0) * (1.0 - n)
+        r.update({"mean_gradient": i, "critical_gradient": i_c, "safety_factor": i_c / i if i > 0 else math.inf})
+    columns = ["time", "head", "settlement", "tilt", "rotation", "gradient", "mean_gradient", "porosity", "critical_gradient",
+               "safety_factor"]
     with open(os.path.join(OUT, "levee.csv"), "w") as f:
-        f.write("time [s],head [m],settlement [m],tilt [deg],rotation [deg],gradient [1],porosity [1],critical_gradient [1],"
-                "safety_factor [1]\n")
+        f.write("time [s],head [m],settlement [m],tilt [deg],rotation [deg],gradient [1],mean_gradient [1],porosity [1],"
+                "critical_gradient [1],safety_factor [1]\n")
         for r in rows:
             f.write(",".join(repr(r.get(c, math.nan)) for c in columns) + "\n")
 
@@ -235,7 +248,7 @@ def main():
         figure.savefig(os.path.join(OUT, "settlement.png"), dpi=120)
         with_toe = [r for r in rows if "safety_factor" in r]
         figure, axis = pyplot.subplots(figsize=(7, 4.5))
-        axis.plot([r["head"] for r in with_toe], [r["gradient"] for r in with_toe], label="i at the toe")
+        axis.plot([r["head"] for r in with_toe], [r["mean_gradient"] for r in with_toe], label="i at the toe (0.1 s mean)")
         axis.plot([r["head"] for r in with_toe], [r["critical_gradient"] for r in with_toe], label="i_c = (G_s - 1)(1 - n)")
         axis.plot([r["head"] for r in with_toe], [min(r["safety_factor"], 10.0) for r in with_toe], label="safety factor (at most 10)")
         axis.axhline(1.9, color="grey", linestyle=":", label="seed: smallest safety factor 1.9")
