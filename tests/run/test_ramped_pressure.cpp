@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -22,8 +21,8 @@ namespace {
 // The example column with its [protocol] a ramp from 0 at 400 Pa/s to 400 Pa (i about 2.5), a
 // record every 0.02 s, written to work/name.toml with its output in work/name/.
 fs::path ramp_scene(const fs::path& work, const std::string& name) {
-  std::string text = testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "examples/upward_seepage_column.toml");
-  text = std::regex_replace(text, std::regex(R"(\ndirectory = [^\n]*)"), "\ndirectory = \"" + (work / name).generic_string() + "\"");
+  std::string text =
+      testing::with_output_directory(testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "examples/upward_seepage_column.toml"), work / name);
   const std::size_t protocol = text.find("\n[protocol]");
   REQUIRE(protocol != std::string::npos);
   std::size_t end = text.find("\n[", protocol + 1);

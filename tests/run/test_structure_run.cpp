@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "../support/csv.hpp"
@@ -21,8 +20,8 @@ namespace {
 
 // tests/data/structure_on_bed.toml with its output in work/name/.
 fs::path structure_scene(const fs::path& work, const std::string& name) {
-  std::string text = testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "tests/data/structure_on_bed.toml");
-  text = std::regex_replace(text, std::regex(R"(\ndirectory = [^\n]*)"), "\ndirectory = \"" + (work / name).generic_string() + "\"");
+  std::string text =
+      testing::with_output_directory(testing::read_text(fs::path(QUICKSAND_SOURCE_DIR) / "tests/data/structure_on_bed.toml"), work / name);
   const fs::path file = work / (name + ".toml");
   std::ofstream(file) << text;
   return file;

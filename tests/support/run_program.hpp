@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -15,6 +16,11 @@ struct ProgramResult {
   std::string out;
   std::string err;
 };
+
+// A scene file's text with its output.directory set to `directory`.
+inline std::string with_output_directory(const std::string& scene_text, const std::filesystem::path& directory) {
+  return std::regex_replace(scene_text, std::regex(R"(\ndirectory = [^\n]*)"), "\ndirectory = \"" + directory.generic_string() + "\"");
+}
 
 inline std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path);
