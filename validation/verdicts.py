@@ -6,7 +6,8 @@ the tolerance and how it is applied) and calls write_summary(), which writes
   summary.md    the same as a table, the case's notes below it
 and returns the process exit code: 0 when every check passed, 1 when one failed. A row whose
 reference cannot be compared at matched settings is written with the verdict "reported" and the
-reason, and does not decide the exit code. read_csv reads quicksand's CSV outputs for the cases.
+reason, and does not decide the exit code. read_csv reads quicksand's CSV outputs for the cases,
+checkpoint_time where a run's checkpoint stands.
 """
 import csv
 import math
@@ -100,6 +101,17 @@ def read_csv(path):
         rows = list(csv.reader(f))
     names = [re.sub(r" \[.*\]$", "", h) for h in rows[0]]
     return [dict(zip(names, map(float, r))) for r in rows[1:]]
+
+
+def checkpoint_time(directory):
+    """The time [s] of the checkpoint a run left in directory (checkpoint.h5), or None where it
+    left none: where a run stopped will go on from with --restart."""
+    path = os.path.join(directory, "checkpoint.h5")
+    if not os.path.exists(path):
+        return None
+    import h5py
+    with h5py.File(path, "r") as f:
+        return float(f["run/time"][()])
 
 
 def plotting():

@@ -356,18 +356,11 @@ void CfdDem::update_structure_loads() {
     // at the DEM's frequencies, and lifts a structure that the seepage does not.
     const double heel = structure.upstream_side < 0 ? structure.box.min[0] : structure.box.max[0];
     const double toe = structure.upstream_side < 0 ? structure.box.max[0] : structure.box.min[0];
+    // Just past the toe, away from the upstream side (pressure_at_ground finds that point's cell).
+    const double past_toe = toe - structure.upstream_side * 1e-9 * (x_nodes.back() - x_nodes.front());
     double beyond = 0.0;
-    long beyond_cells = 0;
-    for (std::size_t i = 0; i + 1 < x_nodes.size(); ++i) {
-      const bool past = structure.upstream_side < 0 ? x_nodes[i] >= toe - 1e-12 : x_nodes[i + 1] <= toe + 1e-12;
-      const bool next = structure.upstream_side < 0 ? (i == 0 || x_nodes[i - 1] < toe - 1e-12) : (i + 2 >= x_nodes.size() || x_nodes[i + 2] > toe + 1e-12);
-      if (!(past && next)) continue;
-      for (std::size_t j = 0; j + 1 < y_nodes.size(); ++j) {
-        beyond += pressure_at_ground(0.5 * (x_nodes[i] + x_nodes[i + 1]), 0.5 * (y_nodes[j] + y_nodes[j + 1]));
-        ++beyond_cells;
-      }
-    }
-    const double toe_pressure = beyond_cells > 0 ? beyond / static_cast<double>(beyond_cells) : 0.0;
+    for (std::size_t j = 0; j + 1 < y_nodes.size(); ++j) beyond += pressure_at_ground(past_toe, 0.5 * (y_nodes[j] + y_nodes[j + 1]));
+    const double toe_pressure = beyond / static_cast<double>(y_nodes.size() - 1);
     const auto linear_uplift = [&](double x, double) {
       const double s = std::clamp((x - heel) / (toe - heel), 0.0, 1.0);
       return upstream_pressure + (toe_pressure - upstream_pressure) * s;

@@ -54,6 +54,13 @@ ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
   fluid_velocity_.assign(3 * cells, 0.0);
   pressure_gradient_.assign(3 * cells, 0.0);
   pressure_.assign(cells, 0.0);
+  // A structure with water loads is impervious: the fluid meets it through its loads alone. Left
+  // empty where there is none (every sphere in the fluid, its material unread).
+  const auto loaded = [](const scene::Structure& structure) { return !structure.upstream_patch.empty(); };
+  if (std::any_of(scene.dem.structures.begin(), scene.dem.structures.end(), loaded)) {
+    kept_out_materials_.assign(scene.solids.size(), false);
+    for (const scene::Structure& structure : scene.dem.structures) kept_out_materials_.push_back(loaded(structure));
+  }
   QS_CHECK(DMCreateLocalVector(grid_.cell_dm(), local_pressure_.out()));
   for (int a = 0; a < 3; ++a) QS_CHECK(DMCreateLocalVector(grid_.phase_dm(), local_velocity_[a].out()));
   for (Vec v : {coefficients_.viscosity.get(), coefficients_.second_viscosity.get(), coefficients_.drag.get(),
@@ -109,13 +116,7 @@ void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_p
 void ParticleFluid::locate(const Spheres& spheres) {
   // With headroom above the mesh, the spheres above it are out of the fluid.
   const double roof = scene_.dem.headroom > 0.0 ? scene_.domain.origin[2] + scene_.domain.length[2] : std::numeric_limits<double>::infinity();
-  // A structure with water loads is impervious: the fluid meets it through its loads alone.
-  std::vector<bool>& kept_out = kept_out_materials_;
-  if (kept_out.empty())
-    for (std::size_t m = 0; m < scene_.solids.size() + scene_.dem.structures.size(); ++m)
-      kept_out.push_back(m >= scene_.solids.size() && !scene_.dem.structures[m - scene_.solids.size()].upstream_patch.empty());
-  const bool any = std::find(kept_out.begin(), kept_out.end(), true) != kept_out.end();
-  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof, any ? kept_out : std::vector<bool>{});
+  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof, kept_out_materials_);
   at_particles_stale_ = true;
 }
 

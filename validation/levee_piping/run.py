@@ -46,7 +46,7 @@ import time
 import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
+from verdicts import Check, checkpoint_time, plotting, read_csv, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -67,20 +67,6 @@ SMOOTHING = 0.1           # [s] the toe's running means
 def fail(message):
     print(f"levee_piping: {message}", file=sys.stderr)
     sys.exit(2)
-
-
-def checkpoint_time(directory):
-    """The run's checkpoint time [s], or None. Read from the restart line quicksand prints, via
-    the checkpoint's HDF5 when h5py is there."""
-    path = os.path.join(directory, "checkpoint.h5")
-    if not os.path.exists(path):
-        return None
-    try:
-        import h5py
-    except ImportError:
-        fail("--resume reads the checkpoint's time with h5py (./setup installs python3-h5py)")
-    with h5py.File(path, "r") as f:
-        return float(f["run/time"][()])
 
 
 def run_scene(scene_file, end, resume, threads):

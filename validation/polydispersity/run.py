@@ -55,7 +55,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, write_summary  # noqa: E402
+from verdicts import Check, checkpoint_time, plotting, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -126,15 +126,6 @@ def slot_range(scene):
         if patch.get("side") == "y-" and patch.get("type", "").endswith("inflow") and "x_range" in patch:
             return tuple(patch["x_range"])
     fail("the scene has no inflow patch with an x_range on y- (the slot)")
-
-
-def checkpoint_time(directory):
-    """The time of the run's checkpoint in directory [s], or None where it has none."""
-    path = os.path.join(directory, "checkpoint.h5")
-    if not os.path.exists(path):
-        return None
-    with h5py.File(path, "r") as f:
-        return float(f["run/time"][()])
 
 
 def run_scene(scene_file, directory, end, resume):
