@@ -186,6 +186,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
     for (std::size_t i = 0; i < spheres.size(); ++i)
       rest_energy += spheres.mass[i] * settings.gravity.norm() * 2.0 * spheres.radius[i];
     rest_energy *= scene.dem.packing.rest_energy;
+    const std::string what = clumps.empty() ? "the inserted bed" : "the bed with its structures";
     try {
       DemEngine engine(settings, std::move(spheres), std::move(clumps));
       const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time);
@@ -193,8 +194,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
       result.settle_steps += engine.statistics().steps;
       if (!settled)
         throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
-                         std::string(clumps.empty() ? "the inserted bed" : "the bed with its structures") +
-                             " did not come to rest in that time (kinetic energy " +
+                         what + " did not come to rest in that time (kinetic energy " +
                              number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
                              " J, asked below " + number_text(rest_energy) + " J)",
                          "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
