@@ -68,7 +68,7 @@ std::vector<Smallest> smallest_spheres(const DemSettings& settings, const Partic
   return smallest;
 }
 
-// What the contact loop needs of a pair's law, copied out of the table: with one material it is
+// What the contact loop needs of a pair's law, copied out of the table: with one contact law it is
 // the same for every pair and is held in local variables, which the loop's force writes cannot
 // alias (a table entry read through a pointer is reloaded after each write).
 template <class Law>
@@ -166,7 +166,7 @@ inline Vec3Pair lanes(const Vector3& a, const Vector3& b) {
 }
 inline Vector3 lane(const Vec3Pair& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
 
-// The sphere-sphere contacts of one thread's rows when every sphere is of one material and
+// The sphere-sphere contacts of one thread's rows when every pair has one contact law and
 // nothing is measured (the common case): contact_response's physics, evaluated two contacts at
 // a time in the lanes of DoublePairs. The contacts are collected as the rows find them and
 // evaluated in batches; their forces are added in the row-by-row loop's order (each contact's
@@ -385,6 +385,10 @@ DemEngine::DemEngine(DemSettings settings, Particles particles, std::vector<Clum
       const Material& mb = b == materials ? settings_.wall_material : settings_.materials[b];
       pair_laws_.push_back(a == materials && b == materials ? PairContactLaw{} : pair_contact_law(settings_.contact_law, ma, mb));
     }
+  one_contact_law_ = true;
+  for (std::size_t a = 0; a < materials; ++a)
+    for (std::size_t b = 0; b <= materials; ++b)
+      one_contact_law_ = one_contact_law_ && pair_laws_[a * (materials + 1) + b] == pair_laws_[b == materials ? materials : 0];
 
   const double contact_time = characteristic_contact_time(settings_, particles_);
   largest_stable_time_step_ = settings_.time_step_safety * contact_time;
@@ -964,13 +968,13 @@ void DemEngine::compute_forces(double spring_dt) {
 
 template <class Law, bool Measure, bool Budget>
 void DemEngine::compute_forces_for(double spring_dt) {
-  if (settings_.materials.size() == 1)
+  if (one_contact_law_)
     compute_forces_with<Law, Measure, true, Budget>(spring_dt);
   else
     compute_forces_with<Law, Measure, false, Budget>(spring_dt);
 }
 
-template <class Law, bool Measure, bool OneMaterial, bool Budget>
+template <class Law, bool Measure, bool OneLaw, bool Budget>
 void DemEngine::compute_forces_with(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
@@ -1008,12 +1012,12 @@ void DemEngine::compute_forces_with(double spring_dt) {
   Vector3* force = p.force.data();
   Vector3* torque = p.torque.data();
   long contacts = 0;
-  // With one material every sphere pair has the law of pair_laws_[0] and every wall contact that
-  // of pair_laws_[1].
+  // With one contact law every sphere pair has the law of pair_laws_[0] and every wall contact
+  // that of pair_laws_[materials].
   const PairLaw<Law> one_law = pair_law<Law>(pair_laws_[0]);
   const PairLaw<Law> one_wall_law = pair_law<Law>(pair_laws_[stride - 1]);
 
-  // Each thread's first row. With one material the rows split where the pairs split evenly (in
+  // Each thread's first row. With one contact law the rows split where the pairs split evenly (in
   // a settled bed a row near the floor lists more pairs than one at the ragged top); and as every
   // listed pair has i < j, a thread's rows from r on touch no sphere below r, so its own force
   // arrays need clearing and summing only from there. Otherwise OpenMP's static schedule deals
@@ -1026,7 +1030,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
     }
     for (int t = 0; t < threads; ++t) {
       const std::uint64_t target = static_cast<std::uint64_t>(row_start[n]) * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(threads);
-      first_row[t] = OneMaterial && !Measure ? static_cast<std::size_t>(std::lower_bound(row_start.begin(),
+      first_row[t] = OneLaw && !Measure ? static_cast<std::size_t>(std::lower_bound(row_start.begin(),
                                                                                          row_start.begin() + static_cast<std::ptrdiff_t>(n), target) -
                                                                         row_start.begin())
                                              : 0;
@@ -1062,7 +1066,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
 
     // A thread takes a block of rows; the pair's spring belongs to its row, so only that thread
     // touches it.
-    if constexpr (OneMaterial && !Measure) {
+    if constexpr (OneLaw && !Measure) {
       ContactPairs<Law, Budget> pairs({position, velocity, angular_velocity, radius, radius_mass, springs, force_out, torque_out, parts_out},
                                       one_law, spring_dt, rolling, w_min);
       // The thread's rows as one run of pairs: a loop per row would end at a different count each
@@ -1122,7 +1126,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
           // v_c = v_i - v_j + (l_i w_i + l_j w_j) x n
           const Vector3 v_c = v_i - velocity[j] + (lever_i * w_i + lever_j * w_j).cross(normal);
           const auto [r_eff, m_eff] = radius_mass[k];
-          const PairLaw<Law> law = OneMaterial ? one_law : pair_law<Law>(laws_i[material[j]]);
+          const PairLaw<Law> law = OneLaw ? one_law : pair_law<Law>(laws_i[material[j]]);
           const ContactResponse<double, Budget> c = contact_response<Budget>(law, vec3(normal), delta, vec3(v_c), lever_i, lever_j,
                                                                      vec3(w_i), vec3(w_j), r_eff, m_eff, [&] { return vec3(springs[k]); },
                                                                      spring_dt, rolling, w_min);
@@ -1209,7 +1213,7 @@ void DemEngine::compute_forces_with(double spring_dt) {
         const double lever = r_i - 0.5 * delta;
         const Vector3 w_i = angular_velocity[i];
         const Vector3 v_c = velocity[i] - wall_velocity + lever * w_i.cross(normal);
-        const PairLaw<Law> law = OneMaterial ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
+        const PairLaw<Law> law = OneLaw ? one_wall_law : pair_law<Law>(pair_laws_[material[i] * stride + wall_material]);
         Vector3& spring = wall_springs[i * wall_count + w];
         const ContactResponse<double, Budget> c = contact_response<Budget>(law, vec3(normal), delta, vec3(v_c), lever, 0.0, vec3(w_i),
                                                                    Vec3<double>{}, r_i, contact_mass[i], [&] { return vec3(spring); },

@@ -51,3 +51,51 @@ TEST_CASE("the contact loop on two threads moves the spheres as on one, to round
   CHECK(two.position == two_again.position);
   CHECK(two.velocity == two_again.velocity);
 }
+
+TEST_CASE("spheres of two densities and one contact law move as the per-pair law's loop moves them", "[dem][materials]") {
+  // Two materials alike but for density take the contact loop of one law (two contacts at a time,
+  // the law held once); a second material whose friction differs in the 13th digit takes the loop
+  // that looks up each pair's law. The dashpots' m* must come out the same in both.
+  DemSettings settings;
+  settings.contact_law = ContactLaw::hertz_mindlin;
+  Material heavy = sand(0.6, 0.5);
+  heavy.density = 3.0 * density;
+  settings.materials = {sand(0.6, 0.5), heavy};
+  settings.wall_material = settings.materials[0];
+  settings.domain.origin = Vector3::Zero();
+  settings.domain.length = Vector3(6e-3, 6e-3, 20e-3);
+  settings.domain.periodic = {true, true, false};
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
+  settings.gravity = Vector3(0, 0, -9.81);
+  settings.time_step = 5e-6;
+  const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});
+  Particles spheres = insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes, density, 0, 0.3, 4);
+  for (std::size_t i = 1; i < spheres.size(); i += 2) {
+    spheres.material[i] = 1;
+    spheres.mass[i] *= 3.0;
+    spheres.inertia[i] *= 3.0;
+  }
+  DemEngine falling(settings, spheres);
+  falling.run(6000);
+  REQUIRE(falling.contact_count() > 50);
+
+  const auto run = [&](double friction_of_heavy) {
+    DemSettings s = settings;
+    s.materials[1].friction = friction_of_heavy;
+    DemEngine engine(s, falling.particles());
+    engine.run(300);
+    return engine.particles();
+  };
+  const Particles one_law = run(0.5), per_pair = run(0.5 * (1.0 + 1e-13));
+  double speed = 0.0, position_difference = 0.0, velocity_difference = 0.0;
+  for (std::size_t i = 0; i < one_law.size(); ++i) {
+    REQUIRE(one_law.id[i] == per_pair.id[i]);
+    speed = std::max(speed, one_law.velocity[i].norm());
+    position_difference = std::max(position_difference, (one_law.position[i] - per_pair.position[i]).norm());
+    velocity_difference = std::max(velocity_difference, (one_law.velocity[i] - per_pair.velocity[i]).norm());
+  }
+  CAPTURE(position_difference, velocity_difference, speed);
+  // Round-off and the friction's 1e-13 grown over 300 steps: as between one thread and two.
+  CHECK(position_difference < 1e-12);
+  CHECK(velocity_difference < 1e-9 * std::max(speed, 1e-3));
+}

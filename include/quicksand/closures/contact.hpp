@@ -29,6 +29,7 @@ struct LinearSpringDashpot {
   double tangential_damping(double m_eff) const;  // c_t [kg/s], same ratio as the normal
   double contact_time(double m_eff) const;        // duration of the push (F_n > 0) of a collision [s]
   double stored_energy(double delta) const;       // the normal spring's 0.5 k_n delta^2 [J]
+  bool operator==(const LinearSpringDashpot&) const = default;
 };
 
 // Hertz-Mindlin with damping from restitution (the LIGGGHTS `hertz` / Tsuji form).
@@ -45,6 +46,7 @@ struct HertzMindlin {
   double tangential_damping(double delta, double r_eff, double m_eff) const;   // c_t [kg/s]
   double contact_time(double v_n, double r_eff, double m_eff) const;           // 2.87 (m*^2/(R* E*^2 v_n))^(1/5) [s]
   double stored_energy(double delta, double r_eff) const;                      // (8/15) E* sqrt(R*) delta^(5/2) [J]
+  bool operator==(const HertzMindlin&) const = default;
 };
 
 // The Rayleigh time of a sphere of radius r: the time a Rayleigh surface wave takes to cross it,

@@ -104,6 +104,7 @@ struct LinearSpringDashpotKernel {
         normal_damping_factor(2.0 * law.damping_ratio * std::sqrt(law.k_n)),
         tangential_damping_factor(2.0 * law.damping_ratio * std::sqrt(law.k_t)) {}
   double k_n, k_t, normal_damping_factor, tangential_damping_factor;
+  bool operator==(const LinearSpringDashpotKernel&) const = default;
 
   template <class Real>
   QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real, Real m_eff) const {
@@ -128,6 +129,7 @@ struct HertzMindlinKernel {
         normal_damping_factor(-2.0 * std::sqrt(5.0 / 6.0) * law.damping_beta * std::sqrt(2.0 * law.E_eff)),
         tangential_damping_factor(-2.0 * std::sqrt(5.0 / 6.0) * law.damping_beta * std::sqrt(8.0 * law.G_eff)) {}
   double E_eff, G_eff, normal_damping_factor, tangential_damping_factor;
+  bool operator==(const HertzMindlinKernel&) const = default;
 
   template <class Real>
   QUICKSAND_CONTACT_KERNEL ContactCoefficientsOf<Real> operator()(Real delta, Real v_n, Real r_eff, Real m_eff) const {

@@ -159,6 +159,7 @@ struct PairContactLaw {
   std::optional<closures::HertzMindlinKernel> hertz_kernel;
   double friction = 0;          // mu [-]
   double rolling_friction = 0;  // mu_r [-]
+  bool operator==(const PairContactLaw&) const = default;
 };
 PairContactLaw pair_contact_law(ContactLaw law, const Material& a, const Material& b);
 
@@ -351,7 +352,7 @@ class DemEngine {
   // The force evaluation for one contact law; OneMaterial: every sphere is of materials[0];
   // Budget: the energy budget's parts of the forces summed too.
   template <class Law, bool Measure, bool Budget> void compute_forces_for(double spring_dt);
-  template <class Law, bool Measure, bool OneMaterial, bool Budget> void compute_forces_with(double spring_dt);
+  template <class Law, bool Measure, bool OneLaw, bool Budget> void compute_forces_with(double spring_dt);
   void compute_forces(double spring_dt);
   // compute_forces, and the clumps' forces and torques summed from their members'.
   void evaluate_forces(double spring_dt);
@@ -395,6 +396,9 @@ class DemEngine {
   std::vector<PlaneWall> walls_;
   NeighbourList list_;
   std::vector<PairContactLaw> pair_laws_;    // (materials + 1)^2, the last index the wall
+  // Every sphere pair has one law and every wall contact one law: the materials differ at most in
+  // density (which the laws take through m*), as a structure's spheres and the sand they stand on.
+  bool one_contact_law_ = false;
   // R* and m* of each listed pair, set at each list build (the contact loop then divides less).
   std::vector<std::array<double, 2>> pair_radius_mass_;
   std::vector<Vector3> wall_springs_;  // sphere i, wall w at i * walls + w
