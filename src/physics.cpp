@@ -26,6 +26,7 @@ Physics resolve_physics(const scene::Scene& scene) {
   p.contact = tfm ? "none" : k.contact.model;
   p.rolling_resistance = !tfm && k.rolling_resistance.model != "none";
   p.void_fraction = scene.dem.void_fraction;
+  p.disc_thickness = !tfm && scene.dem.grains == scene::GrainKind::disc ? scene.domain.length[1] : 0.0;
   p.energy_budget = !tfm && scene.dem.energy_budget;
   auto any = [&](scene::PatchType type) {
     return std::any_of(scene.patches.begin(), scene.patches.end(), [&](const scene::Patch& patch) { return patch.type == type; });
@@ -54,6 +55,9 @@ std::vector<std::string> Physics::describe() const {
   } else {
     lines.push_back("contact law: " + contact);
     lines.push_back("rolling resistance: " + on_off(rolling_resistance));
+    std::ostringstream thickness;
+    thickness << disc_thickness;
+    lines.push_back("grains: " + (disc_thickness > 0.0 ? "discs " + thickness.str() + " m thick, moving in the x-z plane (quasi-2D)" : std::string("spheres")));
     lines.push_back("void fraction: " + std::string(scene::to_string(void_fraction)));
     lines.push_back("energy budget (work and dissipation in dem.csv): " + on_off(energy_budget));
   }

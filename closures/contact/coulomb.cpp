@@ -7,7 +7,9 @@
 // tangent plane by removing its component along the current normal and restoring its length (the
 // LAMMPS/LIGGGHTS treatment of the shear history), then grows by v_t dt; the trial force
 // -k_t xi - c_t v_t is kept while it is within mu F_n (sticking). Beyond, the force is scaled back
-// to mu F_n along the trial direction and the spring to k_t |xi| = mu F_n (sliding). A spring that
+// to mu F_n along the trial direction and the spring, where longer, to k_t |xi| = mu F_n (sliding;
+// a spring the dashpot's part carried past the limit is not stretched, which would create
+// energy). A spring that
 // lies along the new normal (the normal turned by 90 degrees in one step) has no tangential direction
 // left to keep and is dropped.
 #include <cmath>

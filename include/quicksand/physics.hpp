@@ -25,6 +25,7 @@ struct Physics {
   std::string contact;               // DEM only
   bool rolling_resistance;           // DEM only
   scene::VoidFraction void_fraction; // DEM only
+  double disc_thickness = 0;  // CFD-DEM: > 0 for discs (dem.grain_shape) of that thickness [m], 0 for spheres
   bool energy_budget;                // DEM only: the work and dissipation sums
   bool pressure_inflow, velocity_inflow, pressure_outflow;
 

@@ -39,7 +39,7 @@ long print_dem_step(const scene::Scene& s) {
   const double stable = settings.time_step_safety * contact_time;
   const double step = s.dem.time_step > 0.0 ? s.dem.time_step : stable;
   const long substeps = s.dem.substeps > 0 ? s.dem.substeps : std::max(1L, static_cast<long>(std::ceil(s.time.dt / step * (1.0 - 1e-12))));
-  std::cout << "DEM: contact time " << contact_time << " s of the smallest sphere, stable step " << stable << " s ("
+  std::cout << "DEM: contact time " << contact_time << " s of the smallest grain, stable step " << stable << " s ("
             << settings.time_step_safety << " of it); " << substeps << " DEM steps of " << s.time.dt / static_cast<double>(substeps)
             << " s per fluid step of " << s.time.dt << " s\n";
   return substeps;
@@ -83,7 +83,9 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
               << " cell-steps\n";
     return;
   }
-  // The spheres: each region's solids volume over the mean sphere's, per phase.
+  // The grains: each region's solids volume over the mean grain's, per phase.
+  const dem::GrainShape shape = dem::grain_shape(s);
+  const std::string grains = shape.is_disc() ? "discs" : "spheres";
   double spheres = 0.0;
   for (const scene::InitialRegion& region : s.initial.regions) {
     double volume = 1.0;
@@ -94,12 +96,12 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
     }
     for (std::size_t m = 0; m < s.solids.size(); ++m) {
       const scene::SolidPhase& phase = s.solids[m];
-      const double mean = phase.size_distribution ? dem::SizeSampler(*phase.size_distribution).mean_volume()
-                                                  : M_PI / 6.0 * std::pow(phase.diameter, 3);
+      const double mean = dem::size_sampler(phase, shape).mean_volume();
       spheres += region.eps_s.at(m) * volume / mean;
     }
   }
-  std::cout << ", about " << formatted_count(spheres) << " spheres (the regions' solids volume over the mean sphere's), " << steps
+  std::cout << ", about " << formatted_count(spheres) << " " << grains << " (the regions' solids volume over the mean "
+            << (shape.is_disc() ? "disc" : "sphere") << "'s), " << steps
             << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(spheres * steps * static_cast<double>(dem_substeps))
             << " particle-steps\n";
 }

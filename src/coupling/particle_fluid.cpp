@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "quicksand/closures/registry.hpp"
+#include "quicksand/dem/from_scene.hpp"
 #include "quicksand/fluid/field_view.hpp"
 #include "quicksand/fluid/scene_settings.hpp"
 #include "quicksand/fluid/initial_state.hpp"
@@ -39,6 +40,7 @@ const scene::Scene& three_dimensional(const scene::Scene& scene) {
 
 ParticleFluid::ParticleFluid(MPI_Comm comm, const scene::Scene& scene)
     : scene_(three_dimensional(scene)),
+      grains_(dem::grain_shape(scene)),
       grid_(single_rank(comm), scene, 2),
       flow_(grid_, particle_flow_settings(scene)),
       state_(grid_),
@@ -91,7 +93,7 @@ GridIndex ParticleFluid::point_of(std::size_t cell) const {
 
 double ParticleFluid::particle_drag(std::size_t i, const ParticleView& particles, const std::array<double, 3>& u, double eps_f) const {
   const double r = particles.spheres.radius[i];
-  const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+  const double volume = grains_.volume(r);
   const Eigen::Vector3d& v = particles.velocity[i];
   const double slip = std::sqrt((u[0] - v.x()) * (u[0] - v.x()) + (u[1] - v.y()) * (u[1] - v.y()) + (u[2] - v.z()) * (u[2] - v.z()));
   const double eps_s = 1.0 - eps_f;
@@ -127,14 +129,14 @@ void ParticleFluid::deposit(const ParticleView& particles) {
   // Scratch kept between deposits (it grows to the particle count once).
   std::vector<double>& per_particle = particle_scratch_;
   per_particle.resize(n);
-  for (std::size_t i = 0; i < n; ++i) per_particle[i] = 4.0 / 3.0 * M_PI * std::pow(particles.spheres.radius[i], 3);
+  for (std::size_t i = 0; i < n; ++i) per_particle[i] = grains_.volume(particles.spheres.radius[i]);
   std::fill(solids_.begin(), solids_.end(), 0.0);
   shares_.deposit(per_particle, solids_);
   capped_cells_ = 0;
   for (std::size_t c = 0; c < cells; ++c) {
     solids_[c] /= layout_.volume(c);
-    if (solids_[c] > 1.0 - least_fluid_fraction) {
-      solids_[c] = 1.0 - least_fluid_fraction;
+    if (solids_[c] > 1.0 - least_fluid_fraction(grains_)) {
+      solids_[c] = 1.0 - least_fluid_fraction(grains_);
       ++capped_cells_;
     }
   }
@@ -296,14 +298,13 @@ void ParticleFluid::forces(const ParticleView& particles, std::span<Eigen::Vecto
       // Above the mesh (dem.headroom): the water over the ground, at rest, buoys it.
       const double r = particles.spheres.radius[i];
       for (std::size_t a = 0; a < 3; ++a)
-        force[i][static_cast<Eigen::Index>(a)] = -scene_.fluid.density * 4.0 / 3.0 * M_PI * r * r * r * scene_.domain.gravity[a];
+        force[i][static_cast<Eigen::Index>(a)] = -scene_.fluid.density * grains_.volume(r) * scene_.domain.gravity[a];
       continue;
     }
     const std::array<double, 7>& at = at_particles_[i];
     const std::array<double, 3> u{at[0], at[1], at[2]};
     const double K = at[6];
-    const double r = particles.spheres.radius[i];
-    const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+    const double volume = grains_.volume(particles.spheres.radius[i]);
     for (std::size_t a = 0; a < 3; ++a) {
       const auto axis = static_cast<Eigen::Index>(a);
       force[i][axis] = K * (u[a] - particles.velocity[i][axis]) - volume * at[3 + a];

@@ -61,9 +61,10 @@ run::BedReading bed_state(const dem::Particles& p, const scene::Scene& scene) {
   double volume = 0.0, moment = 0.0, fastest = 0.0;
   // The bed is the grains: a structure's spheres (materials after the solid phases') are not sand.
   const int grains = static_cast<int>(scene.solids.size());
+  const dem::GrainShape shape = dem::grain_shape(scene);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.material[i] >= grains) continue;
-    const double v = 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+    const double v = shape.volume(p.radius[i]);
     volume += v;
     moment += v * p.position[i].z();
     fastest = std::max(fastest, p.velocity[i].norm());
@@ -334,8 +335,8 @@ class CfdDemEngine final : public run::Engine {
     if (capped > 0 && most_capped_ == 0)
       std::cerr << "quicksand run: warning: at t = " << formatted("%.6g", coupled_->time()) << " s the particles' deposit in " << capped
                 << " fluid cell" << (capped == 1 ? "" : "s") << " was above a solids fraction of "
-                << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction)
-                << " and was held there (spheres overlapping, or cells too small for them); the summary gives the most in one step"
+                << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction(dem::grain_shape(scene_)))
+                << " and was held there (grains overlapping, or cells too small for them); the summary gives the most in one step"
                 << std::endl;
     most_capped_ = std::max(most_capped_, capped);
     return {false, {}, static_cast<double>(dem_steps) * settings_.time_step, report.outer_iterations};

@@ -371,6 +371,17 @@ DemEngine::DemEngine(DemSettings settings, Particles particles, std::vector<Clum
     if (settings_.domain.periodic[wall.axis]) throw std::invalid_argument("DEM: a wall on a periodic axis");
   }
   if (settings_.threads < 1) throw std::invalid_argument("DEM: at least one thread");
+  if (settings_.grains.is_disc()) {
+    if (settings_.domain.periodic[1]) throw std::invalid_argument("DEM: discs fill their slab across y, which cannot be periodic");
+    for (const PlaneWall& wall : walls_)
+      if (wall.axis == 1) throw std::invalid_argument("DEM: discs fill their slab across y: no wall on y");
+    if (settings_.gravity[1] != 0.0) throw std::invalid_argument("DEM: discs move in the x-z plane; gravity must lie in it");
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (particles_.velocity[i][1] != 0.0 || particles_.angular_velocity[i][0] != 0.0 || particles_.angular_velocity[i][2] != 0.0 ||
+          particles_.position[i][1] != particles_.position[0][1])
+        throw std::invalid_argument("DEM: discs move in the x-z plane and turn about y; disc " + std::to_string(particles_.id[i]) +
+                                    " is off the first one's plane or moves out of it");
+  }
 #ifndef _OPENMP
   if (settings_.threads > 1) throw std::invalid_argument("DEM: built without OpenMP, one thread only");
 #endif
@@ -696,7 +707,20 @@ void DemEngine::run(long steps) {
 
 void DemEngine::evaluate_forces(double spring_dt) {
   compute_forces(spring_dt);
+  if (settings_.grains.is_disc()) hold_in_plane();
   if (!clumps_.empty()) sum_clump_forces();
+}
+
+void DemEngine::hold_in_plane() {
+  // Discs in one plane touch along it, so their contacts push in it and turn them about y: what
+  // is dropped here is round-off, and the external force's y part (the fluid's, which a slab one
+  // cell thick does not have either).
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.force[i][1] = 0.0;
+    p.torque[i][0] = 0.0;
+    p.torque[i][2] = 0.0;
+  }
 }
 
 void DemEngine::index_clump_members() {

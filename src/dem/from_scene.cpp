@@ -31,14 +31,18 @@ Material material_of(const scene::DemMaterial& dem, double density, double resti
 
 }  // namespace
 
-SizeSampler size_sampler(const scene::SolidPhase& phase) {
-  return phase.size_distribution ? SizeSampler(*phase.size_distribution) : SizeSampler::single(phase.diameter);
+GrainShape grain_shape(const scene::Scene& scene) {
+  return scene.dem.grains == scene::GrainKind::disc ? GrainShape::disc(scene.domain.length[1]) : GrainShape{};
+}
+
+SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape) {
+  return phase.size_distribution ? SizeSampler(*phase.size_distribution, shape) : SizeSampler::single(phase.diameter, shape);
 }
 
 double scene_contact_time(const scene::Scene& scene, const DemSettings& settings) {
   Particles smallest;
   for (std::size_t phase = 0; phase < scene.solids.size(); ++phase)
-    smallest.add_sphere(Vector3::Zero(), 0.5 * size_sampler(scene.solids[phase]).smallest_diameter(), scene.solids[phase].density,
+    smallest.add_grain(settings.grains, Vector3::Zero(), 0.5 * size_sampler(scene.solids[phase]).smallest_diameter(), scene.solids[phase].density,
                         static_cast<int>(phase));
   for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
     const StructureSpheres shell = box_shell(scene.dem.structures[s]);
@@ -68,13 +72,15 @@ DemSettings dem_settings(const scene::Scene& scene) {
     s.materials.push_back(material_of(scene.solids.front().dem, box_shell(structure).density, scene.solids.front().restitution));
   s.wall_material = material_of(scene.dem.wall, scene.solids.front().density, scene.solids.front().restitution);
   s.rolling_resistance = scene.closures.rolling_resistance.model != "none";
+  s.grains = grain_shape(scene);
   for (int a = 0; a < 3; ++a) {
     s.domain.origin[a] = scene.domain.origin[a];
     // The headroom above the mesh (dem.headroom) is the DEM's.
     s.domain.length[a] = scene.domain.length[a] + (a == 2 ? scene.dem.headroom : 0.0);
     s.domain.periodic[a] = scene.domain.periodic[a];
     s.gravity[a] = scene.domain.gravity[a];
-    if (scene.domain.periodic[a]) continue;
+    // Discs fill their slab across y: no wall there.
+    if (scene.domain.periodic[a] || (a == 1 && s.grains.is_disc())) continue;
     for (bool high : {false, true}) {
       PlaneWall wall{a, high, s.domain.origin[a] + (high ? s.domain.length[a] : 0.0), 0.0, {}};
       // The patches that let sand through are openings: an outflow, an inflow without a screen.
@@ -123,7 +129,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
   Particles particles;
   std::vector<InsertionRegion> boxes;
   double insertion_top = domain_top;
-  const SizeSampler sizes = size_sampler(phase);
+  const SizeSampler sizes = size_sampler(phase, settings.grains);
   for (std::size_t r = 0; r < scene.initial.regions.size(); ++r) {
     const scene::InitialRegion& region = scene.initial.regions[r];
     const double eps_s = region.eps_s.empty() ? 0.0 : region.eps_s.front();
@@ -152,7 +158,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
   box.length.z() = insertion_top - box.origin.z();
   settings.walls.clear();
   for (int a = 0; a < 3; ++a)
-    if (!box.periodic[static_cast<std::size_t>(a)])
+    if (!box.periodic[static_cast<std::size_t>(a)] && !(a == 1 && settings.grains.is_disc()))
       for (bool high : {false, true}) settings.walls.push_back(PlaneWall{a, high, box.origin[a] + (high ? box.length[a] : 0.0), 0.0, {}});
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const double fraction = scene.dem.packing.insertion_fraction;
@@ -164,7 +170,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
                        "a looser insertion (random insertion jams near 0.38; 0.3 is safe)");
     }
     for (std::size_t i = 0; i < inserted.size(); ++i)
-      particles.add_sphere(inserted.position[i], inserted.radius[i], phase.density, 0);
+      particles.add_grain(settings.grains, inserted.position[i], inserted.radius[i], phase.density, 0);
   }
 
   // Settling in still water: buoyant gravity, the packing friction; the run's energy budget

@@ -14,9 +14,11 @@ namespace quicksand::dem {
 
 namespace {
 
-// Place the spheres of `diameters`, largest first (a random sequential packing jams later so).
+// Place the grains of `diameters`, largest first (a random sequential packing jams later so).
+// Discs go in the region's mid-plane across y, their slab.
 Particles place_randomly(const Domain& domain, const InsertionRegion& region, std::vector<double> diameters,
-                         double largest_diameter, double density, int material, Random& random, int attempts) {
+                         double largest_diameter, const GrainShape& shape, double density, int material, Random& random,
+                         int attempts) {
   const Vector3 extent = region.high - region.low;
   std::sort(diameters.rbegin(), diameters.rend());
 
@@ -43,6 +45,10 @@ Particles place_randomly(const Domain& domain, const InsertionRegion& region, st
     for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
       Vector3 x;
       for (int a = 0; a < 3; ++a) {
+        if (a == 1 && shape.is_disc()) {
+          x[a] = 0.5 * (region.low[a] + region.high[a]);
+          continue;
+        }
         const double margin = wraps[a] ? 0.0 : r;
         if (extent[a] < 2.0 * margin) throw std::runtime_error("insertion: a sphere is wider than the region");
         x[a] = random.uniform(region.low[a] + margin, region.high[a] - margin);
@@ -74,7 +80,7 @@ Particles place_randomly(const Domain& domain, const InsertionRegion& region, st
           }
       if (!free) continue;
       grid[key(ci, cj, ck)].push_back(static_cast<std::uint32_t>(particles.size()));
-      particles.add_sphere(x, r, density, material);
+      particles.add_grain(shape, x, r, density, material);
       placed = true;
     }
     if (!placed)
@@ -92,6 +98,8 @@ Particles insert_random(const Domain& domain, const InsertionRegion& region, con
   if (!(solids_fraction > 0.0 && solids_fraction < 1.0)) throw std::invalid_argument("insertion: solids fraction outside (0, 1)");
   const Vector3 extent = region.high - region.low;
   if (!(extent.minCoeff() > 0.0)) throw std::invalid_argument("insertion: empty region");
+  if (sizes.shape().is_disc() && std::abs(extent[1] - sizes.shape().thickness) > 1e-12 * sizes.shape().thickness)
+    throw std::invalid_argument("insertion: discs fill their slab, so the region's y extent must be their thickness");
   Random random(seed);
   // The diameters first, until the target volume is reached.
   const double target = solids_fraction * extent.prod();
@@ -99,9 +107,10 @@ Particles insert_random(const Domain& domain, const InsertionRegion& region, con
   for (double volume = 0.0; volume < target;) {
     const double d = sizes.draw_diameter(random);
     diameters.push_back(d);
-    volume += std::numbers::pi / 6.0 * d * d * d;
+    volume += sizes.shape().volume(0.5 * d);
   }
-  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), density, material, random, attempts);
+  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), sizes.shape(), density, material, random,
+                        attempts);
 }
 
 Particles insert_random_count(const Domain& domain, const InsertionRegion& region, const SizeSampler& sizes, double density,
@@ -111,7 +120,8 @@ Particles insert_random_count(const Domain& domain, const InsertionRegion& regio
   Random random(seed);
   std::vector<double> diameters(count);
   for (double& d : diameters) d = sizes.draw_diameter(random);
-  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), density, material, random, attempts);
+  return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), sizes.shape(), density, material, random,
+                        attempts);
 }
 
 bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every) {

@@ -18,8 +18,13 @@ void reorder(std::vector<T>& values, const std::vector<std::size_t>& order) {
 
 std::size_t Particles::add_sphere(const Vector3& x, double r, double density, int material_index,
                                   const Vector3& v, const Vector3& w) {
-  if (!(r > 0.0) || !(density > 0.0)) throw std::invalid_argument("a sphere needs a positive radius and density");
-  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return add_grain(GrainShape{}, x, r, density, material_index, v, w);
+}
+
+std::size_t Particles::add_grain(const GrainShape& shape, const Vector3& x, double r, double density, int material_index,
+                                 const Vector3& v, const Vector3& w) {
+  if (!(r > 0.0) || !(density > 0.0)) throw std::invalid_argument("a grain needs a positive radius and density");
+  const double m = density * shape.volume(r);
   position.push_back(x);
   velocity.push_back(v);
   angular_velocity.push_back(w);
@@ -27,7 +32,7 @@ std::size_t Particles::add_sphere(const Vector3& x, double r, double density, in
   torque.push_back(Vector3::Zero());
   radius.push_back(r);
   mass.push_back(m);
-  inertia.push_back(0.4 * m * r * r);
+  inertia.push_back(shape.inertia(m, r));
   material.push_back(material_index);
   id.push_back(static_cast<std::int64_t>(id.size()));
   return size() - 1;

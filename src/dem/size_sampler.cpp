@@ -6,7 +6,8 @@
 
 namespace quicksand::dem {
 
-SizeSampler::SizeSampler(const scene::SizeDistribution& distribution) : sieves_(distribution.sieve_diameters) {
+SizeSampler::SizeSampler(const scene::SizeDistribution& distribution, const GrainShape& shape)
+    : sieves_(distribution.sieve_diameters), shape_(shape) {
   const auto& fractions = distribution.mass_fractions;
   if (sieves_.size() != fractions.size() + 1 || fractions.empty())
     throw std::invalid_argument("size distribution: one more sieve diameter than mass fractions needed");
@@ -15,11 +16,12 @@ SizeSampler::SizeSampler(const scene::SizeDistribution& distribution) : sieves_(
     const double low = sieves_[i], high = sieves_[i + 1];
     if (!(low > 0.0 && high >= low)) throw std::invalid_argument("size distribution: sieve diameters must be positive and ascending");
     if (!(fractions[i] >= 0.0)) throw std::invalid_argument("size distribution: negative mass fraction");
-    // Mean of d^3 for d uniform on [low, high]: (high^4 - low^4) / (4 (high - low)), or low^3.
-    const double mean_cube = high > low ? (std::pow(high, 4) - std::pow(low, 4)) / (4.0 * (high - low)) : low * low * low;
-    // Spheres per unit mass in the class go as 1/mean(d^3).
-    number_fractions_.push_back(fractions[i] / mean_cube);
-    mean_cubes_.push_back(mean_cube);
+    // Mean of d^p for d uniform on [low, high]: (high^(p+1) - low^(p+1)) / ((p + 1) (high - low)), or low^p.
+    const double p = shape.size_power();
+    const double mean_power = high > low ? (std::pow(high, p + 1) - std::pow(low, p + 1)) / ((p + 1) * (high - low)) : std::pow(low, p);
+    // Grains per unit mass in the class go as 1/mean(d^p).
+    number_fractions_.push_back(fractions[i] / mean_power);
+    mean_powers_.push_back(mean_power);
     total += fractions[i];
   }
   if (std::abs(total - 1.0) > 1e-6)
@@ -36,12 +38,15 @@ SizeSampler::SizeSampler(const scene::SizeDistribution& distribution) : sieves_(
 }
 
 double SizeSampler::mean_volume() const {
-  double mean_cube = 0.0;
-  for (std::size_t i = 0; i < number_fractions_.size(); ++i) mean_cube += number_fractions_[i] * mean_cubes_[i];
-  return M_PI / 6.0 * mean_cube;
+  double mean_power = 0.0;
+  for (std::size_t i = 0; i < number_fractions_.size(); ++i) mean_power += number_fractions_[i] * mean_powers_[i];
+  // pi/6 d^3 = 4/3 pi r^3, or pi/4 d^2 T = pi r^2 T
+  return shape_.is_disc() ? M_PI / 4.0 * shape_.thickness * mean_power : M_PI / 6.0 * mean_power;
 }
 
-SizeSampler SizeSampler::single(double diameter) { return SizeSampler(scene::SizeDistribution{{diameter, diameter}, {1.0}}); }
+SizeSampler SizeSampler::single(double diameter, const GrainShape& shape) {
+  return SizeSampler(scene::SizeDistribution{{diameter, diameter}, {1.0}}, shape);
+}
 
 double SizeSampler::draw_diameter(Random& random) const {
   const double pick = random.uniform();

@@ -672,6 +672,21 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
   scene.dem.void_fraction = void_fraction == "divided" ? VoidFraction::divided
                           : void_fraction == "smooth"  ? VoidFraction::smooth
                                                        : VoidFraction::centroid;
+  scene.dem.grains = de.choice_or("grain_shape", "sphere", {"sphere", "disc"}) == "disc" ? GrainKind::disc : GrainKind::sphere;
+  if (scene.dem.grains == GrainKind::disc) {
+    // A disc fills the slab across y: one fluid cell there, no periodic image, nothing pulling out of the plane.
+    const std::string why = "discs (dem.grain_shape = \"disc\") fill a slab as thick as the domain along y and move in the x-z plane";
+    if (d.dimension != 3) de.fail("grain_shape", "\"disc\"", why + ", and this domain is 2D", "domain.dimension = 3 with the slab's thickness as its y length");
+    if (d.periodic[1]) de.fail("grain_shape", "\"disc\"", why + ", and this domain is periodic along y", "domain.periodic false along y");
+    if (scene.mesh.axes[1].cells() != 1)
+      de.fail("grain_shape", "\"disc\"", why + ", and the mesh has " + std::to_string(scene.mesh.axes[1].cells()) + " cells along y",
+              "one mesh cell along y");
+    if (d.gravity[1] != 0.0) de.fail("grain_shape", "\"disc\"", why + ", and gravity has a y part", "gravity [g_x, 0, g_z]");
+    if (scene.dem.void_fraction != VoidFraction::centroid)
+      de.fail("void_fraction", "\"" + void_fraction + "\"" + (de.has("void_fraction") ? "" : " (the default)"),
+              "\"divided\" and \"smooth\" split a sphere's volume between cells; for discs only the centroid rule is implemented",
+              "\"centroid\"");
+  }
   scene.dem.substeps = static_cast<int>(de.integer_or("substeps", 0, 0, 100000));
   scene.dem.wall = phases > 0 ? scene.solids.front().dem : DemMaterial{};
   if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"), scene.dem.wall);
@@ -723,6 +738,8 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     st.name = entry.text("name");
     entry.choice_or("shape", "box-shell", {"box-shell"});
     if (d.dimension != 3) entry.fail("name", "\"" + st.name + "\"", "a structure is a DEM body, and the DEM runs in 3D", "domain.dimension = 3");
+    if (scene.dem.grains == GrainKind::disc)
+      entry.fail("name", "\"" + st.name + "\"", "structures are made of spheres; a structure of discs is not implemented", "dem.grain_shape = \"sphere\"");
     if (scene.model == Model::tfm)
       entry.fail("name", "\"" + st.name + "\"", "the two-fluid model does not move rigid structures (the CFD-DEM does)",
                  "model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]");

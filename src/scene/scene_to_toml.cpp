@@ -317,6 +317,7 @@ std::string to_toml(const Scene& s) {
     w.key("time_step_safety", s.dem.time_step_safety);
     w.key("skin", s.dem.skin);
     w.text("void_fraction", to_string(s.dem.void_fraction));
+    w.text("grain_shape", s.dem.grains == GrainKind::disc ? "disc" : "sphere");
     w.key("substeps", s.dem.substeps);
     w.key("monitor_every", s.dem.monitor_every);
     w.key("energy_budget", s.dem.energy_budget);

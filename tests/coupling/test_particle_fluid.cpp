@@ -91,6 +91,54 @@ TEST_CASE("CFD-DEM fluid through a fixed lattice of particles: the pressure grad
     }
 }
 
+TEST_CASE("CFD-DEM fluid through a fixed lattice of discs: the drag law's gradient at the discs' area fraction", "[coupling][cfd-dem][discs]") {
+  // The same balance in a slab one 4 mm cell thick (dem.grain_shape = "disc"): four discs of
+  // diameter d across it in each 4 x 4 mm cell of the layers 4 .. 20 mm, at the centres of the
+  // cell's quadrants. A disc's volume is pi r^2 T, so a cell's solids fraction is its discs' area
+  // fraction, 4 pi r^2 / (4 mm)^2 = 0.503, whatever T.
+  const double d = 1.6e-3, U = 2.0e-3, rho_f = 1000.0, mu_f = 1.0e-3, g = 9.81, T = 4e-3;
+  const double eps_s = 4.0 * M_PI / 4.0 * d * d / (4e-3 * 4e-3), eps_f = 1.0 - eps_s;
+  coupling_test::Column column;
+  column.drag = "ergun";
+  column.void_fraction = "centroid";
+  column.inflow = U;
+  column.discs = true;
+  const scene::Scene s = scene::parse_scene(coupling_test::column_scene(column), "column.toml");
+  coupling::ParticleFluid fluid(PETSC_COMM_WORLD, s);
+  Lattice bed;
+  for (int k = 0; k < 8; ++k)
+    for (int i = 0; i < 4; ++i) {
+      bed.centre.emplace_back(1e-3 + 2e-3 * i, 0.5 * T, 5e-3 + 2e-3 * k);
+      bed.r.push_back(0.5 * d);
+    }
+  bed.velocity.assign(bed.r.size(), Eigen::Vector3d::Zero());
+  int steps = 0;
+  double last_gradient = 0, gradient = 0;
+  // Cells are numbered x first: 2 a layer.
+  const std::size_t below = 2 * 2, above = 3 * 2;
+  for (; steps < 100; ++steps) {
+    fluid.deposit(bed.view());
+    REQUIRE(fluid.advance(0.05).converged);
+    gradient = (fluid.pressure(below) - fluid.pressure(above)) / 4e-3;
+    if (steps > 0 && std::abs(gradient - last_gradient) < 1e-10 * std::abs(gradient)) break;
+    last_gradient = gradient;
+  }
+  REQUIRE(steps < 100);
+  CHECK(fluid.solid_fraction()[below] == Approx(eps_s).epsilon(1e-12));
+  const double beta = closures::make_drag("ergun")->beta({eps_f, eps_s, U / eps_f, d, rho_f, mu_f});
+  CHECK(gradient == Approx(beta * U / (eps_f * eps_f) + rho_f * g).epsilon(1e-6));
+  // A disc feels the drag beta V_p / eps_s u_f and -V_p dp/dz, with V_p = pi r^2 T.
+  std::vector<Eigen::Vector3d> force(bed.r.size());
+  fluid.forces(bed.view(), force);
+  const std::size_t middle = 4 * 2 + 1;  // a disc in layer k = 2
+  const double volume = M_PI * 0.25 * d * d * T;
+  // The gradient at the disc is the central difference over layers 1 and 3, and layer 1's
+  // pressure holds the entrance's change of momentum flux, of order rho_f (U / eps_f)^2 =
+  // 0.016 Pa against the 80 Pa between those centres: 2e-4 of the force at most (2.8e-5 here).
+  CHECK(force[middle].z() == Approx(beta * volume / eps_s * U / eps_f + volume * (beta * U / (eps_f * eps_f) + rho_f * g)).epsilon(2e-4));
+  CHECK(force[middle].y() == 0.0);
+}
+
 TEST_CASE("CFD-DEM fluid through a random packing: the pressure drop is the two-fluid model's at the bed's mean fraction", "[coupling][cfd-dem]") {
   // The same column, its bed now 0.5 mm spheres inserted at random (no overlap) to a solids
   // fraction of 0.3 between 4 and 20 mm (cells of 8 diameters). The two-fluid model of this

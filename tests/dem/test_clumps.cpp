@@ -714,7 +714,7 @@ TEST_CASE("clumps continued from a checkpoint repeat the uninterrupted run bit f
   // running CFD-DEM run does at each checkpoint); the restarted engine is made from the saved
   // spheres alone and given the rest by resume().
   const ClumpScene scene = falling_clumps();
-  const long steps = 8000;  // 40 ms each side of the checkpoint: the bodies land on the floor and on each other
+  const long steps = 10000;  // 50 ms each side of the checkpoint: the bodies land on the floor and on each other
   for (const int sort_every : {1, 0})
     for (const bool budget : {false, true}) {
       CAPTURE(sort_every, budget);

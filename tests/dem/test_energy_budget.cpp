@@ -183,11 +183,12 @@ TEST_CASE("a closed box of spheres settling: gravity's work is the change of kin
   // level at the default step (0.2 of the Rayleigh time, 8 us) is of order (pi dt/t_c)^2 / 8 =
   // 2.4e-3 of the energy that passes through the springs, t_c = 0.18 ms being Hertz's contact
   // time of two of these spheres meeting at 0.1 m/s, and gravity's work bounds that energy.
-  // 0.1 s: the box has come to rest (its kinetic energy 1e-6 of gravity's work).
+  // 0.15 s: the box has come to rest (its kinetic energy 5e-8 of gravity's work, the rolling
+  // resistance's chatter; the last grains slip at 0.08 to 0.13 s).
   double residual[2];
   for (int k = 0; k < 2; ++k) {
     DemEngine engine = settling_box(k == 0 ? 1.0 : 0.5);
-    engine.run(std::lround(0.1 / engine.time_step()));
+    engine.run(std::lround(0.15 / engine.time_step()));
     const EnergyBudget b = engine.energy_budget();
     CAPTURE(k, b.gravity_work, b.normal_damping, b.tangential_dissipation, b.rolling_dissipation);
     CHECK(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy() < 1e-5 * b.gravity_work);

@@ -501,10 +501,11 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   REQUIRE(floor.size() == 7);
   // t = 0: the settled packing already rests on the floor, to within its residual motion.
   CHECK(-floor.front() == Approx(spheres * buoyant_weight_each).epsilon(0.2));
+  // The calmest of the samples with particle files (fields every 15 ms, at steps 150 and 300 of
+  // 0.1 ms; dem.csv every 5 ms), after t = 0: the run starts its packing at rest, so t = 0's
+  // kinetic energy is zero whatever residual motion the packing held.
   const std::vector<double> energy = csv_column(out / "dem.csv", "kinetic_energy_translational");
-  std::size_t calmest = 0;
-  for (std::size_t k = 0; k < energy.size(); ++k)
-    if (energy[k] < energy[calmest]) calmest = k;
+  const std::size_t calmest = energy.at(6) < energy.at(3) ? 6 : 3;
   CAPTURE(calmest, energy[calmest]);
   CHECK(-floor[calmest] == Approx(spheres * buoyant_weight_each).epsilon(0.02));
   // The fluid's state at t = 0 holds the bed already: the lower two cell layers (the spheres fill
@@ -513,7 +514,8 @@ TEST_CASE("quicksand run takes a CFD-DEM scene: packing, the fluid's files, part
   REQUIRE(start.values.size() == 16);
   for (std::size_t c = 0; c < 4; ++c) CHECK(start.values[c] < 0.6);
   for (std::size_t c = 12; c < 16; ++c) CHECK(start.values[c] == 1.0);
-  const io::StoredField position = io::read_field(out / "particles_000000.h5", "/particles/position");
+  const io::StoredField position =
+      io::read_field(out / (calmest == 3 ? "particles_000150.h5" : "particles_000300.h5"), "/particles/position");
   double moment = 0.0;
   for (std::size_t i = 0; i < radius.values.size(); ++i) moment += buoyant_weight_each * position.values[3 * i + 2];
   const std::vector<double> stress = csv_column(out / "region_bed.csv", "effective_stress_zz");

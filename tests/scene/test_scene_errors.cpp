@@ -118,6 +118,12 @@ const BrokenScene broken_scenes[] = {
     {"bad_structure_spacing.toml",
      "bad_structure_spacing.toml:65:16 [dem.structures[0].wall_spacing] 0.003: out of range. Allowed: a number in (0, 0.002] (m, at most "
      "sphere_diameter)."},
+    {"bad_disc_cells.toml",
+     "bad_disc_cells.toml:55:15 [dem.grain_shape] \"disc\": discs (dem.grain_shape = \"disc\") fill a slab as thick as the domain along "
+     "y and move in the x-z plane, and the mesh has 2 cells along y. Allowed: one mesh cell along y."},
+    {"bad_disc_void_fraction.toml",
+     "bad_disc_void_fraction.toml:54:1 [dem.void_fraction] \"divided\" (the default): \"divided\" and \"smooth\" split a sphere's "
+     "volume between cells; for discs only the centroid rule is implemented. Allowed: \"centroid\"."},
     {"bad_structure_tfm.toml",
      "bad_structure_tfm.toml:60:8 [dem.structures[0].name] \"block\": the two-fluid model does not move rigid structures (the CFD-DEM "
      "does). Allowed: model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]."},

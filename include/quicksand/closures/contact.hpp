@@ -57,7 +57,7 @@ double rayleigh_time(double radius, double density, double youngs_modulus, doubl
 // Coulomb slider with tangential history: the spring xi is rotated into the current tangent plane
 // (its part along the normal removed, its length kept; a spring lying along the normal is dropped),
 // grows by v_t dt (v_t's normal part ignored), and the force -k_t xi - c_t v_t is capped at mu F_n
-// (xi rescaled so that k_t |xi| = mu F_n while sliding).
+// (while sliding xi is cut back to k_t |xi| = mu F_n where it is longer, never stretched).
 struct TangentialContact {
   Eigen::Vector3d force;   // on sphere i [N]
   Eigen::Vector3d spring;  // the updated history xi [m]

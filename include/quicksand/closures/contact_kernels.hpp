@@ -179,11 +179,15 @@ QUICKSAND_CONTACT_KERNEL TangentialContactOf<Real> coulomb_tangential_lanes(cons
   if (!any(sliding)) return {force, xi, sliding};
 
   force = select(sliding, (limit / square_root(magnitude_squared)) * force, force);
-  // Sliding: rescale the spring so that k_t |xi| = mu F_n.
+  // Sliding: the spring cut back so that k_t |xi| <= mu F_n. Only cut back: where the dashpot's
+  // part alone carried the force past the limit the spring is shorter than mu F_n / k_t already,
+  // and stretching it to that length would store energy no motion put there (a frictional bed
+  // then never comes to rest; LIGGGHTS likewise leaves such a spring as it is).
   const Real spring_length = square_root(dot(xi, xi));
+  const auto too_long = (k_t * spring_length) > limit;
   const Vec3<Real> rescaled =
       select((k_t > 0.0) & (spring_length > 0.0), (limit / (k_t * spring_length)) * xi, Vec3<Real>{});
-  return {force, select(sliding, rescaled, xi), sliding};
+  return {force, select(sliding & too_long, rescaled, xi), sliding};
 }
 QUICKSAND_CONTACT_KERNEL TangentialContact coulomb_tangential_kernel(const Eigen::Vector3d& spring, const Eigen::Vector3d& normal,
                                                                      const Eigen::Vector3d& v_t, double k_t, double c_t, double mu,

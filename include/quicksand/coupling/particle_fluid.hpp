@@ -21,6 +21,7 @@
 
 #include "quicksand/closures/drag.hpp"
 #include "quicksand/coupling/particle_cells.hpp"
+#include "quicksand/dem/grain_shape.hpp"
 #include "quicksand/fluid/flow_solver.hpp"
 #include "quicksand/io/checkpoint.hpp"
 #include "quicksand/grid.hpp"
@@ -45,9 +46,10 @@ struct FluidStepReport {
 
 class ParticleFluid {
  public:
-  // Below this fluid fraction a cell's deposit is capped (a packing denser than spheres allow
-  // means particles overlapping in the deposit, not a denser bed); the count is reported.
-  static constexpr double least_fluid_fraction = 0.25;
+  // Below this fluid fraction a cell's deposit is capped (a packing denser than the grains allow
+  // means particles overlapping in the deposit, not a denser bed); the count is reported. Spheres
+  // pack to 0.26 at the densest (1 - pi/(3 sqrt 2)), discs in their plane to 0.093 (1 - pi/(2 sqrt 3)).
+  static double least_fluid_fraction(const dem::GrainShape& grains) { return grains.is_disc() ? 0.09 : 0.25; }
 
   ParticleFluid(MPI_Comm comm, const scene::Scene& scene);
 
@@ -101,6 +103,7 @@ class ParticleFluid {
   GridIndex point_of(std::size_t cell) const;
 
   const scene::Scene& scene_;
+  dem::GrainShape grains_;  // a particle's volume: a sphere's, or a disc's across the slab
   StaggeredGrid grid_;
   FlowSolver flow_;
   FlowState state_, old_;

@@ -84,6 +84,9 @@ struct DemSettings {
   Domain domain;
   std::vector<PlaneWall> walls;     // on non-periodic axes only
   Vector3 gravity = Vector3::Zero();  // [m/s2]
+  // Spheres, or discs moving in the x-z plane (their forces' y parts and torques' x and z parts
+  // are dropped; no wall on y; gravity in the plane).
+  GrainShape grains;
   // [s]; 0: the largest stable step. A larger step than that is refused.
   double time_step = 0;
   double time_step_safety = 0.2;    // fraction of the contact (or Rayleigh) time [-]
@@ -359,6 +362,7 @@ class DemEngine {
   // Each clump's force and torque about its centre from its members': F = sum F_i, T = sum r_i x
   // F_i + T_i, the members' weights replaced by the body's (they differ with given mass properties).
   void sum_clump_forces();
+  void hold_in_plane();  // discs: the forces' y parts and the torques' x and z parts dropped
   // The clumps' half kick v_c += F h/M, L += T h; then, unless drift_step is 0, the drift
   // x_c += v_c dt and the free rotation over dt (free_rotation); then the members set from them.
   void advance_clumps(double half_step, double drift_step);

@@ -31,8 +31,12 @@ inline int structure_material(const scene::Scene& scene, std::size_t s) { return
 // std::invalid_argument.
 std::vector<Clump> structure_clumps(const scene::Scene& scene, const Particles& particles);
 
-// The diameters of a phase: its size distribution, or its one diameter.
-SizeSampler size_sampler(const scene::SolidPhase& phase);
+// The scene's grains (dem.grain_shape): spheres, or discs as thick as the domain along y.
+GrainShape grain_shape(const scene::Scene& scene);
+
+// The diameters of a phase: its size distribution, or its one diameter, weighted for the grains'
+// shape (a sieve class's mass fraction holds count x mean(d^3) of spheres, of d^2 of discs).
+SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape = {});
 
 // The contact time that sets a scene's DEM step: characteristic_contact_time for the smallest
 // sphere each phase's sizes can hold (so it holds for any packing of the scene) [s].

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 
+#include "quicksand/dem/grain_shape.hpp"
+
 namespace quicksand::dem {
 
 using Vector3 = Eigen::Vector3d;
@@ -33,6 +35,9 @@ struct Particles {
   std::size_t add_sphere(const Vector3& position, double radius, double density, int material,
                          const Vector3& velocity = Vector3::Zero(),
                          const Vector3& angular_velocity = Vector3::Zero());
+  // A solid grain of that shape: m = rho shape.volume(r), I = shape.inertia(m, r).
+  std::size_t add_grain(const GrainShape& shape, const Vector3& position, double radius, double density, int material,
+                        const Vector3& velocity = Vector3::Zero(), const Vector3& angular_velocity = Vector3::Zero());
 
   // Reorder all arrays: the sphere at index order[k] moves to index k.
   void permute(const std::vector<std::size_t>& order);

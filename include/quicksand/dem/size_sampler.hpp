@@ -1,6 +1,7 @@
 #pragma once
-// Sphere diameters drawn from a sieve curve (scene::SizeDistribution): class i holds
-// mass_fractions[i] of the solid's mass, with diameters uniform between its two sieves. The RNG
+// Grain diameters drawn from a sieve curve (scene::SizeDistribution): class i holds
+// mass_fractions[i] of the solid's mass, with diameters uniform between its two sieves (a class's
+// count per unit mass goes as 1/mean(d^3) for spheres, 1/mean(d^2) for discs). The RNG
 // is seeded, and its uniform numbers are built from the raw 64-bit engine output (not
 // std::uniform_real_distribution, whose algorithm differs between standard libraries), so a
 // seed gives the same packing everywhere.
@@ -8,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "quicksand/dem/grain_shape.hpp"
 #include "quicksand/scene/scene.hpp"
 
 namespace quicksand::dem {
@@ -26,22 +28,25 @@ class Random {
 class SizeSampler {
  public:
   // Throws std::invalid_argument for sieves that do not ascend or fractions that do not sum to 1.
-  explicit SizeSampler(const scene::SizeDistribution& distribution);
-  // One sphere of a single size (no distribution).
-  static SizeSampler single(double diameter);
+  explicit SizeSampler(const scene::SizeDistribution& distribution, const GrainShape& shape = {});
+  // One grain of a single size (no distribution).
+  static SizeSampler single(double diameter, const GrainShape& shape = {});
 
   double draw_diameter(Random& random) const;
   double smallest_diameter() const { return sieves_.front(); }
   double largest_diameter() const { return sieves_.back(); }
-  // Number fraction of class i: the mass fraction over the class's mean sphere volume, normalised.
+  // Number fraction of class i: the mass fraction over the class's mean grain volume, normalised.
   const std::vector<double>& number_fractions() const { return number_fractions_; }
-  // The mean volume of a drawn sphere [m3]: pi/6 times the number-weighted mean of d^3.
+  // The mean volume of a drawn grain [m3]: pi/6 times the number-weighted mean of d^3, or for
+  // discs pi T/4 times that of d^2.
   double mean_volume() const;
+  const GrainShape& shape() const { return shape_; }
 
  private:
   std::vector<double> sieves_;
+  GrainShape shape_;
   std::vector<double> number_fractions_;
-  std::vector<double> mean_cubes_;  // per class: the mean of d^3 [m3]
+  std::vector<double> mean_powers_;  // per class: the mean of d^3 [m3] (discs: of d^2 [m2])
   std::vector<double> cumulative_;
 };
 

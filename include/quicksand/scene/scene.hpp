@@ -28,6 +28,8 @@ enum class PatchType { wall, pressure_inflow, velocity_inflow, pressure_outflow 
 enum class PressureReference { excess, gauge };  // excess over the initial hydrostatic pressure there, or as given
 enum class Convection { upwind, superbee, minmod, van_leer };
 enum class VoidFraction { centroid, divided, smooth };
+// The DEM's grains: spheres, or discs across a slab one cell thick in y (quasi-2D, PFC2D's).
+enum class GrainKind { sphere, disc };
 
 struct Fluid {
   double density;    // rho_f [kg/m3]
@@ -303,6 +305,7 @@ struct Dem {
   double time_step_safety;  // fraction of the Rayleigh / contact time
   double skin;              // neighbour-list skin as a fraction of the largest diameter
   VoidFraction void_fraction;
+  GrainKind grains = GrainKind::sphere;  // discs are as thick as the domain along y
   int substeps;             // DEM steps per fluid step; 0: dt_fluid / dt_dem
   DemMaterial wall;         // the walls' own material
   DemPacking packing;
