@@ -200,14 +200,28 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
       if (inside) {
         add(layout.index(span[0].home, span[1].home, span[2].home), 1.0);
       } else {
+        // Each point falls below, in or above the home cell along each axis: one of 27 cells.
+        // Count the points per cell, then add the cells in the order their first point met them.
+        std::array<int, 27> count{};
+        std::array<int, 27> first_met{};
+        int met = 0;
         for (const auto& offset : points) {
-          std::size_t at[3];
-          for (int a = 0; a < 3; ++a) {
+          int code = 0;
+          for (int a = 2; a >= 0; --a) {
             const CellLayout::AxisSpan& s = span[static_cast<std::size_t>(a)];
             const double q = s.centre + r * offset[static_cast<std::size_t>(a)];
-            at[a] = q < s.low_face ? s.below : q >= s.high_face ? s.above : s.home;
+            code = 3 * code + (q < s.low_face ? 0 : q >= s.high_face ? 2 : 1);
           }
-          add(layout.index(at[0], at[1], at[2]), point_share);
+          if (count[static_cast<std::size_t>(code)]++ == 0) first_met[static_cast<std::size_t>(met++)] = code;
+        }
+        for (int m = 0; m < met; ++m) {
+          const int code = first_met[static_cast<std::size_t>(m)];
+          std::size_t at[3];
+          for (int a = 0, c = code; a < 3; ++a, c /= 3) {
+            const CellLayout::AxisSpan& s = span[static_cast<std::size_t>(a)];
+            at[a] = c % 3 == 0 ? s.below : c % 3 == 2 ? s.above : s.home;
+          }
+          add(layout.index(at[0], at[1], at[2]), point_share * count[static_cast<std::size_t>(code)]);
         }
       }
     } else {
