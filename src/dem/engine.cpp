@@ -650,6 +650,28 @@ void DemEngine::kick(double half_step, double drift_step) {
   }
 }
 
+void DemEngine::kick_twice(double half_step, double drift_step) {
+  Particles& p = particles_;
+  Vector3* position = p.position.data();
+  Vector3* velocity = p.velocity.data();
+  Vector3* angular_velocity = p.angular_velocity.data();
+  const Vector3* force = p.force.data();
+  const Vector3* torque = p.torque.data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
+  const std::size_t n = p.size();
+  // The two half kicks one after the other, as kick() adds them: the same sums in the same order.
+  QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
+  for (std::size_t i = 0; i < n; ++i) {
+    const double by_mass = half_step / mass[i], by_inertia = half_step / inertia[i];
+    velocity[i] += by_mass * force[i];
+    velocity[i] += by_mass * force[i];
+    angular_velocity[i] += by_inertia * torque[i];
+    angular_velocity[i] += by_inertia * torque[i];
+    position[i] += drift_step * velocity[i];
+  }
+}
+
 void DemEngine::step() {
   const double dt = time_step_;
   auto start = Clock::now();
@@ -668,19 +690,11 @@ void DemEngine::step() {
     done.wall += pending.wall;
     done.wall_damping += pending.wall_damping;
   }
-  Particles& p = particles_;
   for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
   if (!clumps_.empty()) advance_clumps(0.5 * dt, dt);
   statistics_.integration_seconds += seconds_since(start);
 
-  start = Clock::now();
-  const bool rebuild = list_.needs_rebuild(p.position);
-  statistics_.neighbour_seconds += seconds_since(start);
-  if (rebuild) rebuild_neighbour_list(sort_due());
-
-  start = Clock::now();
-  evaluate_forces(dt);
-  statistics_.contact_seconds += seconds_since(start);
+  advance_positions_and_forces(dt);
 
   start = Clock::now();
   // v(t + dt) = v(t + dt/2) + F(t + dt) dt/(2m)
@@ -702,7 +716,43 @@ void DemEngine::step() {
 }
 
 void DemEngine::run(long steps) {
-  for (long s = 0; s < steps; ++s) step();
+  // Between two steps of a run nothing looks at the spheres, so one step's closing half kick and
+  // the next one's opening half kick and drift share a pass over them (the integration is bound by
+  // memory traffic: a pass saved is a third of its time). Not with the energy budget, whose works
+  // are summed at each half kick, nor with clumps, whose bodies are kicked apart; the arithmetic
+  // is the same either way, so the motion is the same bit for bit.
+  if (settings_.energy_budget || !clumps_.empty() || steps < 2) {
+    for (long s = 0; s < steps; ++s) step();
+    return;
+  }
+  const double dt = time_step_;
+  for (long s = 0; s < steps; ++s) {
+    auto start = Clock::now();
+    if (s == 0)
+      kick(0.5 * dt, dt);
+    else
+      kick_twice(0.5 * dt, dt);
+    for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
+    statistics_.integration_seconds += seconds_since(start);
+    advance_positions_and_forces(dt);
+    if (s + 1 == steps) {
+      start = Clock::now();
+      kick(0.5 * dt);
+      statistics_.integration_seconds += seconds_since(start);
+    }
+    time_ += dt;
+    ++statistics_.steps;
+  }
+}
+
+void DemEngine::advance_positions_and_forces(double dt) {
+  auto start = Clock::now();
+  const bool rebuild = list_.needs_rebuild(particles_.position);
+  statistics_.neighbour_seconds += seconds_since(start);
+  if (rebuild) rebuild_neighbour_list(sort_due());
+  start = Clock::now();
+  evaluate_forces(dt);
+  statistics_.contact_seconds += seconds_since(start);
 }
 
 void DemEngine::evaluate_forces(double spring_dt) {

@@ -99,3 +99,29 @@ TEST_CASE("spheres of two densities and one contact law move as the per-pair law
   CHECK(position_difference < 1e-12);
   CHECK(velocity_difference < 1e-9 * std::max(speed, 1e-3));
 }
+
+TEST_CASE("a run of steps moves the spheres as its steps one by one, bit for bit", "[dem][integration]") {
+  // run() shares a pass between one step's closing half kick and the next one's opening half kick
+  // and drift; the sums are the same, in the same order.
+  DemSettings settings;
+  settings.contact_law = ContactLaw::hertz_mindlin;
+  settings.materials = {sand(0.6, 0.5, 0.1)};
+  settings.rolling_resistance = true;
+  settings.wall_material = settings.materials[0];
+  settings.domain.origin = Vector3::Zero();
+  settings.domain.length = Vector3(6e-3, 6e-3, 20e-3);
+  settings.domain.periodic = {true, true, false};
+  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
+  settings.gravity = Vector3(0, 0, -9.81);
+  settings.time_step = 5e-6;
+  const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.8e-3, 1.2e-3}, {1.0}});
+  const Particles spheres = insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes, density, 0, 0.3, 5);
+  DemEngine whole(settings, spheres), one_by_one(settings, spheres);
+  whole.run(6000);
+  for (int s = 0; s < 6000; ++s) one_by_one.step();
+  REQUIRE(whole.contact_count() > 20);
+  CHECK(whole.time() == one_by_one.time());
+  CHECK(whole.particles().position == one_by_one.particles().position);
+  CHECK(whole.particles().velocity == one_by_one.particles().velocity);
+  CHECK(whole.particles().angular_velocity == one_by_one.particles().angular_velocity);
+}

@@ -382,6 +382,10 @@ class DemEngine {
   void build_list(const std::vector<std::size_t>& new_index_of_old);
   // v += F half_step / m and w += T half_step / I; then, unless drift_step is 0, x += v drift_step.
   void kick(double half_step, double drift_step = 0.0);
+  // A step's closing half kick and the next one's opening half kick and drift, in one pass (run()).
+  void kick_twice(double half_step, double drift_step);
+  // The neighbour list rebuilt where the spheres have moved far enough, and the forces evaluated.
+  void advance_positions_and_forces(double dt);
   // The closing half kick with the budget: kick(half_step), the works of the force's parts over it
   // added to budget_.done, and theirs over the next step's opening half kick (the same forces, from
   // the new velocities) kept in budget_.pending.
