@@ -631,7 +631,12 @@ void DemEngine::build_list(const std::vector<std::size_t>& new_index_of_old) {
   ++statistics_.list_builds;
 }
 
-void DemEngine::kick(double half_step, double drift_step) {
+void DemEngine::kick(double half_step, double drift_step) { half_kicks<1>(half_step, drift_step); }
+
+void DemEngine::kick_twice(double half_step, double drift_step) { half_kicks<2>(half_step, drift_step); }
+
+template <int Kicks>
+void DemEngine::half_kicks(double half_step, double drift_step) {
   Particles& p = particles_;
   Vector3* position = p.position.data();
   Vector3* velocity = p.velocity.data();
@@ -642,33 +647,15 @@ void DemEngine::kick(double half_step, double drift_step) {
   const double* inertia = p.inertia.data();
   const std::size_t n = p.size();
   const bool drift = drift_step != 0.0;
-  QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
-  for (std::size_t i = 0; i < n; ++i) {
-    velocity[i] += (half_step / mass[i]) * force[i];
-    angular_velocity[i] += (half_step / inertia[i]) * torque[i];
-    if (drift) position[i] += drift_step * velocity[i];
-  }
-}
-
-void DemEngine::kick_twice(double half_step, double drift_step) {
-  Particles& p = particles_;
-  Vector3* position = p.position.data();
-  Vector3* velocity = p.velocity.data();
-  Vector3* angular_velocity = p.angular_velocity.data();
-  const Vector3* force = p.force.data();
-  const Vector3* torque = p.torque.data();
-  const double* mass = p.mass.data();
-  const double* inertia = p.inertia.data();
-  const std::size_t n = p.size();
-  // The two half kicks one after the other, as kick() adds them: the same sums in the same order.
+  // Two half kicks are added one after the other, as two passes would add them: the same sums.
   QUICKSAND_OMP(omp parallel for num_threads(settings_.threads) if (settings_.threads > 1) schedule(static))
   for (std::size_t i = 0; i < n; ++i) {
     const double by_mass = half_step / mass[i], by_inertia = half_step / inertia[i];
-    velocity[i] += by_mass * force[i];
-    velocity[i] += by_mass * force[i];
-    angular_velocity[i] += by_inertia * torque[i];
-    angular_velocity[i] += by_inertia * torque[i];
-    position[i] += drift_step * velocity[i];
+    for (int k = 0; k < Kicks; ++k) {
+      velocity[i] += by_mass * force[i];
+      angular_velocity[i] += by_inertia * torque[i];
+    }
+    if (drift) position[i] += drift_step * velocity[i];
   }
 }
 

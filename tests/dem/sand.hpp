@@ -1,6 +1,7 @@
 #pragma once
 // The sand of the DEM tests: seed 003's scaled-down stiffness (E = 8 MPa, nu = 0.3), quartz
 // density, 1 mm spheres; the linear law with seed 002's k_n = 1e5 N/m.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -45,5 +46,24 @@ inline quicksand::dem::DemSettings open_box(quicksand::dem::ContactLaw law, cons
 // E* of two spheres of the test sand, or of a sphere and a wall of it (the wall's infinite radius
 // changes R*, not its compliance): 1/E* = 2 (1 - nu^2)/E.
 constexpr double sand_pair_modulus = young / (2.0 * (1.0 - poisson * poisson));
+
+// The walls' vertical push on the bodies, averaged over `steps` steps of `engine` (measured at
+// every step), and the bound on its difference from the bodies' weight at rest: the change of
+// their vertical momentum over that time T, at most 2 sqrt(2 M E) / T (Cauchy-Schwarz; M their
+// mass, E the largest kinetic energy on the way).
+struct WallsCarry {
+  double force, bound;
+};
+inline WallsCarry walls_carry(quicksand::dem::DemEngine& engine, long steps, double total_mass) {
+  double force = 0.0, largest_energy = engine.translational_kinetic_energy();
+  for (long n = 0; n < steps; ++n) {
+    engine.measure_next_forces();
+    engine.step();
+    for (const Vector3& on_wall : engine.wall_forces()) force -= on_wall.z() / static_cast<double>(steps);
+    largest_energy = std::max(largest_energy, engine.translational_kinetic_energy());
+  }
+  const double duration = static_cast<double>(steps) * engine.time_step();
+  return {force, 2.0 * std::sqrt(2.0 * total_mass * largest_energy) / duration};
+}
 
 }  // namespace dem_test

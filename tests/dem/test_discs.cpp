@@ -132,9 +132,8 @@ TEST_CASE("a scene's bed of discs settles in its slab and rests its buoyant weig
   // The inserted area is 0.7 x 8 x 6 mm2, to one disc's.
   CHECK(area == Approx(0.7 * 0.008 * 0.006).margin(std::numbers::pi * 0.25e-6));
 
-  // At rest the box carries the discs' buoyant weight sum (rho - rho_f) pi r^2 T g; run on, the
-  // walls' vertical force averaged over T differs from it by at most 2 sqrt(2 M E) / T (as for
-  // the structure on its bed, test_structures.cpp).
+  // At rest the box carries the discs' buoyant weight sum (rho - rho_f) pi r^2 T g, to within
+  // walls_carry's bound (as for the structure on its bed, test_structures.cpp).
   const double g = 9.81, rho_f = scene.fluid.density, buoyancy = 1.0 - rho_f / scene.solids[0].density;
   double buoyant_weight = 0.0, total_mass = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -145,17 +144,8 @@ TEST_CASE("a scene's bed of discs settles in its slab and rests its buoyant weig
   settings.gravity *= buoyancy;
   for (const PlaneWall& wall : settings.walls) CHECK(wall.axis != 1);
   DemEngine engine(settings, p);
-  const long steps = 4000;
-  double walls_force = 0.0, largest_energy = engine.translational_kinetic_energy();
-  for (long n = 0; n < steps; ++n) {
-    engine.measure_next_forces();
-    engine.step();
-    for (const Vector3& on_wall : engine.wall_forces()) walls_force -= on_wall.z() / static_cast<double>(steps);
-    largest_energy = std::max(largest_energy, engine.translational_kinetic_energy());
-  }
-  const double duration = static_cast<double>(steps) * engine.time_step();
-  const double bound = 2.0 * std::sqrt(2.0 * total_mass * largest_energy) / duration;
-  CAPTURE(walls_force, buoyant_weight, bound, duration, p.size());
+  const auto [walls_force, bound] = walls_carry(engine, 4000, total_mass);
+  CAPTURE(walls_force, buoyant_weight, bound, p.size());
   CHECK(std::abs(walls_force - buoyant_weight) <= bound);
   CHECK(bound < 0.01 * buoyant_weight);
 }

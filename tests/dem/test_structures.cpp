@@ -10,6 +10,7 @@
 #include "quicksand/dem/from_scene.hpp"
 #include "quicksand/dem/structure.hpp"
 #include "quicksand/scene/scene.hpp"
+#include "sand.hpp"
 
 using namespace quicksand;
 using namespace quicksand::dem;
@@ -100,17 +101,8 @@ TEST_CASE("a structure set on a settled bed rests on it, and the box carries bed
   DemSettings settings = dem_settings(scene);
   settings.gravity *= buoyancy;
   DemEngine engine(settings, settling, clumps);
-  const long steps = 8000;
-  double walls_force = 0.0, largest_energy = engine.translational_kinetic_energy();
-  for (long n = 0; n < steps; ++n) {
-    engine.measure_next_forces();
-    engine.step();
-    for (const Vector3& on_wall : engine.wall_forces()) walls_force -= on_wall.z() / static_cast<double>(steps);
-    largest_energy = std::max(largest_energy, engine.translational_kinetic_energy());
-  }
-  const double duration = static_cast<double>(steps) * engine.time_step();
-  const double bound = 2.0 * std::sqrt(2.0 * total_mass * largest_energy) / duration;
-  CAPTURE(walls_force, buoyant_weight, bound, duration);
+  const auto [walls_force, bound] = dem_test::walls_carry(engine, 8000, total_mass);
+  CAPTURE(walls_force, buoyant_weight, bound);
   CHECK(std::abs(walls_force - buoyant_weight) <= bound);
   CHECK(bound < 0.01 * buoyant_weight);
   // The structure lies on grains, not on the floor: its lowest sphere is above a grain's diameter.

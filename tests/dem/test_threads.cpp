@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <vector>
 
 #include "quicksand/dem/packing.hpp"
 #include "sand.hpp"
@@ -9,10 +10,14 @@
 using namespace quicksand::dem;
 using namespace dem_test;
 
-TEST_CASE("the contact loop on two threads moves the spheres as on one, to round-off", "[dem][threads]") {
+namespace {
+
+// Hertz-Mindlin spheres of `materials` (rolling resistance on) falling onto the floor of a box
+// 6 x 6 mm periodic across, at 5 us steps; the walls of the first material.
+DemSettings falling_bed(std::vector<Material> materials) {
   DemSettings settings;
   settings.contact_law = ContactLaw::hertz_mindlin;
-  settings.materials = {sand(0.6, 0.5, 0.1)};
+  settings.materials = std::move(materials);
   settings.wall_material = settings.materials[0];
   settings.rolling_resistance = true;
   settings.domain.origin = Vector3::Zero();
@@ -21,6 +26,13 @@ TEST_CASE("the contact loop on two threads moves the spheres as on one, to round
   settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
   settings.gravity = Vector3(0, 0, -9.81);
   settings.time_step = 5e-6;
+  return settings;
+}
+
+}  // namespace
+
+TEST_CASE("the contact loop on two threads moves the spheres as on one, to round-off", "[dem][threads]") {
+  DemSettings settings = falling_bed({sand(0.6, 0.5, 0.1)});
   const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});
   // A bed falling onto the floor: 30 ms in, the lower spheres are piling up, the upper still falling.
   DemEngine falling(settings, insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes,
@@ -56,18 +68,9 @@ TEST_CASE("spheres of two densities and one contact law move as the per-pair law
   // Two materials alike but for density take the contact loop of one law (two contacts at a time,
   // the law held once); a second material whose friction differs in the 13th digit takes the loop
   // that looks up each pair's law. The dashpots' m* must come out the same in both.
-  DemSettings settings;
-  settings.contact_law = ContactLaw::hertz_mindlin;
-  Material heavy = sand(0.6, 0.5);
+  Material heavy = sand(0.6, 0.5, 0.1);
   heavy.density = 3.0 * density;
-  settings.materials = {sand(0.6, 0.5), heavy};
-  settings.wall_material = settings.materials[0];
-  settings.domain.origin = Vector3::Zero();
-  settings.domain.length = Vector3(6e-3, 6e-3, 20e-3);
-  settings.domain.periodic = {true, true, false};
-  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
-  settings.gravity = Vector3(0, 0, -9.81);
-  settings.time_step = 5e-6;
+  DemSettings settings = falling_bed({sand(0.6, 0.5, 0.1), heavy});
   const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.6e-3, 1.4e-3}, {1.0}});
   Particles spheres = insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes, density, 0, 0.3, 4);
   for (std::size_t i = 1; i < spheres.size(); i += 2) {
@@ -103,17 +106,7 @@ TEST_CASE("spheres of two densities and one contact law move as the per-pair law
 TEST_CASE("a run of steps moves the spheres as its steps one by one, bit for bit", "[dem][integration]") {
   // run() shares a pass between one step's closing half kick and the next one's opening half kick
   // and drift; the sums are the same, in the same order.
-  DemSettings settings;
-  settings.contact_law = ContactLaw::hertz_mindlin;
-  settings.materials = {sand(0.6, 0.5, 0.1)};
-  settings.rolling_resistance = true;
-  settings.wall_material = settings.materials[0];
-  settings.domain.origin = Vector3::Zero();
-  settings.domain.length = Vector3(6e-3, 6e-3, 20e-3);
-  settings.domain.periodic = {true, true, false};
-  settings.walls = {PlaneWall{2, false, 0.0, 0.0, {}}};
-  settings.gravity = Vector3(0, 0, -9.81);
-  settings.time_step = 5e-6;
+  DemSettings settings = falling_bed({sand(0.6, 0.5, 0.1)});
   const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.8e-3, 1.2e-3}, {1.0}});
   const Particles spheres = insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes, density, 0, 0.3, 5);
   DemEngine whole(settings, spheres), one_by_one(settings, spheres);

@@ -31,8 +31,9 @@ running mean over 0.1 s about the record (the toe's pore pressure swings between
 grains vibrate; levee.csv keeps the records' own gradient beside the mean).
 
 Usage:
-  python3 validation/levee_piping/run.py [--scene FILE] [--end SECONDS] [--no-run] [--resume] [--threads N]
---no-run judges the run already in out/; --resume continues a killed run from its checkpoint.
+  python3 validation/levee_piping/run.py [--scene FILE] [--end SECONDS] [--no-run] [--resume] [--threads N] [--out DIR]
+                                         [--seed-fluid-step]
+--no-run judges the run already in out/ (or DIR); --resume continues a killed run from its checkpoint.
 QUICKSAND=path runs another build. The seed's run is hours on this machine (quicksand check
 prints its particle-steps); --end shortens it (the checks past the end are then failures).
 """
@@ -69,10 +70,14 @@ def fail(message):
     sys.exit(2)
 
 
-def run_scene(scene_file, end, resume, threads):
-    """Runs the scene into OUT (its output directory set there); returns the summary line."""
+def run_scene(scene_file, end, resume, threads, seed_fluid_step):
+    """Runs the scene into OUT (its output directory set there, and the seed's fluid step if asked);
+    returns the summary line."""
     text = open(scene_file).read()
     text = re.sub(r'(?m)^directory = "[^"]*"', f'directory = "{OUT}"', text)
+    if seed_fluid_step:
+        text = re.sub(r'(?m)^dt = .*$', "dt = 2.0e-5", text)
+        text = re.sub(r'(?m)^dt_max = .*$', "dt_max = 2.0e-5", text)
     os.makedirs(OUT, exist_ok=True)
     run_file = os.path.join(OUT, "levee.toml")
     with open(run_file, "w") as f:
@@ -123,12 +128,18 @@ def main():
     parser.add_argument("--end", type=float)
     parser.add_argument("--no-run", action="store_true")
     parser.add_argument("--resume", action="store_true")
-    parser.add_argument("--threads", type=int, default=1, help="the DEM's threads")
+    parser.add_argument("--threads", type=int, default=2, help="the DEM's threads (2: this machine's cores)")
+    parser.add_argument("--seed-fluid-step", action="store_true",
+                        help="the seed's fluid step, 2e-5 s, in place of the scene's 1e-4 s (2.3 times the fluid's cost)")
+    parser.add_argument("--out", help="the run's folder (out/ beside this script by default)")
     args = parser.parse_args()
+    global OUT
+    if args.out:
+        OUT = os.path.abspath(args.out)
     with open(args.scene, "rb") as f:
         scene = tomllib.load(f)
     end = args.end if args.end is not None else scene["time"]["end"]
-    summary = "" if args.no_run else run_scene(args.scene, end, args.resume, args.threads)
+    summary = "" if args.no_run else run_scene(args.scene, end, args.resume, args.threads, args.seed_fluid_step)
 
     protocol = scene["protocol"]
     g_level = scene.get("centrifuge", {}).get("g_level", 1.0)

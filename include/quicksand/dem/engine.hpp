@@ -384,6 +384,7 @@ class DemEngine {
   void kick(double half_step, double drift_step = 0.0);
   // A step's closing half kick and the next one's opening half kick and drift, in one pass (run()).
   void kick_twice(double half_step, double drift_step);
+  template <int Kicks> void half_kicks(double half_step, double drift_step);
   // The neighbour list rebuilt where the spheres have moved far enough, and the forces evaluated.
   void advance_positions_and_forces(double dt);
   // The closing half kick with the budget: kick(half_step), the works of the force's parts over it
