@@ -681,7 +681,7 @@ void DemEngine::step() {
   if (!clumps_.empty()) advance_clumps(0.5 * dt, dt);
   statistics_.integration_seconds += seconds_since(start);
 
-  advance_positions_and_forces(dt);
+  rebuild_list_and_evaluate_forces(dt);
 
   start = Clock::now();
   // v(t + dt) = v(t + dt/2) + F(t + dt) dt/(2m)
@@ -721,7 +721,7 @@ void DemEngine::run(long steps) {
       kick_twice(0.5 * dt, dt);
     for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
     statistics_.integration_seconds += seconds_since(start);
-    advance_positions_and_forces(dt);
+    rebuild_list_and_evaluate_forces(dt);
     if (s + 1 == steps) {
       start = Clock::now();
       kick(0.5 * dt);
@@ -732,7 +732,7 @@ void DemEngine::run(long steps) {
   }
 }
 
-void DemEngine::advance_positions_and_forces(double dt) {
+void DemEngine::rebuild_list_and_evaluate_forces(double dt) {
   auto start = Clock::now();
   const bool rebuild = list_.needs_rebuild(particles_.position);
   statistics_.neighbour_seconds += seconds_since(start);

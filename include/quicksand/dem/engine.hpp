@@ -386,7 +386,7 @@ class DemEngine {
   void kick_twice(double half_step, double drift_step);
   template <int Kicks> void half_kicks(double half_step, double drift_step);
   // The neighbour list rebuilt where the spheres have moved far enough, and the forces evaluated.
-  void advance_positions_and_forces(double dt);
+  void rebuild_list_and_evaluate_forces(double dt);
   // The closing half kick with the budget: kick(half_step), the works of the force's parts over it
   // added to budget_.done, and theirs over the next step's opening half kick (the same forces, from
   // the new velocities) kept in budget_.pending.
