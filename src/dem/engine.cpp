@@ -705,26 +705,32 @@ void DemEngine::step() {
 void DemEngine::run(long steps) {
   // Between two steps of a run nothing looks at the spheres, so one step's closing half kick and
   // the next one's opening half kick and drift share a pass over them (the integration is bound by
-  // memory traffic: a pass saved is a third of its time). Not with the energy budget, whose works
-  // are summed at each half kick, nor with clumps, whose bodies are kicked apart; the arithmetic
-  // is the same either way, so the motion is the same bit for bit.
-  if (settings_.energy_budget || !clumps_.empty() || steps < 2) {
+  // memory traffic: a pass saved is a third of its time). The clumps' bodies take their two half
+  // kicks in turn, as step() gives them; their members' kicks are overwritten by the bodies'
+  // motion either way. Not with the energy budget, whose works are summed at each half kick. The
+  // arithmetic is the same, so the motion is the same bit for bit.
+  if (settings_.energy_budget || steps < 2) {
     for (long s = 0; s < steps; ++s) step();
     return;
   }
   const double dt = time_step_;
+  const bool clumps = !clumps_.empty();
   for (long s = 0; s < steps; ++s) {
     auto start = Clock::now();
-    if (s == 0)
+    if (s == 0) {
       kick(0.5 * dt, dt);
-    else
+    } else {
       kick_twice(0.5 * dt, dt);
+      if (clumps) advance_clumps(0.5 * dt, 0.0);  // the last step's closing half kick
+    }
     for (PlaneWall& wall : walls_) wall.position += dt * wall.velocity;
+    if (clumps) advance_clumps(0.5 * dt, dt);
     statistics_.integration_seconds += seconds_since(start);
     rebuild_list_and_evaluate_forces(dt);
     if (s + 1 == steps) {
       start = Clock::now();
       kick(0.5 * dt);
+      if (clumps) advance_clumps(0.5 * dt, 0.0);
       statistics_.integration_seconds += seconds_since(start);
     }
     time_ += dt;

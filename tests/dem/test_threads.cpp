@@ -105,16 +105,24 @@ TEST_CASE("spheres of two densities and one contact law move as the per-pair law
 
 TEST_CASE("a run of steps moves the spheres as its steps one by one, bit for bit", "[dem][integration]") {
   // run() shares a pass between one step's closing half kick and the next one's opening half kick
-  // and drift; the sums are the same, in the same order.
+  // and drift; the sums are the same, in the same order. With clumps too: every fifth pair of
+  // spheres held as a rigid pair where they were inserted, its members placed by the body.
   DemSettings settings = falling_bed({sand(0.6, 0.5, 0.1)});
   const SizeSampler sizes(quicksand::scene::SizeDistribution{{0.8e-3, 1.2e-3}, {1.0}});
   const Particles spheres = insert_random(settings.domain, InsertionRegion{Vector3::Zero(), Vector3(6e-3, 6e-3, 8e-3)}, sizes, density, 0, 0.3, 5);
-  DemEngine whole(settings, spheres), one_by_one(settings, spheres);
-  whole.run(6000);
-  for (int s = 0; s < 6000; ++s) one_by_one.step();
-  REQUIRE(whole.contact_count() > 20);
-  CHECK(whole.time() == one_by_one.time());
-  CHECK(whole.particles().position == one_by_one.particles().position);
-  CHECK(whole.particles().velocity == one_by_one.particles().velocity);
-  CHECK(whole.particles().angular_velocity == one_by_one.particles().angular_velocity);
+  for (const bool with_clumps : {false, true}) {
+    CAPTURE(with_clumps);
+    const Particles& bodies = spheres;
+    std::vector<Clump> clumps;
+    if (with_clumps)
+      for (std::size_t i = 0; i + 1 < bodies.size(); i += 10) clumps.push_back(Clump{{i, i + 1}, {}});
+    DemEngine whole(settings, bodies, clumps), one_by_one(settings, bodies, clumps);
+    whole.run(6000);
+    for (int s = 0; s < 6000; ++s) one_by_one.step();
+    REQUIRE(whole.contact_count() > 20);
+    CHECK(whole.time() == one_by_one.time());
+    CHECK(whole.particles().position == one_by_one.particles().position);
+    CHECK(whole.particles().velocity == one_by_one.particles().velocity);
+    CHECK(whole.particles().angular_velocity == one_by_one.particles().angular_velocity);
+  }
 }
