@@ -34,7 +34,13 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 
 // Pair mixing rules (see Material).
 double mean(double a, double b) { return 0.5 * (a + b); }
-double harmonic_mean(double a, double b) { return a > 0.0 && b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
+// 2ab/(a + b), written as 2s/(1 + s/l) (s the smaller, l the larger) so that neither the product
+// nor the sum leaves the doubles' range for stiffnesses near its ends.
+double harmonic_mean(double a, double b) {
+  if (!(a > 0.0 && b > 0.0)) return 0.0;
+  const double small = std::min(a, b), large = std::max(a, b);
+  return 2.0 * small / (1.0 + small / large);
+}
 
 inline double stored_energy(const PairContactLaw& law, double delta, double r_eff) {
   return law.linear ? law.linear->stored_energy(delta) : law.hertz->stored_energy(delta, r_eff);
