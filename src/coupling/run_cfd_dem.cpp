@@ -278,10 +278,11 @@ class CfdDemEngine final : public run::Engine {
     } else {
       packing_ = dem::scene_packing(scene, packing_file);
       if (talk_) {
+        const char* grains = dem::grain_shape(scene).is_disc() ? " discs" : " spheres";
         if (packing_.loaded)
-          std::cout << "  packing: " << packing_.particles.size() << " spheres read from " << packing_file.string() << "\n";
+          std::cout << "  packing: " << packing_.particles.size() << grains << " read from " << packing_file.string() << "\n";
         else
-          std::cout << "  packing: " << packing_.particles.size() << " spheres inserted and settled in " << formatted("%.3g", packing_.settle_time)
+          std::cout << "  packing: " << packing_.particles.size() << grains << " inserted and settled in " << formatted("%.3g", packing_.settle_time)
                     << " s (" << packing_.settle_steps << " steps, " << formatted("%.3g", packing_.settle_seconds)
                     << " s of wall time), saved to " << packing_file.string() << "\n";
       }
@@ -375,7 +376,8 @@ class CfdDemEngine final : public run::Engine {
   void print_header(const io::RunOutput& output, double start_time) const override {
     const run::BedReading bed = bed_state(coupled_->dem().particles(), scene_);
     std::cout << "  CFD-DEM, " << scene_.mesh.cell_count() << " fluid cells (" << scene_.mesh.axes[0].cells() << " x "
-              << scene_.mesh.axes[1].cells() << " x " << scene_.mesh.axes[2].cells() << "), " << packing_.particles.size() << " spheres, bed "
+              << scene_.mesh.axes[1].cells() << " x " << scene_.mesh.axes[2].cells() << "), " << packing_.particles.size()
+              << (dem::grain_shape(scene_).is_disc() ? " discs, bed " : " spheres, bed ")
               << formatted("%.4g", bed.height) << " m at porosity " << formatted("%.3f", bed.porosity) << "\n  t = " << start_time
               << " -> " << time_.end
               << " s, fluid dt = " << time_.dt << " s, " << substeps_ << " DEM steps of " << formatted("%.3g", settings_.time_step)
