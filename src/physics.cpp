@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "quicksand/dem/from_scene.hpp"
+
 namespace quicksand {
 
 Physics resolve_physics(const scene::Scene& scene) {
@@ -26,7 +28,7 @@ Physics resolve_physics(const scene::Scene& scene) {
   p.contact = tfm ? "none" : k.contact.model;
   p.rolling_resistance = !tfm && k.rolling_resistance.model != "none";
   p.void_fraction = scene.dem.void_fraction;
-  p.disc_thickness = !tfm && scene.dem.grains == scene::GrainKind::disc ? scene.domain.length[1] : 0.0;
+  p.disc_thickness = tfm ? 0.0 : dem::grain_shape(scene).thickness;
   p.energy_budget = !tfm && scene.dem.energy_budget;
   auto any = [&](scene::PatchType type) {
     return std::any_of(scene.patches.begin(), scene.patches.end(), [&](const scene::Patch& patch) { return patch.type == type; });

@@ -85,8 +85,7 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
   }
   // The grains: each region's solids volume over the mean grain's, per phase.
   const dem::GrainShape shape = dem::grain_shape(s);
-  const std::string grains = shape.is_disc() ? "discs" : "spheres";
-  double spheres = 0.0;
+  double grains = 0.0;
   for (const scene::InitialRegion& region : s.initial.regions) {
     double volume = 1.0;
     for (int a = 0; a < s.domain.dimension; ++a) {
@@ -97,12 +96,12 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
     for (std::size_t m = 0; m < s.solids.size(); ++m) {
       const scene::SolidPhase& phase = s.solids[m];
       const double mean = dem::size_sampler(phase, shape).mean_volume();
-      spheres += region.eps_s.at(m) * volume / mean;
+      grains += region.eps_s.at(m) * volume / mean;
     }
   }
-  std::cout << ", about " << formatted_count(spheres) << " " << grains << " (the regions' solids volume over the mean "
-            << (shape.is_disc() ? "disc" : "sphere") << "'s), " << steps
-            << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(spheres * steps * static_cast<double>(dem_substeps))
+  std::cout << ", about " << formatted_count(grains) << " " << shape.name() << "s (the regions' solids volume over the mean "
+            << shape.name() << "'s), " << steps
+            << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(grains * steps * static_cast<double>(dem_substeps))
             << " particle-steps\n";
 }
 

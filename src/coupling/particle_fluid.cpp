@@ -135,8 +135,8 @@ void ParticleFluid::deposit(const ParticleView& particles) {
   capped_cells_ = 0;
   for (std::size_t c = 0; c < cells; ++c) {
     solids_[c] /= layout_.volume(c);
-    if (solids_[c] > 1.0 - least_fluid_fraction(grains_)) {
-      solids_[c] = 1.0 - least_fluid_fraction(grains_);
+    if (solids_[c] > 1.0 - least_fluid_fraction()) {
+      solids_[c] = 1.0 - least_fluid_fraction();
       ++capped_cells_;
     }
   }

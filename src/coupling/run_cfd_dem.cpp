@@ -278,7 +278,7 @@ class CfdDemEngine final : public run::Engine {
     } else {
       packing_ = dem::scene_packing(scene, packing_file);
       if (talk_) {
-        const char* grains = dem::grain_shape(scene).is_disc() ? " discs" : " spheres";
+        const std::string grains = std::string(" ") + dem::grain_shape(scene).name() + "s";
         if (packing_.loaded)
           std::cout << "  packing: " << packing_.particles.size() << grains << " read from " << packing_file.string() << "\n";
         else
@@ -336,7 +336,7 @@ class CfdDemEngine final : public run::Engine {
     if (capped > 0 && most_capped_ == 0)
       std::cerr << "quicksand run: warning: at t = " << formatted("%.6g", coupled_->time()) << " s the particles' deposit in " << capped
                 << " fluid cell" << (capped == 1 ? "" : "s") << " was above a solids fraction of "
-                << formatted("%g", 1.0 - ParticleFluid::least_fluid_fraction(dem::grain_shape(scene_)))
+                << formatted("%g", 1.0 - coupled_->fluid().least_fluid_fraction())
                 << " and was held there (grains overlapping, or cells too small for them); the summary gives the most in one step"
                 << std::endl;
     most_capped_ = std::max(most_capped_, capped);
@@ -377,7 +377,7 @@ class CfdDemEngine final : public run::Engine {
     const run::BedReading bed = bed_state(coupled_->dem().particles(), scene_);
     std::cout << "  CFD-DEM, " << scene_.mesh.cell_count() << " fluid cells (" << scene_.mesh.axes[0].cells() << " x "
               << scene_.mesh.axes[1].cells() << " x " << scene_.mesh.axes[2].cells() << "), " << packing_.particles.size()
-              << (dem::grain_shape(scene_).is_disc() ? " discs, bed " : " spheres, bed ")
+              << " " << dem::grain_shape(scene_).name() << "s, bed "
               << formatted("%.4g", bed.height) << " m at porosity " << formatted("%.3f", bed.porosity) << "\n  t = " << start_time
               << " -> " << time_.end
               << " s, fluid dt = " << time_.dt << " s, " << substeps_ << " DEM steps of " << formatted("%.3g", settings_.time_step)

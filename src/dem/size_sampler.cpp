@@ -40,8 +40,8 @@ SizeSampler::SizeSampler(const scene::SizeDistribution& distribution, const Grai
 double SizeSampler::mean_volume() const {
   double mean_power = 0.0;
   for (std::size_t i = 0; i < number_fractions_.size(); ++i) mean_power += number_fractions_[i] * mean_powers_[i];
-  // pi/6 d^3 = 4/3 pi r^3, or pi/4 d^2 T = pi r^2 T
-  return shape_.is_disc() ? M_PI / 4.0 * shape_.thickness * mean_power : M_PI / 6.0 * mean_power;
+  // A grain's volume is the unit diameter's times d^p.
+  return shape_.volume(0.5) * mean_power;
 }
 
 SizeSampler SizeSampler::single(double diameter, const GrainShape& shape) {

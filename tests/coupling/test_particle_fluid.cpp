@@ -127,15 +127,17 @@ TEST_CASE("CFD-DEM fluid through a fixed lattice of discs: the drag law's gradie
   CHECK(fluid.solid_fraction()[below] == Approx(eps_s).epsilon(1e-12));
   const double beta = closures::make_drag("ergun")->beta({eps_f, eps_s, U / eps_f, d, rho_f, mu_f});
   CHECK(gradient == Approx(beta * U / (eps_f * eps_f) + rho_f * g).epsilon(1e-6));
-  // A disc feels the drag beta V_p / eps_s u_f and -V_p dp/dz, with V_p = pi r^2 T.
+  // A disc feels the drag beta V_p / eps_s u_f and -V_p dp/dz, with V_p = pi r^2 T, dp/dz at its
+  // cell's centre the central difference over layers 1 and 3.
   std::vector<Eigen::Vector3d> force(bed.r.size());
   fluid.forces(bed.view(), force);
   const std::size_t middle = 4 * 2 + 1;  // a disc in layer k = 2
   const double volume = M_PI * 0.25 * d * d * T;
-  // The gradient at the disc is the central difference over layers 1 and 3, and layer 1's
-  // pressure holds the entrance's change of momentum flux, of order rho_f (U / eps_f)^2 =
-  // 0.016 Pa against the 80 Pa between those centres: 2e-4 of the force at most (2.8e-5 here).
-  CHECK(force[middle].z() == Approx(beta * volume / eps_s * U / eps_f + volume * (beta * U / (eps_f * eps_f) + rho_f * g)).epsilon(2e-4));
+  const double central_gradient = (fluid.pressure(1 * 2) - fluid.pressure(3 * 2)) / 8e-3;
+  CHECK(force[middle].z() == Approx(beta * volume / eps_s * U / eps_f + volume * central_gradient).epsilon(1e-9));
+  // Layer 1's pressure holds the entrance's change of momentum flux, of order rho_f (U / eps_f)^2
+  // = 0.016 Pa against the 80 Pa between the centres of layers 1 and 3: 2e-4 at most (2.8e-5 here).
+  CHECK(central_gradient == Approx(beta * U / (eps_f * eps_f) + rho_f * g).epsilon(2e-4));
   CHECK(force[middle].y() == 0.0);
 }
 

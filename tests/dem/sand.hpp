@@ -3,6 +3,7 @@
 // density, 1 mm spheres; the linear law with seed 002's k_n = 1e5 N/m.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <numbers>
 
 #include "quicksand/dem/engine.hpp"
@@ -46,6 +47,24 @@ inline quicksand::dem::DemSettings open_box(quicksand::dem::ContactLaw law, cons
 // E* of two spheres of the test sand, or of a sphere and a wall of it (the wall's infinite radius
 // changes R*, not its compliance): 1/E* = 2 (1 - nu^2)/E.
 constexpr double sand_pair_modulus = young / (2.0 * (1.0 - poisson * poisson));
+
+// The largest differences, sphere by sphere matched by id, of two runs' positions and velocities,
+// and the largest speed of the first.
+struct Difference {
+  double position = 0, velocity = 0, speed = 0;
+};
+inline Difference difference(const quicksand::dem::Particles& one, const quicksand::dem::Particles& two) {
+  std::vector<std::size_t> index_of_id(two.size());
+  for (std::size_t i = 0; i < two.size(); ++i) index_of_id[static_cast<std::size_t>(two.id[i])] = i;
+  Difference d;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const std::size_t k = index_of_id[static_cast<std::size_t>(one.id[i])];
+    d.speed = std::max(d.speed, one.velocity[i].norm());
+    d.position = std::max(d.position, (one.position[i] - two.position[k]).norm());
+    d.velocity = std::max(d.velocity, (one.velocity[i] - two.velocity[k]).norm());
+  }
+  return d;
+}
 
 // The walls' vertical push on the bodies, averaged over `steps` steps of `engine` (measured at
 // every step), and the bound on its difference from the bodies' weight at rest: the change of

@@ -518,24 +518,6 @@ ClumpScene falling_clumps() {
   return scene;
 }
 
-// The largest differences, sphere by sphere matched by id, of two runs' positions and velocities,
-// and the largest speed.
-struct Difference {
-  double position = 0, velocity = 0, speed = 0;
-};
-Difference difference(const Particles& one, const Particles& two) {
-  std::vector<std::size_t> index_of_id(two.size());
-  for (std::size_t i = 0; i < two.size(); ++i) index_of_id[static_cast<std::size_t>(two.id[i])] = i;
-  Difference d;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    const std::size_t k = index_of_id[static_cast<std::size_t>(one.id[i])];
-    d.speed = std::max(d.speed, one.velocity[i].norm());
-    d.position = std::max(d.position, (one.position[i] - two.position[k]).norm());
-    d.velocity = std::max(d.velocity, (one.velocity[i] - two.velocity[k]).norm());
-  }
-  return d;
-}
-
 }  // namespace
 
 TEST_CASE("clumps on two threads move as on one, to round-off", "[dem][clumps][threads]") {

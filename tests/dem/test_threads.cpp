@@ -48,17 +48,12 @@ TEST_CASE("the contact loop on two threads moves the spheres as on one, to round
     return engine.particles();
   };
   const Particles one = run(1), two = run(2), two_again = run(2);
-  double speed = 0.0, position_difference = 0.0, velocity_difference = 0.0;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    REQUIRE(one.id[i] == two.id[i]);
-    speed = std::max(speed, one.velocity[i].norm());
-    position_difference = std::max(position_difference, (one.position[i] - two.position[i]).norm());
-    velocity_difference = std::max(velocity_difference, (one.velocity[i] - two.velocity[i]).norm());
-  }
-  CAPTURE(position_difference, velocity_difference, speed);
+  REQUIRE(one.id == two.id);
+  const Difference d = difference(one, two);
+  CAPTURE(d.position, d.velocity, d.speed);
   // Round-off (1e-16 relative) grown over 300 steps of contacts: far below a micron, a micron per second.
-  CHECK(position_difference < 1e-12);
-  CHECK(velocity_difference < 1e-9 * std::max(speed, 1e-3));
+  CHECK(d.position < 1e-12);
+  CHECK(d.velocity < 1e-9 * std::max(d.speed, 1e-3));
   // A fixed split of the rows between the threads: the same run twice gives the same numbers.
   CHECK(two.position == two_again.position);
   CHECK(two.velocity == two_again.velocity);
@@ -90,17 +85,12 @@ TEST_CASE("spheres of two densities and one contact law move as the per-pair law
     return engine.particles();
   };
   const Particles one_law = run(0.5), per_pair = run(0.5 * (1.0 + 1e-13));
-  double speed = 0.0, position_difference = 0.0, velocity_difference = 0.0;
-  for (std::size_t i = 0; i < one_law.size(); ++i) {
-    REQUIRE(one_law.id[i] == per_pair.id[i]);
-    speed = std::max(speed, one_law.velocity[i].norm());
-    position_difference = std::max(position_difference, (one_law.position[i] - per_pair.position[i]).norm());
-    velocity_difference = std::max(velocity_difference, (one_law.velocity[i] - per_pair.velocity[i]).norm());
-  }
-  CAPTURE(position_difference, velocity_difference, speed);
+  REQUIRE(one_law.id == per_pair.id);
+  const Difference d = difference(one_law, per_pair);
+  CAPTURE(d.position, d.velocity, d.speed);
   // Round-off and the friction's 1e-13 grown over 300 steps: as between one thread and two.
-  CHECK(position_difference < 1e-12);
-  CHECK(velocity_difference < 1e-9 * std::max(speed, 1e-3));
+  CHECK(d.position < 1e-12);
+  CHECK(d.velocity < 1e-9 * std::max(d.speed, 1e-3));
 }
 
 TEST_CASE("a run of steps moves the spheres as its steps one by one, bit for bit", "[dem][integration]") {

@@ -49,7 +49,7 @@ class ParticleFluid {
   // Below this fluid fraction a cell's deposit is capped (a packing denser than the grains allow
   // means particles overlapping in the deposit, not a denser bed); the count is reported. Spheres
   // pack to 0.26 at the densest (1 - pi/(3 sqrt 2)), discs in their plane to 0.093 (1 - pi/(2 sqrt 3)).
-  static double least_fluid_fraction(const dem::GrainShape& grains) { return grains.is_disc() ? 0.09 : 0.25; }
+  double least_fluid_fraction() const { return grains_.is_disc() ? 0.09 : 0.25; }
 
   ParticleFluid(MPI_Comm comm, const scene::Scene& scene);
 

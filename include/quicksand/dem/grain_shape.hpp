@@ -19,6 +19,7 @@ struct GrainShape {
     return {Kind::disc, thickness};
   }
   bool is_disc() const { return kind == Kind::disc; }
+  const char* name() const { return is_disc() ? "disc" : "sphere"; }  // for messages; plural with an "s"
   // 4/3 pi r^3, or pi r^2 T [m3]
   double volume(double radius) const {
     return is_disc() ? std::numbers::pi * radius * radius * thickness : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
