@@ -29,6 +29,7 @@ Physics resolve_physics(const scene::Scene& scene) {
   p.rolling_resistance = !tfm && k.rolling_resistance.model != "none";
   p.void_fraction = scene.dem.void_fraction;
   p.disc_thickness = tfm ? 0.0 : dem::grain_shape(scene).thickness;
+  p.clusters_from = tfm ? 0.0 : scene.dem.clusters_from;
   p.energy_budget = !tfm && scene.dem.energy_budget;
   auto any = [&](scene::PatchType type) {
     return std::any_of(scene.patches.begin(), scene.patches.end(), [&](const scene::Patch& patch) { return patch.type == type; });
@@ -59,7 +60,10 @@ std::vector<std::string> Physics::describe() const {
     lines.push_back("rolling resistance: " + on_off(rolling_resistance));
     std::ostringstream thickness;
     thickness << disc_thickness;
-    lines.push_back("grains: " + (disc_thickness > 0.0 ? "discs " + thickness.str() + " m thick, moving in the x-z plane (quasi-2D)" : std::string("spheres")));
+    std::ostringstream clusters;
+    clusters << clusters_from;
+    lines.push_back("grains: " + (disc_thickness > 0.0 ? "discs " + thickness.str() + " m thick, moving in the x-z plane (quasi-2D)" : std::string("spheres")) +
+                    (clusters_from > 0.0 ? ", those of " + clusters.str() + " m and larger clusters of 7 discs" : std::string()));
     lines.push_back("void fraction: " + std::string(scene::to_string(void_fraction)));
     lines.push_back("energy budget (work and dissipation in dem.csv): " + on_off(energy_budget));
   }

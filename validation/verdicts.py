@@ -7,7 +7,7 @@ the tolerance and how it is applied) and calls write_summary(), which writes
 and returns the process exit code: 0 when every check passed, 1 when one failed. A row whose
 reference cannot be compared at matched settings is written with the verdict "reported" and the
 reason, and does not decide the exit code. read_csv reads quicksand's CSV outputs for the cases,
-checkpoint_time where a run's checkpoint stands.
+checkpoint_time where a run's checkpoint stands, substitute a line of an example scene's text.
 """
 import csv
 import math
@@ -124,3 +124,13 @@ def plotting():
     except ImportError:
         print("matplotlib is missing (./setup installs python3-matplotlib): no plots")
         return None
+
+
+def substitute(text, pattern, replacement, what):
+    """text with the one line matching pattern replaced (re.M); a scene not in its example's form,
+    with no such line or several, stops the script, naming what was looked for."""
+    import sys
+    new, count = re.subn(pattern, replacement, text, count=1, flags=re.M)
+    if count != 1:
+        sys.exit(f"the scene has no line matching {pattern!r} ({what}); give the example's form")
+    return new

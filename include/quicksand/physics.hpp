@@ -26,6 +26,7 @@ struct Physics {
   bool rolling_resistance;           // DEM only
   scene::VoidFraction void_fraction; // DEM only
   double disc_thickness = 0;  // CFD-DEM: > 0 for discs (dem.grain_shape) of that thickness [m], 0 for spheres
+  double clusters_from = 0;   // CFD-DEM: grains this large are clusters of seven discs (dem.clusters_from) [m]; 0: none
   bool energy_budget;                // DEM only: the work and dissipation sums
   bool pressure_inflow, velocity_inflow, pressure_outflow;
 

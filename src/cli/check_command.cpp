@@ -39,7 +39,7 @@ long print_dem_step(const scene::Scene& s) {
   const double stable = settings.time_step_safety * contact_time;
   const double step = s.dem.time_step > 0.0 ? s.dem.time_step : stable;
   const long substeps = s.dem.substeps > 0 ? s.dem.substeps : std::max(1L, static_cast<long>(std::ceil(s.time.dt / step * (1.0 - 1e-12))));
-  std::cout << "DEM: contact time " << contact_time << " s of the smallest grain, stable step " << stable << " s ("
+  std::cout << "DEM: contact time " << contact_time << " s of the smallest particle, stable step " << stable << " s ("
             << settings.time_step_safety << " of it); " << substeps << " DEM steps of " << s.time.dt / static_cast<double>(substeps)
             << " s per fluid step of " << s.time.dt << " s\n";
   return substeps;
@@ -85,7 +85,7 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
   }
   // The grains: each region's solids volume over the mean grain's, per phase.
   const dem::GrainShape shape = dem::grain_shape(s);
-  double grains = 0.0;
+  double grains = 0.0, clusters = 0.0;
   for (const scene::InitialRegion& region : s.initial.regions) {
     double volume = 1.0;
     for (int a = 0; a < s.domain.dimension; ++a) {
@@ -94,14 +94,18 @@ void print_cost(const scene::Scene& s, long dem_substeps) {
       volume *= std::max(0.0, high - low);
     }
     for (std::size_t m = 0; m < s.solids.size(); ++m) {
-      const scene::SolidPhase& phase = s.solids[m];
-      const double mean = dem::size_sampler(phase, shape).mean_volume();
-      grains += region.eps_s.at(m) * volume / mean;
+      const dem::SizeSampler sizes = dem::size_sampler(s, m);
+      const double count = region.eps_s.at(m) * volume / sizes.mean_volume();
+      grains += count;
+      clusters += count * sizes.cluster_number_fraction();
     }
   }
-  std::cout << ", about " << formatted_count(grains) << " " << shape.name() << "s (the regions' solids volume over the mean "
-            << shape.name() << "'s), " << steps
-            << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(grains * steps * static_cast<double>(dem_substeps))
+  // A cluster is one grain of seven discs: six more particles than grains.
+  const double particles = grains + (dem::cluster_members - 1) * clusters;
+  std::cout << ", about " << formatted_count(particles) << " " << shape.name() << "s (the regions' solids volume over the mean "
+            << (clusters > 0.0 ? "grain's, " + formatted_count(clusters) + " of the grains clusters of 7)" : std::string(shape.name()) + "'s)")
+            << ", " << steps
+            << " fluid steps to time.end of " << dem_substeps << " DEM steps each: " << formatted_count(particles * steps * static_cast<double>(dem_substeps))
             << " particle-steps\n";
 }
 

@@ -1,5 +1,7 @@
 #include "quicksand/coupling/particle_cells.hpp"
 
+#include "quicksand/dem/from_scene.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -251,9 +253,9 @@ CellSizeCheck check_cell_size(const scene::Scene& scene) {
     const auto& nodes = scene.mesh.axes[static_cast<std::size_t>(a)].nodes;
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) check.smallest_cell = std::min(check.smallest_cell, nodes[i + 1] - nodes[i]);
   }
-  for (const auto& solid : scene.solids)
-    check.largest_diameter =
-        std::max(check.largest_diameter, solid.size_distribution ? solid.size_distribution->sieve_diameters.back() : solid.diameter);
+  // The particles', not the grains': a clustered grain's discs are a third of it.
+  for (std::size_t phase = 0; phase < scene.solids.size(); ++phase)
+    check.largest_diameter = std::max(check.largest_diameter, dem::size_sampler(scene, phase).largest_particle_diameter());
   return check;
 }
 

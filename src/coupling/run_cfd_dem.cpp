@@ -278,18 +278,29 @@ class CfdDemEngine final : public run::Engine {
     } else {
       packing_ = dem::scene_packing(scene, packing_file);
       if (talk_) {
-        const std::string grains = std::string(" ") + dem::grain_shape(scene).name() + "s";
+        std::string grains = std::string(" ") + dem::grain_shape(scene).name() + "s";
+        if (!packing_.clusters.empty()) {
+          std::size_t members = 0;
+          for (const dem::Clump& cluster : packing_.clusters) members += cluster.members.size();
+          grains += " (" + std::to_string(members) + " of them in " + std::to_string(packing_.clusters.size()) + " clusters)";
+        }
         if (packing_.loaded)
           std::cout << "  packing: " << packing_.particles.size() << grains << " read from " << packing_file.string() << "\n";
         else
           std::cout << "  packing: " << packing_.particles.size() << grains << " inserted and settled in " << formatted("%.3g", packing_.settle_time)
                     << " s (" << packing_.settle_steps << " steps, " << formatted("%.3g", packing_.settle_seconds)
-                    << " s of wall time), saved to " << packing_file.string() << "\n";
+                    << " s of wall time)"
+                    << (packing_.lid_travel > 0.0 ? ", compacted by a lid " + formatted("%.3g", packing_.lid_travel * 1e3) + " mm (carrying at most " +
+                                                        formatted("%.3g", packing_.lid_force) + " N)"
+                                                  : std::string())
+                    << ", saved to " << packing_file.string() << "\n";
       }
     }
     try {
-      // The structures' clumps from their spheres at t = 0; a restart takes them from its checkpoint.
+      // The structures' clumps from their spheres at t = 0, the clustered grains' from the packing; a
+      // restart takes them from its checkpoint.
       std::vector<dem::Clump> clumps = start.checkpoint ? std::vector<dem::Clump>{} : dem::structure_clumps(scene, packing_.particles);
+      if (!start.checkpoint) clumps.insert(clumps.end(), packing_.clusters.begin(), packing_.clusters.end());
       coupled_ = std::make_unique<CfdDem>(comm, scene, settings_, packing_.particles, packing_.history, std::move(clumps));
     } catch (const std::invalid_argument& error) {
       throw InputError({file}, "dem", "", std::string("the CFD-DEM run cannot start: ") + error.what(), "see the message");

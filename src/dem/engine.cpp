@@ -760,6 +760,13 @@ void DemEngine::evaluate_forces(double spring_dt) {
   if (!clumps_.empty()) sum_clump_forces();
 }
 
+void DemEngine::set_wall_motion(std::size_t wall, double position, double velocity) {
+  if (wall >= walls_.size()) throw std::invalid_argument("DEM: no wall " + std::to_string(wall) + " (there are " + std::to_string(walls_.size()) + ")");
+  if (!std::isfinite(position) || !std::isfinite(velocity)) throw std::invalid_argument("DEM: a wall's position and velocity must be finite");
+  walls_[wall].position = position;
+  walls_[wall].velocity = velocity;
+}
+
 void DemEngine::hold_in_plane() {
   // Discs in one plane touch along it, so their contacts push in it and turn them about y: what
   // is dropped here is round-off, and the external force's y part (the fluid's, which a slab one
@@ -821,13 +828,18 @@ void DemEngine::place_members(ClumpState& clump, bool positions) {
   Particles& p = particles_;
   if (positions) {
     const Eigen::Matrix3d rotation = clump.orientation.toRotationMatrix();
+    const bool discs = settings_.grains.is_disc();
     for (std::size_t k = 0; k < clump.members.size(); ++k) {
       clump.offsets[k] = rotation * clump.body_offsets[k];
+      // A cluster of discs turns about y alone: what the rotation's round-off tilts out of the
+      // plane, as the principal axes are found to round-off, is taken back.
+      if (discs) clump.offsets[k][1] = 0.0;
       p.position[clump.members[k]] = clump.position + clump.offsets[k] + clump.images[k];
     }
   }
-  // v_i = v_c + w x r_i, w_i = w
-  const Vector3 w = clump.angular_velocity();
+  // v_i = v_c + w x r_i, w_i = w (about y alone for discs, as above)
+  Vector3 w = clump.angular_velocity();
+  if (settings_.grains.is_disc()) w = Vector3(0.0, w.y(), 0.0);
   for (std::size_t k = 0; k < clump.members.size(); ++k) {
     const std::size_t i = clump.members[k];
     p.velocity[i] = clump.velocity + w.cross(clump.offsets[k]);

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
+#include "quicksand/dem/clusters.hpp"
 #include "quicksand/dem/packing.hpp"
 #include "quicksand/dem/structure.hpp"
 #include "quicksand/errors.hpp"
@@ -35,14 +37,19 @@ GrainShape grain_shape(const scene::Scene& scene) {
   return scene.dem.grains == scene::GrainKind::disc ? GrainShape::disc(scene.domain.length[1]) : GrainShape{};
 }
 
-SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape) {
-  return phase.size_distribution ? SizeSampler(*phase.size_distribution, shape) : SizeSampler::single(phase.diameter, shape);
+SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape, double clusters_from) {
+  return phase.size_distribution ? SizeSampler(*phase.size_distribution, shape, clusters_from)
+                                 : SizeSampler::single(phase.diameter, shape, clusters_from);
+}
+
+SizeSampler size_sampler(const scene::Scene& scene, std::size_t phase) {
+  return size_sampler(scene.solids.at(phase), grain_shape(scene), scene.dem.clusters_from);
 }
 
 double scene_contact_time(const scene::Scene& scene, const DemSettings& settings) {
   Particles smallest;
   for (std::size_t phase = 0; phase < scene.solids.size(); ++phase)
-    smallest.add_grain(settings.grains, Vector3::Zero(), 0.5 * size_sampler(scene.solids[phase]).smallest_diameter(), scene.solids[phase].density,
+    smallest.add_grain(settings.grains, Vector3::Zero(), 0.5 * size_sampler(scene, phase).smallest_particle_diameter(), scene.solids[phase].density,
                         static_cast<int>(phase));
   for (std::size_t s = 0; s < scene.dem.structures.size(); ++s) {
     const StructureSpheres shell = box_shell(scene.dem.structures[s]);
@@ -63,9 +70,9 @@ DemSettings dem_settings(const scene::Scene& scene) {
   else
     throw std::invalid_argument("the DEM engine needs a contact law, not \"" + law + "\"");
   double largest_diameter = 0.0;
-  for (const scene::SolidPhase& phase : scene.solids) {
-    s.materials.push_back(material_of(phase.dem, phase.density, phase.restitution));
-    largest_diameter = std::max(largest_diameter, size_sampler(phase).largest_diameter());
+  for (std::size_t phase = 0; phase < scene.solids.size(); ++phase) {
+    s.materials.push_back(material_of(scene.solids[phase].dem, scene.solids[phase].density, scene.solids[phase].restitution));
+    largest_diameter = std::max(largest_diameter, size_sampler(scene, phase).largest_particle_diameter());
   }
   // Each structure's spheres: the solid's contact properties at the structure's own density.
   for (const scene::Structure& structure : scene.dem.structures)
@@ -129,7 +136,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
   Particles particles;
   std::vector<InsertionRegion> boxes;
   double insertion_top = domain_top;
-  const SizeSampler sizes = size_sampler(phase, settings.grains);
+  const SizeSampler sizes = size_sampler(scene, 0);
   for (std::size_t r = 0; r < scene.initial.regions.size(); ++r) {
     const scene::InitialRegion& region = scene.initial.regions[r];
     const double eps_s = region.eps_s.empty() ? 0.0 : region.eps_s.front();
@@ -172,6 +179,13 @@ ScenePacking make_packing(const scene::Scene& scene) {
     for (std::size_t i = 0; i < inserted.size(); ++i)
       particles.add_grain(settings.grains, inserted.position[i], inserted.radius[i], phase.density, 0);
   }
+  // The large grains as clusters of seven discs, placed where the whole grain was inserted.
+  std::vector<Clump> clusters;
+  if (scene.dem.clusters_from > 0.0) {
+    Clustered clustered = make_clusters(particles, settings.grains, scene.dem.clusters_from, scene.dem.packing.seed);
+    particles = std::move(clustered.particles);
+    clusters = std::move(clustered.clumps);
+  }
 
   // Settling in still water: buoyant gravity, the packing friction; the run's energy budget
   // begins with the run.
@@ -183,29 +197,120 @@ ScenePacking make_packing(const scene::Scene& scene) {
     for (Material& m : settings.materials) m.friction = scene.dem.packing.friction;
     settings.wall_material.friction = scene.dem.packing.friction;
   }
+  ScenePacking result;
+  // Seed 004's compaction (its Sec. 4.1 (3)): the grains as inserted, weightless, pressed by the
+  // settling box's top, lowered at dem.packing.lid_speed, until it stands at the regions' top,
+  // where they hold the regions' eps_s; held there until they are at rest; lifted at the same speed
+  // until it touches nothing; and the bed then settled under its weight. Weightless, the grains
+  // stay mixed as they were inserted: let fall (without the lid) the fine ones run down into the
+  // coarse ones' voids, and seed 004's fine soil packs to 2.0 g/cm3 whatever its friction, above
+  // every dry density the seed asks (1.78 to 1.90).
+  double regions_top = -std::numeric_limits<double>::infinity();
+  for (const scene::InitialRegion& region : scene.initial.regions)
+    if (!region.eps_s.empty() && region.eps_s.front() > 0.0) regions_top = std::max(regions_top, region.box.max[2]);
+  const auto press_with_lid = [&](std::optional<DemEngine>& engine, const auto& come_to_rest) {
+    const double speed = scene.dem.packing.lid_speed;
+    const DemSettings weighing = engine->settings();
+    std::size_t lid = weighing.walls.size();
+    for (std::size_t w = 0; w < weighing.walls.size(); ++w)
+      if (weighing.walls[w].axis == 2 && weighing.walls[w].high_side) lid = w;
+    // From the top of the boxes the grains were inserted into (the settling box may reach higher,
+    // to the domain's top and its headroom).
+    double start = -std::numeric_limits<double>::infinity();
+    for (const InsertionRegion& inserted : boxes) start = std::max(start, inserted.high.z());
+    const auto remake = [&](const DemSettings& with) {
+      const Particles grains = engine->particles();  // copies: the engine is made anew
+      const ContactHistory springs = engine->contact_history();
+      std::vector<Clump> bodies;
+      for (const ClumpState& body : engine->clumps()) bodies.push_back(Clump{body.members, std::nullopt});
+      const double lid_at = engine->walls()[lid].position;
+      engine.emplace(with, grains, std::move(bodies));
+      engine->restore_contact_history(springs);
+      engine->set_wall_motion(lid, lid_at, 0.0);
+    };
+    DemSettings weightless = weighing;
+    weightless.gravity.setZero();
+    remake(weightless);
+    const double time = engine->time(), dt = engine->time_step();
+    // Down to the regions' top, the last step cut to land on it.
+    engine->set_wall_motion(lid, start, -speed);
+    double lid_force = 0.0;
+    for (double at = start; at > regions_top;) {
+      const long steps = std::max(1L, std::min(100L, static_cast<long>(std::ceil((at - regions_top) / (speed * dt)))));
+      engine->measure_next_forces();
+      engine->run(steps);
+      lid_force = std::max(lid_force, std::abs(engine->wall_forces().at(lid).z()));
+      at = engine->walls()[lid].position;
+      if (engine->time() - time > scene.dem.packing.max_time)
+        throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
+                         "the compaction lid did not reach the regions' top in that time (it is at z = " + number_text(at) + " m)",
+                         "a longer dem.packing.max_time, or a faster dem.packing.lid_speed");
+    }
+    if (!(lid_force > 0.0))
+      throw InputError({file}, "dem.packing.compaction", "\"lid\"",
+                       "the lid reached the regions' top, z = " + number_text(regions_top) +
+                           " m, without touching a grain: the regions' eps_s is below the inserted one (dem.packing.insertion_fraction)",
+                       "a region's eps_s above dem.packing.insertion_fraction, or no compaction");
+    result.lid_force = lid_force;
+    result.lid_travel = start - regions_top;
+    engine->set_wall_motion(lid, regions_top, 0.0);
+    come_to_rest(*engine, 0.0, "the bed under the lid");
+    // Lifted until it touches nothing, then out of the way; the weight back on.
+    engine->set_wall_motion(lid, regions_top, speed);
+    for (bool touching = true; touching;) {
+      engine->measure_next_forces();
+      engine->run(100);
+      touching = engine->wall_forces().at(lid).squaredNorm() > 0.0;
+      if (touching && engine->time() - time > 2.0 * scene.dem.packing.max_time)
+        throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
+                         "the bed followed the lid up for that time (it is at z = " + number_text(engine->walls()[lid].position) + " m)",
+                         "a longer dem.packing.max_time, or a slower dem.packing.lid_speed");
+    }
+    engine->set_wall_motion(lid, engine->settings().walls.at(lid).position, 0.0);
+    remake(weighing);
+    come_to_rest(*engine, 0.0, "the compacted bed");
+  };
   // Settles `spheres` (with `clumps`) in the settling box into result: the particles and the
   // springs the run keeps.
-  ScenePacking result;
   const std::vector<PlaneWall> run_walls = dem_settings(scene).walls;
-  const auto settle_in_box = [&](Particles spheres, std::vector<Clump> clumps) {
+  const auto settle_in_box = [&](Particles spheres, std::vector<Clump> clumps, bool compact) {
     double rest_energy = 0.0;
     for (std::size_t i = 0; i < spheres.size(); ++i)
       rest_energy += spheres.mass[i] * settings.gravity.norm() * 2.0 * spheres.radius[i];
     rest_energy *= scene.dem.packing.rest_energy;
-    const std::string what = clumps.empty() ? "the inserted bed" : "the bed with its structures";
+    const std::string what = scene.dem.structures.empty() || clumps.empty() ? "the inserted bed" : "the bed with its structures";
     try {
-      DemEngine engine(settings, std::move(spheres), std::move(clumps));
-      const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time);
-      result.settle_time += engine.time();
-      result.settle_steps += engine.statistics().steps;
-      if (!settled)
-        throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
-                         what + " did not come to rest in that time (kinetic energy " +
-                             number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
-                             " J, asked below " + number_text(rest_energy) + " J)",
-                         "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
+      std::optional<DemEngine> settling;
+      settling.emplace(settings, std::move(spheres), std::move(clumps));
+      // At rest only once the grains had time to fall through the settling box: at a small time
+      // step the first checks would find a bed just let go below any rest energy.
+      const double fall_time = std::sqrt(2.0 * box.length.z() / settings.gravity.norm());
+      const auto come_to_rest = [&](DemEngine& engine, double min_time, const std::string& stage) {
+        const double start = engine.time();
+        const long steps = engine.statistics().steps;
+        const bool settled = settle(engine, rest_energy, scene.dem.packing.max_time, 100, min_time);
+        result.settle_time += engine.time() - start;
+        result.settle_steps += engine.statistics().steps - steps;
+        if (!settled)
+          throw InputError({file}, "dem.packing.max_time", number_text(scene.dem.packing.max_time),
+                           stage + " did not come to rest in that time (kinetic energy " +
+                               number_text(engine.translational_kinetic_energy() + engine.rotational_kinetic_energy()) +
+                               " J, asked below " + number_text(rest_energy) + " J)",
+                           "a longer dem.packing.max_time, or a larger dem.packing.rest_energy");
+      };
+      if (compact)
+        press_with_lid(settling, come_to_rest);
+      else
+        come_to_rest(*settling, fall_time, what);
+      const DemEngine& engine = *settling;
       result.particles = engine.particles();
       result.history = engine.contact_history();
+      // The clustered grains' bodies, their members as the engine holds them now (its sorts move
+      // them); the structures' are known again by their material.
+      result.clusters.clear();
+      for (const ClumpState& body : engine.clumps())
+        if (result.particles.material[body.members.front()] < static_cast<int>(scene.solids.size()))
+          result.clusters.push_back(Clump{body.members, std::nullopt});
       // The springs on the settling box's walls, by the run's wall indices (the run has no wall
       // where its scene opens a whole side, and those springs go).
       std::vector<ContactHistory::WallSpring> kept;
@@ -225,7 +330,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
       throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
     }
   };
-  settle_in_box(std::move(particles), {});
+  settle_in_box(std::move(particles), std::move(clusters), scene.dem.packing.lid);
 
   // The structures on the settled bed: the grains that reach into a structure's box go, the
   // structures' spheres come, and all settle again (the bed takes the structures' weight).
@@ -260,7 +365,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
         clump.members.push_back(spheres.add_sphere(centre, shell.radius, settling_density, structure_material(scene, s)));
       clumps.push_back(std::move(clump));
     }
-    settle_in_box(std::move(spheres), std::move(clumps));
+    settle_in_box(std::move(spheres), std::move(clumps), false);
     Particles& settled = result.particles;
     for (std::size_t i = 0; i < settled.size(); ++i) {
       const int material = settled.material[i];
@@ -337,7 +442,10 @@ std::string packing_provenance(const scene::Scene& scene) {
   }
   const scene::DemPacking& pk = scene.dem.packing;
   item("packing", {static_cast<double>(pk.seed), pk.insertion_fraction, pk.friction, pk.rest_energy, pk.max_time});
+  if (pk.lid) item("lid", {pk.lid_speed});
   item("dem", {scene.dem.time_step_safety, scene.dem.skin});
+  if (scene.dem.time_step > 0.0) item("dem_time_step", {scene.dem.time_step});
+  if (scene.dem.clusters_from > 0.0) item("clusters_from", {scene.dem.clusters_from});
   if (scene.dem.headroom > 0.0) item("headroom", {scene.dem.headroom});
   return text;
 }
@@ -386,7 +494,13 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
     }
     result.particles = std::move(read.particles);
     result.history = std::move(read.history);
+    result.clusters = std::move(read.clumps);
     result.loaded = true;
+    if (result.clusters.empty() != (scene.dem.clusters_from <= 0.0))
+      throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"",
+                       result.clusters.empty() ? "the packing holds no clusters, and the scene asks for them (dem.clusters_from)"
+                                               : "the packing holds clusters, and the scene asks for none",
+                       "the packing of this scene (delete the file to make it again)");
     const Particles& p = result.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
       bool inside = p.material[i] >= 0 && p.material[i] < structure_material(scene, scene.dem.structures.size());
@@ -405,7 +519,7 @@ ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::pat
   ScenePacking result = make_packing(scene);
   std::filesystem::create_directories(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(), error);
   try {
-    save_packing(file, result.particles, result.history, packing_provenance(scene));
+    save_packing(file, result.particles, result.history, packing_provenance(scene), result.clusters);
   } catch (const std::runtime_error& e) {
     throw InputError({scene.file.string()}, "dem.packing.file", "\"" + file.string() + "\"", e.what(), "a path this user may write");
   }

@@ -107,7 +107,7 @@ Particles insert_random(const Domain& domain, const InsertionRegion& region, con
   for (double volume = 0.0; volume < target;) {
     const double d = sizes.draw_diameter(random);
     diameters.push_back(d);
-    volume += sizes.shape().volume(0.5 * d);
+    volume += sizes.solid_volume(d);
   }
   return place_randomly(domain, region, std::move(diameters), sizes.largest_diameter(), sizes.shape(), density, material, random,
                         attempts);
@@ -124,10 +124,11 @@ Particles insert_random_count(const Domain& domain, const InsertionRegion& regio
                         attempts);
 }
 
-bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every) {
-  const double end = engine.time() + max_time;
+bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every, double min_time) {
+  const double start = engine.time(), end = start + max_time;
   while (engine.time() < end) {
     engine.run(check_every);
+    if (engine.time() - start < min_time) continue;
     if (engine.translational_kinetic_energy() + engine.rotational_kinetic_energy() < kinetic_energy) return true;
   }
   return false;
@@ -135,7 +136,8 @@ bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check
 
 namespace {
 
-constexpr const char* packing_header = "# quicksand DEM packing 2";
+constexpr const char* packing_header = "# quicksand DEM packing 3";
+constexpr const char* packing_header_v2 = "# quicksand DEM packing 2";
 constexpr const char* packing_header_v1 = "# quicksand DEM packing 1";
 constexpr const char* made_from_prefix = "# made from: ";
 
@@ -152,7 +154,8 @@ class PackingReader {
   explicit PackingReader(const std::filesystem::path& file) : file_(file), in_(file) {
     if (!in_) throw std::runtime_error("cannot read the packing file " + file.string());
     next_line();
-    if (line_ == packing_header) version_ = 2;
+    if (line_ == packing_header) version_ = 3;
+    else if (line_ == packing_header_v2) version_ = 2;
     else if (line_ == packing_header_v1) version_ = 1;
     else throw fail("not a quicksand DEM packing (the first line should be \"" + std::string(packing_header) + "\")");
     next_line();
@@ -227,7 +230,8 @@ Particles read_spheres(PackingReader& in) {
 
 }  // namespace
 
-void save_packing(const std::filesystem::path& file, const Particles& p, const ContactHistory& history, const std::string& made_from) {
+void save_packing(const std::filesystem::path& file, const Particles& p, const ContactHistory& history, const std::string& made_from,
+                  const std::vector<Clump>& clumps) {
   if (made_from.find('\n') != std::string::npos) throw std::invalid_argument("save_packing: the provenance must be one line");
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write the packing file " + file.string());
@@ -255,6 +259,16 @@ void save_packing(const std::filesystem::path& file, const Particles& p, const C
     for (int a = 0; a < 3; ++a) write_number(line, c.spring[a]);
     line.back() = '\n';
     out << line;
+  }
+  out << "# clumps: members id...\n" << clumps.size() << "\n";
+  for (const Clump& clump : clumps) {
+    if (clump.mass_properties) throw std::invalid_argument("save_packing: a clump with given mass properties cannot be kept in a packing file");
+    line = std::to_string(clump.members.size());
+    for (std::size_t i : clump.members) {
+      if (i >= p.size()) throw std::invalid_argument("save_packing: a clump names sphere " + std::to_string(i) + " of " + std::to_string(p.size()));
+      line += " " + std::to_string(p.id[i]);
+    }
+    out << line << "\n";
   }
   if (!out) throw std::runtime_error("writing the packing file " + file.string() + " failed");
 }
@@ -285,6 +299,27 @@ PackingFile read_packing_file(const std::filesystem::path& file) {
     c.wall = in.read<int>("a wall index");
     for (int a = 0; a < 3; ++a) c.spring[a] = in.read<double>("3 spring components");
     history.walls.push_back(c);
+  }
+  if (in.version() < 3) return result;
+  std::unordered_map<std::int64_t, std::size_t> index_of_id;
+  for (std::size_t i = 0; i < result.particles.size(); ++i) index_of_id[result.particles.id[i]] = i;
+  std::vector<bool> taken(result.particles.size(), false);
+  in.skip_comment();
+  const std::size_t clumps = in.count("clump");
+  for (std::size_t n = 0; n < clumps; ++n) {
+    if (!in.next_line()) throw in.fail("the file ends after " + std::to_string(n) + " of " + std::to_string(clumps) + " clumps");
+    const auto members = in.read<std::size_t>("a member count");
+    if (members == 0) throw in.fail("a clump without members");
+    Clump clump;
+    for (std::size_t k = 0; k < members; ++k) {
+      const auto id = in.read<std::int64_t>(("the " + std::to_string(members) + " members' ids").c_str());
+      const auto found = index_of_id.find(id);
+      if (found == index_of_id.end()) throw in.fail("a clump names sphere id " + std::to_string(id) + ", which the file does not hold");
+      if (taken[found->second]) throw in.fail("sphere id " + std::to_string(id) + " is a member of two clumps");
+      taken[found->second] = true;
+      clump.members.push_back(found->second);
+    }
+    result.clumps.push_back(std::move(clump));
   }
   return result;
 }

@@ -687,6 +687,25 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
               "\"divided\" and \"smooth\" split a sphere's volume between cells; for discs only the centroid rule is implemented",
               "\"centroid\"");
   }
+  scene.dem.clusters_from = de.number_or("clusters_from", 0.0, non_negative("m"));
+  if (scene.dem.clusters_from > 0.0) {
+    const std::string value = format_number(scene.dem.clusters_from);
+    if (scene.dem.grains != GrainKind::disc)
+      de.fail("clusters_from", value, "clusters are of discs (seed 004's PFC2D cluster elements); clusters of spheres are not implemented",
+              "dem.grain_shape = \"disc\", or no clusters_from");
+    // A packing's clusters are read back from their members' places, which a periodic image would split.
+    if (d.periodic[0] || d.periodic[2])
+      de.fail("clusters_from", value, "clusters in a domain periodic along x or z are not implemented", "walls on the x and z sides, or no clusters_from");
+    // A sieve class is all clusters or none: the class's grains per unit mass follow from it.
+    const SolidPhase* phase = phases > 0 ? &scene.solids.front() : nullptr;
+    const std::vector<double> sieves = phase == nullptr ? std::vector<double>{}
+                                       : phase->size_distribution ? phase->size_distribution->sieve_diameters
+                                                                  : std::vector<double>{phase->diameter};
+    const bool on_a_sieve = std::any_of(sieves.begin(), sieves.end(), [&](double d) { return std::abs(d - scene.dem.clusters_from) <= 1e-12 * d; });
+    if (!on_a_sieve)
+      de.fail("clusters_from", value, "falls inside a sieve class of the solid's size distribution (a class is all clusters or none)",
+              "one of the sieve diameters " + value_list(sieves) + " m");
+  }
   scene.dem.substeps = static_cast<int>(de.integer_or("substeps", 0, 0, 100000));
   scene.dem.wall = phases > 0 ? scene.solids.front().dem : DemMaterial{};
   if (de.has("wall")) scene.dem.wall = read_dem_material(de.table("wall"), scene.dem.wall);
@@ -700,6 +719,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     packing.friction = pk.number_or("friction", -1.0, Range{-1.0, 10.0, false, false, "-, < 0 for the materials' own"});
     packing.rest_energy = pk.number_or("rest_energy", 1e-4, positive("-"));
     packing.max_time = pk.number_or("max_time", 2.0, positive("s"));
+    packing.lid = pk.choice_or("compaction", "none", {"none", "lid"}) == "lid";
+    packing.lid_speed = pk.number_or("lid_speed", 0.01, positive("m/s"));
+    if (pk.has("lid_speed") && !packing.lid)
+      pk.fail("lid_speed", format_number(packing.lid_speed), "sets the compaction lid's speed, and compaction is \"none\"", "compaction = \"lid\", or no lid_speed");
     pk.finish();
   }
   for (auto& region : de.tables("measurement_regions")) {

@@ -318,6 +318,7 @@ std::string to_toml(const Scene& s) {
     w.key("skin", s.dem.skin);
     w.text("void_fraction", to_string(s.dem.void_fraction));
     w.text("grain_shape", s.dem.grains == GrainKind::disc ? "disc" : "sphere");
+    if (s.dem.clusters_from > 0.0) w.key("clusters_from", s.dem.clusters_from);
     w.key("substeps", s.dem.substeps);
     w.key("monitor_every", s.dem.monitor_every);
     w.key("energy_budget", s.dem.energy_budget);
@@ -331,6 +332,8 @@ std::string to_toml(const Scene& s) {
     w.key("friction", s.dem.packing.friction);
     w.key("rest_energy", s.dem.packing.rest_energy);
     w.key("max_time", s.dem.packing.max_time);
+    w.text("compaction", s.dem.packing.lid ? "lid" : "none");
+    if (s.dem.packing.lid) w.key("lid_speed", s.dem.packing.lid_speed);
     for (const auto& st : s.dem.structures) {
       w.entry("dem.structures");
       w.text("name", st.name);

@@ -121,6 +121,15 @@ const BrokenScene broken_scenes[] = {
     {"bad_disc_cells.toml",
      "bad_disc_cells.toml:55:15 [dem.grain_shape] \"disc\": discs (dem.grain_shape = \"disc\") fill a slab as thick as the domain along "
      "y and move in the x-z plane, and the mesh has 2 cells along y. Allowed: one mesh cell along y."},
+    {"bad_clusters_sieve.toml",
+     "bad_clusters_sieve.toml:56:17 [dem.clusters_from] 0.0008: falls inside a sieve class of the solid's size distribution (a class "
+     "is all clusters or none). Allowed: one of the sieve diameters [0.0005, 0.00075, 0.001] m."},
+    {"bad_clusters_spheres.toml",
+     "bad_clusters_spheres.toml:56:17 [dem.clusters_from] 0.00075: clusters are of discs (seed 004's PFC2D cluster elements); clusters "
+     "of spheres are not implemented. Allowed: dem.grain_shape = \"disc\", or no clusters_from."},
+    {"bad_lid_speed.toml",
+     "bad_lid_speed.toml:63:13 [dem.packing.lid_speed] 0.05: sets the compaction lid's speed, and compaction is \"none\". Allowed: "
+     "compaction = \"lid\", or no lid_speed."},
     {"bad_disc_void_fraction.toml",
      "bad_disc_void_fraction.toml:54:1 [dem.void_fraction] \"divided\" (the default): \"divided\" and \"smooth\" split a sphere's "
      "volume between cells; for discs only the centroid rule is implemented. Allowed: \"centroid\"."},

@@ -53,21 +53,13 @@ import time
 import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, read_csv, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, substitute, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SCENE = os.path.join(ROOT, "examples", "upward_seepage_column.toml")
 QUICKSAND = os.environ.get("QUICKSAND", os.path.join(ROOT, "build", "quicksand"))
 OUT = os.path.join(HERE, "out")
-
-
-def substitute(text, pattern, replacement, what):
-    """text with the one match of pattern replaced; the scene not being the example's form stops it."""
-    new, count = re.subn(pattern, replacement, text, count=1, flags=re.M)
-    if count != 1:
-        sys.exit(f"--variant: the scene has no line matching {pattern!r} ({what}); give the example's form")
-    return new
 
 
 def variant_text(text, variant):

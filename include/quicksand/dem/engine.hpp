@@ -232,6 +232,10 @@ class DemEngine {
   const Particles& particles() const { return particles_; }
   const DemSettings& settings() const { return settings_; }
   const std::vector<PlaneWall>& walls() const { return walls_; }
+  // Wall w from now at `position`, moving at `velocity` along +axis (a lid lowered onto a bed,
+  // held, lifted). Placed into spheres, it pushes them out by the whole overlap at once: place it
+  // where it touches none, and let its velocity bring it in.
+  void set_wall_motion(std::size_t wall, double position, double velocity);
   const NeighbourList& neighbour_list() const { return list_; }
   // The rigid clumps, in the order given; their members' indices follow the spheres' sorting.
   const std::vector<ClumpState>& clumps() const { return clumps_; }

@@ -36,7 +36,9 @@ GrainShape grain_shape(const scene::Scene& scene);
 
 // The diameters of a phase: its size distribution, or its one diameter, weighted for the grains'
 // shape (a sieve class's mass fraction holds count x mean(d^3) of spheres, of d^2 of discs).
-SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape = {});
+SizeSampler size_sampler(const scene::SolidPhase& phase, const GrainShape& shape = {}, double clusters_from = 0.0);
+// The scene's sampler of solid `phase`: its grain shape and clusters.
+SizeSampler size_sampler(const scene::Scene& scene, std::size_t phase);
 
 // The contact time that sets a scene's DEM step: characteristic_contact_time for the smallest
 // sphere each phase's sizes can hold (so it holds for any packing of the scene) [s].
@@ -59,10 +61,13 @@ double scene_contact_time(const scene::Scene& scene, const DemSettings& settings
 struct ScenePacking {
   Particles particles;
   ContactHistory history;      // the settled contacts' tangential springs
+  std::vector<Clump> clusters; // the clustered grains (dem.clusters_from), members as indices into particles
   bool loaded = false;         // read from the file (false: made now and saved to it)
   double settle_time = 0;      // [s] simulated settling (made now)
   long settle_steps = 0;
   double settle_seconds = 0;   // wall time of making it
+  double lid_travel = 0;       // [m] the compaction lid's (dem.packing.compaction), made now
+  double lid_force = 0;        // [N] the most the lid carried on its way down
 };
 ScenePacking scene_packing(const scene::Scene& scene, const std::filesystem::path& file);
 

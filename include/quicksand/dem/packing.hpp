@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 
+#include "quicksand/dem/clump.hpp"
 #include "quicksand/dem/domain.hpp"
 #include "quicksand/dem/engine.hpp"
 #include "quicksand/dem/particles.hpp"
@@ -30,7 +31,10 @@ Particles insert_random_count(const Domain& domain, const InsertionRegion& regio
 
 // Step until the kinetic energy (translation and rotation) is below `kinetic_energy` [J], checked
 // every `check_every` steps, or until `max_time` of simulated time has passed. True if settled.
-bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every = 100);
+// The check starts after `min_time`: grains let go at rest are slow for a while whatever the
+// time step, and a bed just starting to fall is not at rest (give the time a grain takes to fall
+// through the insertion box, sqrt(2 h / g)).
+bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check_every = 100, double min_time = 0.0);
 
 // A packing file: text, one sphere per line, every number as the shortest decimal that reads
 // back to the same double (so a saved packing reloads bit for bit), then the contacts'
@@ -46,13 +50,19 @@ bool settle(DemEngine& engine, double kinetic_energy, double max_time, int check
 //   # wall contacts: id wall xi_x xi_y xi_z[m]
 //   <count>
 //   <count lines>
-// Version 1 files (no provenance line, no contacts) are read too.
+//   # clumps: members id...
+//   <count>
+//   <count lines: the member count, then the members' ids>
+// Version 1 files (no provenance line, no contacts) and version 2 files (no clumps) are read too.
+// The clumps are the bodies the packing was made with (clustered grains), not a scene's
+// structures, which are known by their material.
 void save_packing(const std::filesystem::path& file, const Particles& particles, const ContactHistory& history = {},
-                  const std::string& made_from = "");
+                  const std::string& made_from = "", const std::vector<Clump>& clumps = {});
 struct PackingFile {
   Particles particles;
-  ContactHistory history;  // none in a version 1 file
-  std::string made_from;   // empty in a version 1 file
+  ContactHistory history;    // none in a version 1 file
+  std::string made_from;     // empty in a version 1 file
+  std::vector<Clump> clumps; // their members as indices into particles; none before version 3
 };
 // Throws std::runtime_error naming the file and line of anything it cannot read.
 PackingFile read_packing_file(const std::filesystem::path& file);

@@ -260,6 +260,12 @@ struct DemPacking {
   // Settled when the kinetic energy is below this fraction of sum m_i g' d_i (g' buoyant) [-].
   double rest_energy;
   double max_time;             // [s] of settling before giving up
+  // Instead of letting the inserted grains fall, seed 004's compaction: the weightless grains
+  // pressed by a lid lowered at lid_speed until they fill the regions at their eps_s (the lid at
+  // the regions' top), held there until at rest, the lid lifted off, and the bed settled under
+  // its weight (quicksand/dem/from_scene.cpp says why weightless).
+  bool lid = false;
+  double lid_speed = 0;        // [m/s]
 };
 
 // A region whose particles' contact stresses are averaged: a box (seed 000's effective stress
@@ -306,6 +312,9 @@ struct Dem {
   double skin;              // neighbour-list skin as a fraction of the largest diameter
   VoidFraction void_fraction;
   GrainKind grains = GrainKind::sphere;  // discs are as thick as the domain along y
+  // Grains drawn this large or larger are clusters of seven bonded discs (seed 004's cluster
+  // elements; quicksand/dem/clusters.hpp); 0: none. A sieve diameter of the solid's distribution.
+  double clusters_from = 0;  // [m]
   int substeps;             // DEM steps per fluid step; 0: dt_fluid / dt_dem
   DemMaterial wall;         // the walls' own material
   DemPacking packing;
