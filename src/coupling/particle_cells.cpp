@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace quicksand::coupling {
@@ -65,7 +66,14 @@ double sphere_fraction_below(double s) {
   return (1.0 + s) * (1.0 + s) * (2.0 - s) / 4.0;
 }
 
-void CellLayout::axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out) const {
+double disc_fraction_below(double s) {
+  if (s <= -1.0) return 0.0;
+  if (s >= 1.0) return 1.0;
+  return (std::asin(s) + s * std::sqrt(1.0 - s * s) + 0.5 * std::numbers::pi) / std::numbers::pi;
+}
+
+void CellLayout::axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out, bool disc) const {
+  const auto fraction_below = disc && axis != 1 ? disc_fraction_below : sphere_fraction_below;
   out.clear();
   const std::vector<double>& nodes = nodes_[static_cast<std::size_t>(axis)];
   const std::size_t n = nodes.size() - 1;
@@ -96,7 +104,7 @@ void CellLayout::axis_shares(int axis, double x, double r, std::vector<std::pair
     for (std::size_t c = first; c <= last; ++c) {
       const double face_low = (c == 0 && !periodic) ? -std::numeric_limits<double>::infinity() : nodes[c];
       const double face_high = (c + 1 == n && !periodic) ? std::numeric_limits<double>::infinity() : nodes[c + 1];
-      add(c, sphere_fraction_below((face_high - centre) / r) - sphere_fraction_below((face_low - centre) / r));
+      add(c, fraction_below((face_high - centre) / r) - fraction_below((face_low - centre) / r));
     }
     if (!periodic) break;
   }
@@ -153,7 +161,9 @@ const std::vector<std::array<double, 3>>& ParticleCells::divided_points() {
 }
 
 void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method, double roof,
-                           const std::vector<bool>& kept_out) {
+                           const std::vector<bool>& kept_out, bool discs) {
+  if (discs && method == scene::VoidFraction::divided)
+    throw std::invalid_argument("the divided void fraction samples a sphere's volume; for discs the smooth or the centroid method");
   const std::size_t n = spheres.size();
   first_.assign(n + 1, 0);
   cell_.clear();
@@ -185,7 +195,8 @@ void ParticleCells::update(const CellLayout& layout, const Spheres& spheres, sce
       continue;
     }
     if (method == scene::VoidFraction::smooth) {
-      for (int a = 0; a < 3; ++a) layout.axis_shares(a, centre[static_cast<std::size_t>(a)], r, axis_shares_[static_cast<std::size_t>(a)]);
+      // A disc lies in the slab's one cell across y, which its radius does not leave.
+      for (int a = 0; a < 3; ++a) layout.axis_shares(a, centre[static_cast<std::size_t>(a)], r, axis_shares_[static_cast<std::size_t>(a)], discs);
       for (const auto& [k, share_z] : axis_shares_[2])
         for (const auto& [j, share_y] : axis_shares_[1])
           for (const auto& [i, share_x] : axis_shares_[0]) add(layout.index(i, j, k), share_x * share_y * share_z);

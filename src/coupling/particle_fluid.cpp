@@ -118,7 +118,7 @@ void ParticleFluid::set_patch_pressure(int patch, double pressure) { flow_.set_p
 void ParticleFluid::locate(const Spheres& spheres) {
   // With headroom above the mesh, the spheres above it are out of the fluid.
   const double roof = scene_.dem.headroom > 0.0 ? scene_.domain.origin[2] + scene_.domain.length[2] : std::numeric_limits<double>::infinity();
-  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof, kept_out_materials_);
+  shares_.update(layout_, spheres, scene_.dem.void_fraction, roof, kept_out_materials_, grains_.is_disc());
   at_particles_stale_ = true;
 }
 

@@ -557,14 +557,24 @@ void DemEngine::rebuild_neighbour_list(bool sort) {
   statistics_.neighbour_seconds += seconds_since(start);
 }
 
-std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
+std::size_t DemEngine::remove_spheres(const std::vector<bool>& asked) {
   const std::size_t n = particles_.size();
-  if (remove.size() != n) throw std::invalid_argument("DEM: remove_spheres needs one flag per sphere");
+  if (asked.size() != n) throw std::invalid_argument("DEM: remove_spheres needs one flag per sphere");
+  // A clump goes as a body: with any of its members, all of them.
+  std::vector<bool> remove = asked;
+  std::vector<bool> clump_goes(clumps_.size(), false);
   for (std::size_t c = 0; c < clumps_.size(); ++c)
     for (std::size_t i : clumps_[c].members)
-      if (remove[i])
-        throw std::invalid_argument("DEM: remove_spheres: sphere " + std::to_string(i) + " (id " + std::to_string(particles_.id[i]) +
-                                    ") is a member of clump " + std::to_string(c) + "; taking out clumps or their members is not supported");
+      if (asked[i]) {
+        if (settings_.energy_budget)
+          throw std::invalid_argument("DEM: remove_spheres: sphere " + std::to_string(i) + " (id " + std::to_string(particles_.id[i]) +
+                                      ") is a member of clump " + std::to_string(c) +
+                                      "; taking out clumps is not implemented with the energy budget on");
+        clump_goes[c] = true;
+      }
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    if (clump_goes[c])
+      for (std::size_t i : clumps_[c].members) remove[i] = true;
   // The kept spheres first, in their order, then the others, which are cut off.
   std::vector<std::size_t> order;
   order.reserve(n);
@@ -606,6 +616,10 @@ std::size_t DemEngine::remove_spheres(const std::vector<bool>& remove) {
     for (std::size_t m = 0; m < w; ++m) springs[k * w + m] = wall_springs_[order[k] * w + m];
   wall_springs_.swap(springs);
   if (!clumps_.empty()) {
+    std::vector<ClumpState> staying;
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+      if (!clump_goes[c]) staying.push_back(std::move(clumps_[c]));
+    clumps_ = std::move(staying);
     for (ClumpState& clump : clumps_)
       for (std::size_t& i : clump.members) i = new_index_of_old[i];
     index_clump_members();

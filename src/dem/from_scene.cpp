@@ -268,7 +268,9 @@ ScenePacking make_packing(const scene::Scene& scene) {
     }
     engine->set_wall_motion(lid, engine->settings().walls.at(lid).position, 0.0);
     remake(weighing);
-    come_to_rest(*engine, 0.0, "the compacted bed");
+    // Let go at rest, the bed is slow at first whatever it will do: at rest only after the time a
+    // grain takes to fall through it.
+    come_to_rest(*engine, std::sqrt(2.0 * (regions_top - box.origin.z()) / weighing.gravity.norm()), "the compacted bed");
   };
   // Settles `spheres` (with `clumps`) in the settling box into result: the particles and the
   // springs the run keeps.

@@ -682,10 +682,10 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
       de.fail("grain_shape", "\"disc\"", why + ", and the mesh has " + std::to_string(scene.mesh.axes[1].cells()) + " cells along y",
               "one mesh cell along y");
     if (d.gravity[1] != 0.0) de.fail("grain_shape", "\"disc\"", why + ", and gravity has a y part", "gravity [g_x, 0, g_z]");
-    if (scene.dem.void_fraction != VoidFraction::centroid)
+    if (scene.dem.void_fraction == VoidFraction::divided)
       de.fail("void_fraction", "\"" + void_fraction + "\"" + (de.has("void_fraction") ? "" : " (the default)"),
-              "\"divided\" and \"smooth\" split a sphere's volume between cells; for discs only the centroid rule is implemented",
-              "\"centroid\"");
+              "\"divided\" splits a sphere's volume between cells by points inside it; for discs it is not implemented",
+              "\"smooth\" (a disc's area between each cell's faces) or \"centroid\"");
   }
   scene.dem.clusters_from = de.number_or("clusters_from", 0.0, non_negative("m"));
   if (scene.dem.clusters_from > 0.0) {

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -143,6 +144,44 @@ TEST_CASE("smooth void fraction: the share beyond a face is the spherical cap's,
   CHECK(coupling::sphere_fraction_below(-0.5) == Approx(0.15625).epsilon(1e-15));  // (1/2)^2 (5/2) / 4
   CHECK(coupling::sphere_fraction_below(-2.0) == 0.0);
   CHECK(coupling::sphere_fraction_below(2.0) == 1.0);
+}
+
+TEST_CASE("smooth void fraction of a disc: the share beyond a face is the circular segment's, across x and z", "[coupling][discs]") {
+  // A disc (axis along y) of radius R centred h before the face x = 4 mm, then the face z = 4 mm:
+  // the share beyond is the segment's area over the disc's, (acos(t) - t sqrt(1 - t^2)) / pi with
+  // t = h / R (for h >= 0), computed here from that formula, not the code's asin form.
+  const CellLayout layout(uniform_mesh({2, 1, 2}, 4e-3), {false, false, false});
+  const double R = 0.6e-3;
+  double worst = 0;
+  for (int step = -40; step <= 40; ++step) {
+    const double h = R * step / 40.0, t = std::abs(h) / R;
+    const double segment = (std::acos(t) - t * std::sqrt(1.0 - t * t)) / M_PI;
+    const double beyond = h >= 0 ? segment : 1.0 - segment;
+    for (int axis : {0, 2}) {
+      Cloud cloud;
+      cloud.add(axis == 0 ? 4e-3 - h : 2e-3, 2e-3, axis == 2 ? 4e-3 - h : 2e-3, R);
+      ParticleCells cells;
+      cells.update(layout, cloud.spheres(), scene::VoidFraction::smooth, std::numeric_limits<double>::infinity(), {}, true);
+      const std::size_t far_cell = axis == 0 ? 1 : 2;  // i = 1 or k = 1
+      double share_beyond = 0, total = 0;
+      for (std::size_t e = 0; e < cells.cells_of(0).size(); ++e) {
+        total += cells.shares_of(0)[e];
+        if (cells.cells_of(0)[e] == far_cell) share_beyond += cells.shares_of(0)[e];
+      }
+      CHECK(total == Approx(1.0).epsilon(1e-14));
+      worst = std::max(worst, std::abs(share_beyond - beyond));
+    }
+  }
+  CHECK(worst <= 1e-13);
+  CHECK(coupling::disc_fraction_below(0.0) == Approx(0.5).epsilon(1e-15));
+  CHECK(coupling::disc_fraction_below(-2.0) == 0.0);
+  CHECK(coupling::disc_fraction_below(2.0) == 1.0);
+  // Discs are not sampled by points: the divided rule is refused for them.
+  Cloud one;
+  one.add(2e-3, 2e-3, 2e-3, R);
+  ParticleCells cells;
+  CHECK_THROWS_WITH(cells.update(layout, one.spheres(), scene::VoidFraction::divided, std::numeric_limits<double>::infinity(), {}, true),
+                    Catch::Contains("for discs the smooth or the centroid method"));
 }
 
 TEST_CASE("smooth void fraction: the product of the axes' shares at a corner, across a periodic side and into a wall", "[coupling]") {

@@ -212,3 +212,26 @@ TEST_CASE("a wall moved onto a disc presses it against the floor by the two spri
   CHECK(engine.wall_forces()[lid].z() == Approx(linear_stiffness * delta / 2.0).epsilon(1e-3));
   CHECK(engine.particles().position[0].z() == Approx(floor + r - delta / 2.0).margin(1e-3 * delta));
 }
+
+TEST_CASE("a cluster leaves whole: taking out one member takes out the cluster", "[dem][clusters]") {
+  DemSettings settings = open_box(ContactLaw::linear_spring_dashpot, sand(0.3));
+  settings.grains = GrainShape::disc(1e-3);
+  Particles grains;
+  grains.add_grain(settings.grains, Vector3(-4e-3, 0, 0), 0.3e-3, density, 0);
+  grains.add_grain(settings.grains, Vector3(0, 0, 0), 1e-3, density, 0);
+  grains.add_grain(settings.grains, Vector3(4e-3, 0, 0), 1e-3, density, 0);
+  const Clustered clustered = make_clusters(grains, settings.grains, 1.5e-3, 3);
+  DemEngine engine(settings, clustered.particles, clustered.clumps);
+  REQUIRE(engine.clumps().size() == 2);
+  // The second cluster's fourth member flagged: its seven go, the first cluster and the whole disc stay.
+  std::vector<bool> out(engine.particles().size(), false);
+  out.at(engine.clumps()[1].members[3]) = true;
+  const double x_kept = engine.clumps()[0].position.x();
+  CHECK(engine.remove_spheres(out) == 7);
+  REQUIRE(engine.particles().size() == 8);
+  REQUIRE(engine.clumps().size() == 1);
+  CHECK(engine.clumps()[0].position.x() == x_kept);
+  for (std::size_t i : engine.clumps()[0].members) CHECK(engine.particles().radius[i] == Approx(1e-3 / 3.0).epsilon(1e-14));
+  engine.run(10);
+  CHECK(engine.particles().size() == 8);
+}

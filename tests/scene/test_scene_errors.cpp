@@ -131,8 +131,9 @@ const BrokenScene broken_scenes[] = {
      "bad_lid_speed.toml:63:13 [dem.packing.lid_speed] 0.05: sets the compaction lid's speed, and compaction is \"none\". Allowed: "
      "compaction = \"lid\", or no lid_speed."},
     {"bad_disc_void_fraction.toml",
-     "bad_disc_void_fraction.toml:54:1 [dem.void_fraction] \"divided\" (the default): \"divided\" and \"smooth\" split a sphere's "
-     "volume between cells; for discs only the centroid rule is implemented. Allowed: \"centroid\"."},
+     "bad_disc_void_fraction.toml:54:1 [dem.void_fraction] \"divided\" (the default): \"divided\" splits a sphere's volume between "
+     "cells by points inside it; for discs it is not implemented. Allowed: \"smooth\" (a disc's area between each cell's faces) or "
+     "\"centroid\"."},
     {"bad_structure_tfm.toml",
      "bad_structure_tfm.toml:60:8 [dem.structures[0].name] \"block\": the two-fluid model does not move rigid structures (the CFD-DEM "
      "does). Allowed: model = \"cfd-dem\" (or --model cfd-dem), or no [[dem.structures]]."},

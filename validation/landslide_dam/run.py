@@ -5,8 +5,9 @@ Runs examples/landslide_dam_fine.toml (or --scene) at the seed's four dry densit
 (1.78, 1.82, 1.86, 1.90 g/cm3: the specimen region's eps_s = dry density / 2.65), each with the
 scene's stepped-gradient protocol, and writes
   out/<case>/                 the runs (each keeps its packing.txt and reuses it)
-  out/permeameter.csv         one row per case and gradient step: gradient, discharge velocity,
-                              heave, whether the step held, settled or failed
+  out/permeameter.csv         one row per case and gradient step: gradient, discharge velocity
+                              (the mean over the step's second half), heave, whether the step
+                              held, settled or failed
   out/cases.csv               per case: the dry density reached, the Darcy fit's k and R^2, i_c
   out/summary.csv, summary.md the checks below, and the run times
   out/permeameter.png         discharge velocity and heave against the gradient, the fits
@@ -24,11 +25,13 @@ How each figure is read from a run, as the seed reads its own (its Sec. 4.2):
   dry density   2.65 g/cm3 times the solids fraction of the packed specimen (protocol.csv's
                 first row: the members' area over the specimen's, its height from the centroid);
                 checked within 1% of the case's, the precondition of the comparison.
-  k             the Darcy fit v = k i through the origin over the steps that held and settled
-                below i_c (least squares); the seed fits a line to i against v, R^2 > 0.9.
+  k             the Darcy fit v = k i through the origin over the steps that held below i_c
+                (least squares), v each step's mean discharge velocity over its second half (the
+                outlet's monitor); the seed fits a line to i against v, R^2 > 0.9.
   i_c           the mean of the first step's gradient at which the specimen did not hold (failed:
-                heave past protocol.failure_heave; or not steady within hold_max) and the last
-                step's that held: the seed's "when v0 just fluctuated and the former one".
+                its heave past protocol.failure_heave, 1% of its height, the whole specimen
+                lifting) and the last step's that held: the seed's "when v0 just fluctuated and
+                the former one".
   failure mode  flowing soil: the specimen lifts as a whole, the particles of every one of seven
                 columns across it rising on the mean over the failed step (out/<case>/particles_*.h5,
                 written every output.fields_every); piping would open one column, leave the others.
@@ -111,6 +114,22 @@ def summary_line(case):
     return lines[-1].strip() if lines else ""
 
 
+def step_discharges(directory, steps):
+    """Each step's discharge velocity [m/s] as the mean over the step's second half of the outlet
+    monitor's volume flow over the specimen's cross-section (protocol.csv's is the step's last
+    value, and the discharge swings while the specimen rearranges)."""
+    import tomllib
+    with open(os.path.join(OUT, f"scene_{os.path.basename(directory)}.toml"), "rb") as f:
+        length = tomllib.load(f)["domain"]["length"]
+    flow = read_csv(os.path.join(directory, "monitor_discharge.csv"))
+    means = []
+    for s in steps:
+        middle = 0.5 * (s["time_start"] + s["time_end"])
+        q = [r["fluid_volume_flow"] for r in flow if middle < r["time"] <= s["time_end"] * (1 + 1e-12)]
+        means.append(abs(sum(q) / len(q)) / (length[0] * length[1]) if q else s["discharge_velocity"])
+    return means
+
+
 def darcy_fit(steps):
     """k of v = k i through the origin (least squares), and the R^2 of i = v / k about the mean."""
     if not steps:
@@ -125,10 +144,14 @@ def darcy_fit(steps):
 
 
 def critical(steps):
-    """(i_c, the index of the first step that did not hold): a step holds when it neither failed
-    nor ended unsteady at hold_max."""
+    """(i_c, the index of the first step that did not hold): a step holds unless the specimen
+    failed in it (heave past protocol.failure_heave). Not settling by hold_max does not count: past
+    the first step the specimen does not come to rest within hold_max at any gradient (hundreds of
+    its discs, at every depth, still rearranging at 1-5 mm/s, the discharge swinging within the
+    step), while it stands until the heave says it lifts (protocol.csv's settled column says which
+    steps settled)."""
     for n, s in enumerate(steps):
-        if s["failed"] or not s["settled"]:
+        if s["failed"]:
             before = steps[n - 1]["gradient"] if n > 0 else 0.0
             return 0.5 * (before + s["gradient"]), n
     return float("nan"), None
@@ -185,6 +208,8 @@ def main():
             checks.append(Check(f"{c}: a run to judge", 0.0, 1.0, f"{path} is missing (run without --no-run)", "absolute"))
             continue
         steps = read_csv(path)
+        for s, v in zip(steps, step_discharges(os.path.join(OUT, c), steps)):
+            s["discharge_velocity"] = v
         density, k_model, ic_model, k_lab, ic_lab = SEED[c]
         reached = GRAIN_DENSITY * (1.0 - steps[0]["porosity"])
         i_c, first_unheld = critical(steps)

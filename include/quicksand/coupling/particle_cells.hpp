@@ -9,7 +9,7 @@
 // sphere as the points cross a face), or by the exact volume of the sphere between each pair of
 // a cell's faces along each axis, the shares the product over the three axes (the smooth method:
 // continuous in the sphere's position, exact where one face cuts the sphere, the product an
-// approximation where two or three do). The same shares then carry every per-particle quantity to
+// approximation where two or three do; a disc's by its area along x and z, the same way). The same shares then carry every per-particle quantity to
 // the cells (solids volume, momentum, drag coefficient) and bring cell values back to the
 // particles, so what the fluid receives and what the particles feel are each other's transpose:
 // the fluid's drag reaction is minus the sum of the particles' drags to round-off.
@@ -57,7 +57,8 @@ class CellLayout {
   // it reaches: the sphere's volume between the cell's two faces over its whole volume (a part
   // beyond a wall counts in the cell next to it, one beyond a periodic side in the other end's
   // cell). Replaces `out`'s contents; the shares sum to 1.
-  void axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out) const;
+  // For a disc (its axis along y) along x or z, the disc's area between the faces instead.
+  void axis_shares(int axis, double x, double r, std::vector<std::pair<std::size_t, double>>& out, bool disc = false) const;
 
  private:
   std::size_t index_along(int axis, double x) const;
@@ -87,8 +88,9 @@ class ParticleCells {
   // fluid does not see it, and it feels no fluid.
   // So has a sphere of a material that `kept_out` (by material index, where it is not empty) marks:
   // a structure the fluid meets only through its water loads.
+  // Discs (`discs`) take the smooth method's shares from their area along x and z.
   void update(const CellLayout& layout, const Spheres& spheres, scene::VoidFraction method,
-              double roof = std::numeric_limits<double>::infinity(), const std::vector<bool>& kept_out = {});
+              double roof = std::numeric_limits<double>::infinity(), const std::vector<bool>& kept_out = {}, bool discs = false);
   // Whether particle i has cells (is in the fluid).
   bool in_fluid(std::size_t particle) const { return first_[particle + 1] > first_[particle]; }
 
@@ -114,6 +116,9 @@ class ParticleCells {
 // The fraction of a sphere's volume below a plane at s radii from its centre (s in [-1, 1]): the
 // spherical cap's (1 + s)^2 (2 - s) / 4, 0 below the sphere and 1 above it.
 double sphere_fraction_below(double s);
+// The fraction of a disc's area below a line at s radii from its centre: the circular segment's
+// (asin s + s sqrt(1 - s^2) + pi/2) / pi, 0 below the disc and 1 above it.
+double disc_fraction_below(double s);
 
 // Fluid cells against particles: unresolved CFD-DEM averages over cells that hold several
 // particles, and the papers keep cells at least 2-4 particle diameters wide (below that, a

@@ -250,8 +250,8 @@ class DemEngine {
   // Takes out the spheres with remove[i] set (spheres that left the box through an opening),
   // with their contacts; the others keep their order and springs, the list is built again.
   // Counts as a sort (statistics().sorts): indices change. Returns how many were taken out.
-  // A clump's member is not taken out (std::invalid_argument): a clump leaves whole or not at all,
-  // and taking out clumps is not supported yet.
+  // A clump leaves whole: a member set takes all its members and the clump out (std::invalid_argument
+  // with the energy budget on, whose clump kicks are not taken apart). Returns spheres, not bodies.
   std::size_t remove_spheres(const std::vector<bool>& remove);
 
   // Checkpoint and restart. prepare_checkpoint() rebuilds the neighbour list now, sorting the
