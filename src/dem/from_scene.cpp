@@ -204,7 +204,8 @@ ScenePacking make_packing(const scene::Scene& scene) {
   // until it touches nothing; and the bed then settled under its weight. Weightless, the grains
   // stay mixed as they were inserted: let fall (without the lid) the fine ones run down into the
   // coarse ones' voids, and seed 004's fine soil packs to 2.0 g/cm3 whatever its friction, above
-  // every dry density the seed asks (1.78 to 1.90).
+  // every dry density the seed asks (1.78 to 1.90). Lifted, the lid leaves a bed that settles
+  // again under its weight, by a few per cent (validation/landslide_dam/README.md).
   double regions_top = -std::numeric_limits<double>::infinity();
   for (const scene::InitialRegion& region : scene.initial.regions)
     if (!region.eps_s.empty() && region.eps_s.front() > 0.0) regions_top = std::max(regions_top, region.box.max[2]);

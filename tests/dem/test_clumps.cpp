@@ -643,7 +643,7 @@ TEST_CASE("a clump crossing a periodic face keeps its shape and its motion", "[d
   CHECK(engine.statistics().list_builds <= 102);
 }
 
-TEST_CASE("what clumps do not support yet is refused", "[dem][clumps]") {
+TEST_CASE("what clumps do not support is refused, and a clump leaves whole", "[dem][clumps]") {
   const double r = 0.01;
   Particles p;
   p.add_sphere(Vector3(0.0, 0.0, 0.0), r, stone_density, 0);
@@ -657,16 +657,28 @@ TEST_CASE("what clumps do not support yet is refused", "[dem][clumps]") {
     held.inertia[1] = std::numeric_limits<double>::infinity();
     CHECK_THROWS_WITH(DemEngine(settings, held, {Clump{{0, 1}, {}}}), Catch::Contains("held from turning"));
   }
+  {
+    // With the energy budget on, a clump's member cannot be taken out (its kicks are not taken apart).
+    DemSettings budgeted = settings;
+    budgeted.energy_budget = true;
+    DemEngine engine(budgeted, p, {Clump{{0, 1}, {}}});
+    std::vector<bool> member(3, false);
+    member[engine.clumps()[0].members[1]] = true;
+    CHECK_THROWS_WITH(engine.remove_spheres(member), Catch::Contains("is a member of clump 0"));
+  }
   DemEngine engine(settings, p, {Clump{{0, 1}, {}}});
-  std::vector<bool> member(3, false);
-  member[engine.clumps()[0].members[1]] = true;
-  CHECK_THROWS_WITH(engine.remove_spheres(member), Catch::Contains("is a member of clump 0"));
   // A free sphere may go; the clump's members are re-indexed.
   std::vector<bool> free(3, false);
   for (std::size_t i = 0; i < 3; ++i) free[i] = engine.particles().id[i] == 2;
   CHECK(engine.remove_spheres(free) == 1);
   for (std::size_t i : engine.clumps()[0].members) CHECK(engine.particles().id[i] < 2);
   engine.run(10);
+  // A member going takes its clump: both spheres and the body.
+  std::vector<bool> member(2, false);
+  member[engine.clumps()[0].members[1]] = true;
+  CHECK(engine.remove_spheres(member) == 2);
+  CHECK(engine.clumps().empty());
+  CHECK(engine.particles().size() == 0);
 }
 
 namespace {
