@@ -7,7 +7,9 @@ the tolerance and how it is applied) and calls write_summary(), which writes
 and returns the process exit code: 0 when every check passed, 1 when one failed. A row whose
 reference cannot be compared at matched settings is written with the verdict "reported" and the
 reason, and does not decide the exit code. read_csv reads quicksand's CSV outputs for the cases,
-checkpoint_time where a run's checkpoint stands, substitute a line of an example scene's text.
+checkpoint_time where a run's checkpoint stands, substitute a line of an example scene's text;
+run_logged runs quicksand and keeps its output and wall time, which seconds and summary_line
+read back.
 """
 import csv
 import math
@@ -134,3 +136,34 @@ def substitute(text, pattern, replacement, what):
     if count != 1:
         sys.exit(f"the scene has no line matching {pattern!r} ({what}); give the example's form")
     return new
+
+
+def run_logged(command, directory, name):
+    """Runs command, writes its output to directory/<name>.log and its wall time [s] to
+    <name>.seconds; a failed run stops the script with its error."""
+    import subprocess
+    import sys
+    import time
+    print("running:", " ".join(command), flush=True)
+    started = time.time()
+    result = subprocess.run(command, capture_output=True, text=True)
+    elapsed = time.time() - started
+    with open(os.path.join(directory, f"{name}.log"), "w") as f:
+        f.write(result.stdout + result.stderr)
+    if result.returncode != 0:
+        sys.exit(f"{name} run failed ({result.returncode}):\n{result.stderr}")
+    with open(os.path.join(directory, f"{name}.seconds"), "w") as f:
+        f.write(f"{elapsed:.1f}\n")
+
+
+def seconds(directory, name):
+    """The wall time run_logged wrote for name, NaN where there is none."""
+    path = os.path.join(directory, f"{name}.seconds")
+    return float(open(path).read()) if os.path.exists(path) else float("nan")
+
+
+def summary_line(directory, name):
+    """The last "summary:" line of name's log, empty where there is none."""
+    path = os.path.join(directory, f"{name}.log")
+    lines = [l for l in open(path) if l.startswith("summary:")] if os.path.exists(path) else []
+    return lines[-1].strip() if lines else ""

@@ -187,5 +187,30 @@ TEST_CASE("settling onto a floor under gravity comes to rest, the floor carries 
     broken << "# quicksand DEM packing 1\n# columns\n2\n0 0 1e-3 1e-6\n";
   }
   CHECK_THROWS_WITH(load_packing(file), Catch::Contains(":4: expected 12 numbers"));
+  // Version 3 keeps clumps by their members' ids: one naming a sphere the file lacks, or a
+  // sphere twice, is refused with its line.
+  const std::string spheres =
+      "# quicksand DEM packing 3\n# made from: \n# columns\n2\n"
+      "7 0 1e-3 1e-6 1e-12 0 0 0 0 0 0 0 0 0\n9 0 1e-3 1e-6 1e-12 2e-3 0 0 0 0 0 0 0 0\n"
+      "# contacts\n0\n# wall contacts\n0\n# clumps\n1\n";
+  {
+    std::ofstream unknown(file);
+    unknown << spheres << "2 7 8\n";
+  }
+  CHECK_THROWS_WITH(read_packing_file(file), Catch::Contains(":13: a clump names sphere id 8, which the file does not hold"));
+  {
+    std::ofstream twice(file);
+    twice << "# quicksand DEM packing 3\n# made from: \n# columns\n2\n"
+             "7 0 1e-3 1e-6 1e-12 0 0 0 0 0 0 0 0 0\n9 0 1e-3 1e-6 1e-12 2e-3 0 0 0 0 0 0 0 0\n"
+             "# contacts\n0\n# wall contacts\n0\n# clumps\n2\n2 7 9\n1 9\n";
+  }
+  CHECK_THROWS_WITH(read_packing_file(file), Catch::Contains(":14: sphere id 9 is a member of two clumps"));
+  {
+    std::ofstream good(file);
+    good << spheres << "2 9 7\n";
+  }
+  const PackingFile read = read_packing_file(file);
+  REQUIRE(read.clumps.size() == 1);
+  CHECK(read.clumps[0].members == std::vector<std::size_t>{1, 0});
   std::filesystem::remove(file);
 }

@@ -52,12 +52,10 @@ QUICKSAND=path runs another build; --no-run only summarises the runs already in 
 import argparse
 import csv
 import os
-import subprocess
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, read_csv, substitute, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, run_logged, seconds, substitute, summary_line, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -91,27 +89,7 @@ def run(case, scene_file, threads):
     scene = os.path.join(OUT, f"scene_{case}.toml")
     with open(scene, "w") as f:
         f.write(case_scene(open(scene_file).read(), case, directory))
-    command = [QUICKSAND, "run", scene, "--overwrite", "--threads", str(threads)]
-    print("running:", " ".join(command), flush=True)
-    started = time.time()
-    result = subprocess.run(command, capture_output=True, text=True)
-    with open(os.path.join(OUT, f"{case}.log"), "w") as f:
-        f.write(result.stdout + result.stderr)
-    if result.returncode != 0:
-        sys.exit(f"{case} run failed ({result.returncode}):\n{result.stderr}")
-    with open(os.path.join(OUT, f"{case}.seconds"), "w") as f:
-        f.write(f"{time.time() - started:.1f}\n")
-
-
-def seconds(case):
-    path = os.path.join(OUT, f"{case}.seconds")
-    return float(open(path).read()) if os.path.exists(path) else float("nan")
-
-
-def summary_line(case):
-    path = os.path.join(OUT, f"{case}.log")
-    lines = [l for l in open(path) if l.startswith("summary:")] if os.path.exists(path) else []
-    return lines[-1].strip() if lines else ""
+    run_logged([QUICKSAND, "run", scene, "--overwrite", "--threads", str(threads)], OUT, case)
 
 
 def step_discharges(directory, steps):
@@ -236,7 +214,7 @@ def main():
             checks.append(Check(f"{c}: failure by flowing soil, share of seven columns across the specimen rising at the failed step", rising, 1.0,
                                 "seed 004 Sec. 4.2: the whole specimen floats up (flowing soil), in every case", "at least"))
         notes.append(f"- {c}: dry density {reached:.3f} g/cm3, k = {k:.3g} m/s (R^2 {r2:.3f}), i_c = {i_c:.3g}; "
-                     f"run {seconds(c):.0f} s; {summary_line(c)}")
+                     f"run {seconds(OUT, c):.0f} s; {summary_line(OUT, c)}")
 
     os.makedirs(OUT, exist_ok=True)
     with open(os.path.join(OUT, "permeameter.csv"), "w", newline="") as f:

@@ -47,13 +47,11 @@ import csv
 import math
 import os
 import re
-import subprocess
 import sys
-import time
 import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from verdicts import Check, plotting, read_csv, substitute, write_summary  # noqa: E402
+from verdicts import Check, plotting, read_csv, run_logged, seconds, substitute, summary_line, write_summary  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -94,28 +92,7 @@ def run(engine, scene_file, variant):
     os.makedirs(OUT, exist_ok=True)
     with open(scene, "w") as f:
         f.write(text)
-    command = [QUICKSAND, "run", scene, "--model", engine, "--overwrite"]
-    print("running:", " ".join(command), flush=True)
-    started = time.time()
-    result = subprocess.run(command, capture_output=True, text=True)
-    elapsed = time.time() - started
-    with open(os.path.join(OUT, f"{engine}.log"), "w") as f:
-        f.write(result.stdout + result.stderr)
-    if result.returncode != 0:
-        sys.exit(f"{engine} run failed ({result.returncode}):\n{result.stderr}")
-    with open(os.path.join(OUT, f"{engine}.seconds"), "w") as f:
-        f.write(f"{elapsed:.1f}\n")
-
-
-def summary_line(engine):
-    path = os.path.join(OUT, f"{engine}.log")
-    lines = [l for l in open(path) if l.startswith("summary:")] if os.path.exists(path) else []
-    return lines[-1].strip() if lines else ""
-
-
-def seconds(engine):
-    path = os.path.join(OUT, f"{engine}.seconds")
-    return float(open(path).read()) if os.path.exists(path) else float("nan")
+    run_logged([QUICKSAND, "run", scene, "--model", engine, "--overwrite"], OUT, engine)
 
 
 def in_step(rows, record):
@@ -429,7 +406,7 @@ def main():
             conductivity = sum(r["discharge_velocity"] / r["gradient"] for r in darcy) / len(darcy)
             checks.append(Check(f"{e}: hydraulic conductivity K over the settled steps", conductivity, 0.0068,
                                 "seed 003's K; its sand and packing are another column's, reported", "reported", unit="m/s"))
-        notes.append(f"- {e}: Terzaghi's i_c = {i_terzaghi:.3g} at n = {n0:.4f}; run {seconds(e):.0f} s; {summary_line(e)}")
+        notes.append(f"- {e}: Terzaghi's i_c = {i_terzaghi:.3g} at n = {n0:.4f}; run {seconds(OUT, e):.0f} s; {summary_line(OUT, e)}")
     if len(failed_step) == 2:
         checks.append(Check("tfm fails at the step CFD-DEM fails at (step index)", float(failed_step["tfm"]), float(failed_step["cfd-dem"]),
                             "the CFD-DEM run of the same scene", "absolute", 0.0))
