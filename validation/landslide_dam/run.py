@@ -35,7 +35,9 @@ How each figure is read from a run, as the seed reads its own (its Sec. 4.2):
   failure mode  flowing soil: the specimen lifts as a whole, the particles of every one of seven
                 columns across it rising on the mean over the failed step (out/<case>/particles_*.h5,
                 written every output.fields_every); piping would open one column, leave the others.
-The k and i_c checks are within 15% of the model's and, separately, of the laboratory's.
+The k and i_c checks are within 15% of the model's and, separately, of the laboratory's; the
+first failed step's gradient is checked at or above Terzaghi's (G_s - 1)(1 - n) at the bed's
+porosity (the seepage must carry the buoyant weight before the bed lifts; the walls only add).
 
 Matched with the seed: the box, the cells, the grading (Table 1, scaled to 100%), the 7-disc
 clusters of the 2 mm grains, the contact stiffnesses and frictions, both time steps, the drag law
@@ -203,6 +205,12 @@ def main():
                             TOLERANCE, "m/s"))
         checks.append(Check(f"{c}: k against the laboratory's", k, k_lab, f"{SOURCE}, laboratory", "relative", TOLERANCE, "m/s"))
         checks.append(Check(f"{c}: Darcy fit's R^2", r2, 0.9, "seed 004 Sec. 4.2.1: R^2 above 0.9", "at least"))
+        # The bed cannot lift before the seepage carries its buoyant weight: the first failed
+        # step is at or above Terzaghi's i_c at its porosity (the walls' friction can only add).
+        terzaghi = (GRAIN_DENSITY - 1.0) * (1.0 - steps[0]["porosity"])
+        if first_unheld is not None:
+            checks.append(Check(f"{c}: first failed step's gradient against Terzaghi's (G_s - 1)(1 - n)", steps[first_unheld]["gradient"],
+                                terzaghi, f"Terzaghi at the bed's initial porosity n = {steps[0]['porosity']:.4f}", "at least"))
         checks.append(Check(f"{c}: critical gradient i_c", i_c, ic_model, f"{SOURCE}, CFD-DEM model", "relative", TOLERANCE))
         checks.append(Check(f"{c}: i_c against the laboratory's", i_c, ic_lab, f"{SOURCE}, laboratory", "relative", TOLERANCE))
         rise = column_rise(os.path.join(OUT, c), steps[first_unheld]) if first_unheld is not None else None
