@@ -49,6 +49,7 @@ grains; the seed's lowers a top wall on its generated layers).
 
 Usage:
   python3 validation/landslide_dam/run.py [--scene FILE] [--cases F1,F2,F3,F4] [--no-run] [--threads N]
+                                          [--holds MIN,MAX]
 QUICKSAND=path runs another build; --no-run only summarises the runs already in out/.
 """
 import argparse
@@ -78,19 +79,22 @@ TOLERANCE = 0.15       # the comparison the seed's model makes with its laborato
 DENSITY_TOLERANCE = 0.01
 
 
-def case_scene(text, case, directory):
+def case_scene(text, case, directory, holds=None):
     density = SEED[case][0]
+    if holds:
+        text = substitute(text, r"^hold_min = .*$", f"hold_min = {holds[0]}", "protocol.hold_min")
+        text = substitute(text, r"^hold_max = .*$", f"hold_max = {holds[1]}", "protocol.hold_max")
     text = substitute(text, r"^eps_s = \[[^\]]*\]", f"eps_s = [{density / GRAIN_DENSITY:.6f}]", "the specimen's eps_s")
     text = substitute(text, r'^directory = "[^"]*"', f'directory = "{directory}"', "output.directory")
     return substitute(text, r'^title = "[^"]*"', f'title = "Landslide-dam permeameter, fine soil {case} (seed 004)"', "title")
 
 
-def run(case, scene_file, threads):
+def run(case, scene_file, threads, holds):
     directory = os.path.join(OUT, case)
     os.makedirs(OUT, exist_ok=True)
     scene = os.path.join(OUT, f"scene_{case}.toml")
     with open(scene, "w") as f:
-        f.write(case_scene(open(scene_file).read(), case, directory))
+        f.write(case_scene(open(scene_file).read(), case, directory, holds))
     run_logged([QUICKSAND, "run", scene, "--overwrite", "--threads", str(threads)], OUT, case)
 
 
@@ -171,15 +175,24 @@ def main():
     parser.add_argument("--scene", default=SCENE)
     parser.add_argument("--cases", default="F1,F2,F3,F4")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--holds", default="", help="MIN,MAX: each step's hold_min and hold_max [s] instead of the scene's")
     parser.add_argument("--no-run", action="store_true")
     args = parser.parse_args()
+    holds = None
+    if args.holds:
+        try:
+            holds = [float(h) for h in args.holds.split(",")]
+        except ValueError:
+            holds = []
+        if len(holds) != 2 or not 0 < holds[0] <= holds[1]:
+            sys.exit(f"--holds {args.holds!r}: give MIN,MAX in seconds, 0 < MIN <= MAX")
     cases = [c.strip() for c in args.cases.split(",") if c.strip()]
     for c in cases:
         if c not in SEED:
             sys.exit(f"--cases: {c!r} is not one of {', '.join(SEED)}")
     if not args.no_run:
         for c in cases:
-            run(c, args.scene, args.threads)
+            run(c, args.scene, args.threads, holds)
 
     checks, notes, rows, results = [], [], [], {}
     for c in cases:
