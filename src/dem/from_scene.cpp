@@ -252,12 +252,20 @@ ScenePacking make_packing(const scene::Scene& scene) {
                        "the lid reached the regions' top, z = " + number_text(regions_top) +
                            " m, without touching a grain: the regions' eps_s is below the inserted one (dem.packing.insertion_fraction)",
                        "a region's eps_s above dem.packing.insertion_fraction, or no compaction");
+    // The lid's way down and up is settling time too, as the packing's summary counts it.
+    const auto count_time = [&](double since, long steps_since) {
+      result.settle_time += engine->time() - since;
+      result.settle_steps += engine->statistics().steps - steps_since;
+    };
+    count_time(time, 0);
     result.lid_force = lid_force;
     result.lid_travel = start - regions_top;
     engine->set_wall_motion(lid, regions_top, 0.0);
     come_to_rest(*engine, 0.0, "the bed under the lid");
     // Lifted until it touches nothing, then out of the way; the weight back on.
     engine->set_wall_motion(lid, regions_top, speed);
+    const double lifted_at = engine->time();
+    const long lifted_steps = engine->statistics().steps;
     for (bool touching = true; touching;) {
       engine->measure_next_forces();
       engine->run(100);
@@ -267,6 +275,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
                          "the bed followed the lid up for that time (it is at z = " + number_text(engine->walls()[lid].position) + " m)",
                          "a longer dem.packing.max_time, or a slower dem.packing.lid_speed");
     }
+    count_time(lifted_at, lifted_steps);
     engine->set_wall_motion(lid, engine->settings().walls.at(lid).position, 0.0);
     remake(weighing);
     // Let go at rest, the bed is slow at first whatever it will do: at rest only after the time a

@@ -721,6 +721,8 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     packing.max_time = pk.number_or("max_time", 2.0, positive("s"));
     packing.lid = pk.choice_or("compaction", "none", {"none", "lid"}) == "lid";
     packing.lid_speed = pk.number_or("lid_speed", 0.01, positive("m/s"));
+    if (packing.lid && d.periodic[2])
+      pk.fail("compaction", "\"lid\"", "the lid is the box's top, and this domain is periodic along z", "walls on z, or compaction = \"none\"");
     if (pk.has("lid_speed") && !packing.lid)
       pk.fail("lid_speed", format_number(packing.lid_speed), "sets the compaction lid's speed, and compaction is \"none\"", "compaction = \"lid\", or no lid_speed");
     pk.finish();

@@ -130,6 +130,9 @@ const BrokenScene broken_scenes[] = {
     {"bad_lid_speed.toml",
      "bad_lid_speed.toml:63:13 [dem.packing.lid_speed] 0.05: sets the compaction lid's speed, and compaction is \"none\". Allowed: "
      "compaction = \"lid\", or no lid_speed."},
+    {"bad_lid_periodic.toml",
+     "bad_lid_periodic.toml:63:14 [dem.packing.compaction] \"lid\": the lid is the box's top, and this domain is periodic along z. "
+     "Allowed: walls on z, or compaction = \"none\"."},
     {"bad_disc_void_fraction.toml",
      "bad_disc_void_fraction.toml:54:1 [dem.void_fraction] \"divided\" (the default): \"divided\" splits a sphere's volume between "
      "cells by points inside it; for discs it is not implemented. Allowed: \"smooth\" (a disc's area between each cell's faces) or "
