@@ -701,7 +701,7 @@ Scene read_scene(const toml::table& root, const std::string& file, std::optional
     const std::vector<double> sieves = phase == nullptr ? std::vector<double>{}
                                        : phase->size_distribution ? phase->size_distribution->sieve_diameters
                                                                   : std::vector<double>{phase->diameter};
-    const bool on_a_sieve = std::any_of(sieves.begin(), sieves.end(), [&](double d) { return std::abs(d - scene.dem.clusters_from) <= 1e-12 * d; });
+    const bool on_a_sieve = std::any_of(sieves.begin(), sieves.end(), [&](double sieve) { return std::abs(sieve - scene.dem.clusters_from) <= 1e-12 * sieve; });
     if (!on_a_sieve)
       de.fail("clusters_from", value, "falls inside a sieve class of the solid's size distribution (a class is all clusters or none)",
               "one of the sieve diameters " + value_list(sieves) + " m");
