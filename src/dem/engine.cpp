@@ -852,8 +852,8 @@ void DemEngine::place_members(ClumpState& clump, bool positions) {
     }
   }
   // v_i = v_c + w x r_i, w_i = w (about y alone for discs, as above)
-  Vector3 w = clump.angular_velocity();
-  if (settings_.grains.is_disc()) w = Vector3(0.0, w.y(), 0.0);
+  const Vector3 spin = clump.angular_velocity();
+  const Vector3 w = settings_.grains.is_disc() ? Vector3(0.0, spin.y(), 0.0) : spin;
   for (std::size_t k = 0; k < clump.members.size(); ++k) {
     const std::size_t i = clump.members[k];
     p.velocity[i] = clump.velocity + w.cross(clump.offsets[k]);

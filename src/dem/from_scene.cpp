@@ -285,12 +285,11 @@ ScenePacking make_packing(const scene::Scene& scene) {
   // Settles `spheres` (with `clumps`) in the settling box into result: the particles and the
   // springs the run keeps.
   const std::vector<PlaneWall> run_walls = dem_settings(scene).walls;
-  const auto settle_in_box = [&](Particles spheres, std::vector<Clump> clumps, bool compact) {
+  const auto settle_in_box = [&](Particles spheres, std::vector<Clump> clumps, bool compact, const std::string& what) {
     double rest_energy = 0.0;
     for (std::size_t i = 0; i < spheres.size(); ++i)
       rest_energy += spheres.mass[i] * settings.gravity.norm() * 2.0 * spheres.radius[i];
     rest_energy *= scene.dem.packing.rest_energy;
-    const std::string what = scene.dem.structures.empty() || clumps.empty() ? "the inserted bed" : "the bed with its structures";
     try {
       std::optional<DemEngine> settling;
       settling.emplace(settings, std::move(spheres), std::move(clumps));
@@ -342,7 +341,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
       throw InputError({file}, "dem", "", std::string("the packing's settling cannot run: ") + error.what(), "see the message");
     }
   };
-  settle_in_box(std::move(particles), std::move(clusters), scene.dem.packing.lid);
+  settle_in_box(std::move(particles), std::move(clusters), scene.dem.packing.lid, "the inserted bed");
 
   // The structures on the settled bed: the grains that reach into a structure's box go, the
   // structures' spheres come, and all settle again (the bed takes the structures' weight).
@@ -377,7 +376,7 @@ ScenePacking make_packing(const scene::Scene& scene) {
         clump.members.push_back(spheres.add_sphere(centre, shell.radius, settling_density, structure_material(scene, s)));
       clumps.push_back(std::move(clump));
     }
-    settle_in_box(std::move(spheres), std::move(clumps), false);
+    settle_in_box(std::move(spheres), std::move(clumps), false, "the bed with its structures");
     Particles& settled = result.particles;
     for (std::size_t i = 0; i < settled.size(); ++i) {
       const int material = settled.material[i];

@@ -55,18 +55,18 @@ double SizeSampler::solid_volume(double diameter) const {
   return shape_.volume(0.5 * diameter) * (is_cluster(diameter) ? cluster_area_fraction : 1.0);
 }
 
+// Over the classes that hold grains: an empty class's sieves bound no particle.
 double SizeSampler::smallest_particle_diameter() const {
   double smallest = sieves_.back();
   for (std::size_t i = 0; i + 1 < sieves_.size(); ++i)
-    if (number_fractions_[i] > 0.0 || clusters_from_ <= 0.0) smallest = std::min(smallest, is_cluster(sieves_[i]) ? sieves_[i] / 3.0 : sieves_[i]);
+    if (number_fractions_[i] > 0.0) smallest = std::min(smallest, is_cluster(sieves_[i]) ? sieves_[i] / 3.0 : sieves_[i]);
   return smallest;
 }
 
 double SizeSampler::largest_particle_diameter() const {
   double largest = 0.0;
   for (std::size_t i = 0; i + 1 < sieves_.size(); ++i)
-    if (number_fractions_[i] > 0.0 || clusters_from_ <= 0.0)
-      largest = std::max(largest, is_cluster(sieves_[i]) ? sieves_[i + 1] / 3.0 : sieves_[i + 1]);
+    if (number_fractions_[i] > 0.0) largest = std::max(largest, is_cluster(sieves_[i]) ? sieves_[i + 1] / 3.0 : sieves_[i + 1]);
   return largest;
 }
 

@@ -98,13 +98,17 @@ def run(case, scene_file, threads, holds):
     run_logged([QUICKSAND, "run", scene, "--overwrite", "--threads", str(threads)], OUT, case)
 
 
-def step_discharges(directory, steps):
-    """Each step's discharge velocity [m/s] as the mean over the step's second half of the outlet
-    monitor's volume flow over the specimen's cross-section (protocol.csv's is the step's last
-    value, and the discharge swings while the specimen rearranges)."""
+def domain_length(case):
+    """The domain's [x, y, z] lengths [m] of the case's scene as run.py wrote it."""
     import tomllib
-    with open(os.path.join(OUT, f"scene_{os.path.basename(directory)}.toml"), "rb") as f:
-        length = tomllib.load(f)["domain"]["length"]
+    with open(os.path.join(OUT, f"scene_{case}.toml"), "rb") as f:
+        return tomllib.load(f)["domain"]["length"]
+
+
+def step_discharges(directory, steps, length):
+    """Each step's discharge velocity [m/s] as the mean over the step's second half of the outlet
+    monitor's volume flow over the specimen's cross-section, length[0] x length[1] (protocol.csv's
+    is the step's last value, and the discharge swings while the specimen rearranges)."""
     flow = read_csv(os.path.join(directory, "monitor_discharge.csv"))
     means = []
     for s in steps:
@@ -141,10 +145,10 @@ def critical(steps):
     return float("nan"), None
 
 
-def column_rise(directory, failed_step, columns=7):
+def column_rise(directory, failed_step, width, columns=7):
     """The mean rise [m] over the failed step of the particles in each of `columns` columns across
-    the specimen (by their place at the step's start), from the particle files written nearest its
-    start and its end; None where they are missing."""
+    the specimen's width [m] (by their place at the step's start), from the particle files written
+    nearest its start and its end; None where they are missing."""
     import h5py
     snapshots = []
     for name in sorted(f for f in os.listdir(directory) if f.startswith("particles_") and f.endswith(".h5")):
@@ -160,7 +164,6 @@ def column_rise(directory, failed_step, columns=7):
             return {int(i): x for i, x in zip(f["fields/id"][()], f["particles/position"][()])}
 
     start, end = places(before[-1][1]), places(after[0][1])
-    width = max(x[0] for x in start.values())
     rise, count = [0.0] * columns, [0] * columns
     for i, x in start.items():
         if i in end:
@@ -201,7 +204,8 @@ def main():
             checks.append(Check(f"{c}: a run to judge", 0.0, 1.0, f"{path} is missing (run without --no-run)", "absolute"))
             continue
         steps = read_csv(path)
-        for s, v in zip(steps, step_discharges(os.path.join(OUT, c), steps)):
+        length = domain_length(c)
+        for s, v in zip(steps, step_discharges(os.path.join(OUT, c), steps, length)):
             s["discharge_velocity"] = v
         density, k_model, ic_model, k_lab, ic_lab = SEED[c]
         reached = GRAIN_DENSITY * (1.0 - steps[0]["porosity"])
@@ -226,7 +230,7 @@ def main():
                                 terzaghi, f"Terzaghi at the bed's initial porosity n = {steps[0]['porosity']:.4f}", "at least"))
         checks.append(Check(f"{c}: critical gradient i_c", i_c, ic_model, f"{SOURCE}, CFD-DEM model", "relative", TOLERANCE))
         checks.append(Check(f"{c}: i_c against the laboratory's", i_c, ic_lab, f"{SOURCE}, laboratory", "relative", TOLERANCE))
-        rise = column_rise(os.path.join(OUT, c), steps[first_unheld]) if first_unheld is not None else None
+        rise = column_rise(os.path.join(OUT, c), steps[first_unheld], length[0]) if first_unheld is not None else None
         if rise is None:
             checks.append(Check(f"{c}: failure by flowing soil, columns rising at the failed step", 0.0, 1.0,
                                 "a failed step and its particle files (out/<case>/particles_*.h5)", "absolute"))

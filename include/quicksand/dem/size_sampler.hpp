@@ -39,7 +39,8 @@ class SizeSampler {
   double draw_diameter(Random& random) const;
   double smallest_diameter() const { return sieves_.front(); }
   double largest_diameter() const { return sieves_.back(); }
-  // The extremes of the discs the grains are made of: a cluster's members are a third of it.
+  // The extremes of the particles the grains are made of, over the classes that hold any: a
+  // cluster's members are a third of it.
   double smallest_particle_diameter() const;
   double largest_particle_diameter() const;
   // Number fraction of class i: the mass fraction over the class's mean grain volume, normalised.
